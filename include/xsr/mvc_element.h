@@ -1,0 +1,95 @@
+/* Per-element mean value mathematics, written once in the common subset of C++ and OpenCL C so
+ * the CPU backend and the OpenCL kernels cannot drift (DESIGN 1.3, 2). Included by
+ * mean_value_coordinates.h (C++) and by kernels/*.cl (prepended at build time).
+ *
+ * An element is one boundary simplex: a segment (2D) or a triangle (3D). s holds the vectors
+ * from the evaluation point x to the element's vertices (s[i*D + a]). The function adds the
+ * element's unnormalised weights to w and returns
+ *   XSR_ACCUMULATE: w holds weights to add to the running sums;
+ *   XSR_ON_ELEMENT: x lies on the element: w holds x's normalised coordinates on it, and they
+ *                   alone define x's coordinates (boundary values are interpolated exactly);
+ *   XSR_SKIP:       x lies on the element's supporting line/plane outside it: no contribution.
+ * eps is an absolute length (a tiny fraction of the domain's size). */
+#ifndef XSR_MVC_ELEMENT_H
+#define XSR_MVC_ELEMENT_H
+
+#ifdef __OPENCL_VERSION__
+#define XSR_FN inline
+#define XSR_PRIVATE __private
+#else
+#define XSR_FN inline
+#define XSR_PRIVATE
+#endif
+
+#define XSR_ACCUMULATE 0
+#define XSR_ON_ELEMENT 1
+#define XSR_SKIP 2
+#define XSR_PI 3.14159265358979323846
+
+/* Floater's mean value weights of a segment (x at the origin, s = (v_a - x, v_b - x)). */
+XSR_FN int xsr_mvc_segment(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, double eps) {
+  const double ra = sqrt(s[0] * s[0] + s[1] * s[1]);
+  const double rb = sqrt(s[2] * s[2] + s[3] * s[3]);
+  if (ra <= eps) { w[0] = 1.0; w[1] = 0.0; return XSR_ON_ELEMENT; }
+  if (rb <= eps) { w[0] = 0.0; w[1] = 1.0; return XSR_ON_ELEMENT; }
+  const double det = s[0] * s[3] - s[1] * s[2]; /* 2 A: signed, > 0 when x is left of a->b */
+  const double dot = s[0] * s[2] + s[1] * s[3];
+  if (fabs(det) <= eps * (ra + rb) * 1e-3) {
+    if (dot < 0.0) { /* on the segment: linear interpolation between its ends */
+      w[0] = rb / (ra + rb); w[1] = ra / (ra + rb); return XSR_ON_ELEMENT;
+    }
+    w[0] = 0.0; w[1] = 0.0; return XSR_SKIP; /* on the line beyond an end: angle 0 */
+  }
+  /* tan(alpha/2) in the form without cancellation */
+  const double t = dot >= 0.0 ? det / (ra * rb + dot) : (ra * rb - dot) / det;
+  w[0] = t / ra; w[1] = t / rb;
+  return XSR_ACCUMULATE;
+}
+
+/* Ju, Schaefer & Warren's mean value weights of a triangle (robust form). */
+XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, double eps) {
+  double d[3], u[9], theta[3], c[3], sn[3], sth[3];
+  int i;
+  for (i = 0; i < 3; ++i) {
+    d[i] = sqrt(s[3 * i] * s[3 * i] + s[3 * i + 1] * s[3 * i + 1] + s[3 * i + 2] * s[3 * i + 2]);
+    if (d[i] <= eps) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; w[i] = 1.0; return XSR_ON_ELEMENT; }
+    u[3 * i] = s[3 * i] / d[i]; u[3 * i + 1] = s[3 * i + 1] / d[i]; u[3 * i + 2] = s[3 * i + 2] / d[i];
+  }
+  double h = 0.0;
+  for (i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3; /* theta_i: angle between u_{i+1} and u_{i-1} */
+    const double dx = u[3 * a] - u[3 * b], dy = u[3 * a + 1] - u[3 * b + 1], dz = u[3 * a + 2] - u[3 * b + 2];
+    const double px = u[3 * a] + u[3 * b], py = u[3 * a + 1] + u[3 * b + 1], pz = u[3 * a + 2] + u[3 * b + 2];
+    theta[i] = 2.0 * atan2(sqrt(dx * dx + dy * dy + dz * dz), sqrt(px * px + py * py + pz * pz));
+    h += 0.5 * theta[i];
+  }
+  if (XSR_PI - h < 1e-9) { /* x inside the triangle: its barycentric coordinates */
+    double sum = 0.0;
+    for (i = 0; i < 3; ++i) { w[i] = sin(theta[i]) * d[(i + 2) % 3] * d[(i + 1) % 3]; sum += w[i]; }
+    for (i = 0; i < 3; ++i) w[i] /= sum;
+    return XSR_ON_ELEMENT;
+  }
+  const double det = u[0] * (u[4] * u[8] - u[5] * u[7]) - u[1] * (u[3] * u[8] - u[5] * u[6]) +
+                     u[2] * (u[3] * u[7] - u[4] * u[6]);
+  const double sgn = det < 0.0 ? -1.0 : 1.0;
+  for (i = 0; i < 3; ++i) sth[i] = sin(theta[i]);
+  for (i = 0; i < 3; ++i) {
+    const double denom = sth[(i + 1) % 3] * sth[(i + 2) % 3];
+    if (fabs(denom) <= 1e-300) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
+    c[i] = 2.0 * sin(h) * sin(h - theta[i]) / denom - 1.0;
+    if (c[i] > 1.0) c[i] = 1.0;
+    if (c[i] < -1.0) c[i] = -1.0;
+    sn[i] = sgn * sqrt(1.0 - c[i] * c[i]);
+    if (fabs(sn[i]) <= 1e-9) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
+  }
+  for (i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    w[i] = (theta[i] - c[a] * theta[b] - c[b] * theta[a]) / (d[i] * sth[a] * sn[b]);
+  }
+  return XSR_ACCUMULATE;
+}
+
+/* Langer & Seidel's lift G of a coordinate: G(0) = 0, G(1) = 1, G'(0) = G'(1) = 0. */
+XSR_FN double xsr_hermite_lift(double t) { return 0.5 * (1.0 - cos(XSR_PI * t)); }
+
+#endif
