@@ -1,0 +1,240 @@
+#include "xsr/validate_sections.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include "xsr/error.h"
+
+namespace xsr {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+std::string sec(std::size_t k) { return "section " + std::to_string(k); }
+std::string con(std::size_t k, std::size_t c) { return sec(k) + ", contour " + std::to_string(c); }
+std::string fmt(double x) {
+  std::ostringstream ss;
+  ss.precision(3);
+  ss << x;
+  return ss.str();
+}
+
+template <int D>
+bool finite(const Vec<D>& v) {
+  return v.allFinite();
+}
+
+template <int D>
+void check_finite(const Sections<D>& s, const std::string& file) {
+  for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    const Section<D>& S = s.sections[k];
+    if (!finite<D>(S.origin)) throw InputError(file, sec(k), "the origin is not finite");
+    if (!finite<D>(S.normal)) throw InputError(file, sec(k), "the normal is not finite");
+    if (!(S.normal.norm() > 0)) throw InputError(file, sec(k), "the normal is zero");
+    for (std::size_t c = 0; c < S.contours.size(); ++c) {
+      const Points<D>& P = S.contours[c];
+      for (Eigen::Index i = 0; i < P.rows(); ++i)
+        if (!P.row(i).allFinite()) throw InputError(file, con(k, c), "point " + std::to_string(i) + " is not finite");
+    }
+  }
+  if (s.domain) {
+    if (!s.domain->min().allFinite() || !s.domain->max().allFinite())
+      throw InputError(file, "domain", "the domain is not finite");
+    if (s.domain->isEmpty()) throw InputError(file, "domain", "the domain is empty (min exceeds max)");
+  }
+}
+
+// Intervals on one line: ends on the line, non-zero length, pairwise disjoint.
+void check_section(const Section<2>& S, std::size_t k, const std::string& file, double tol) {
+  const Vec<2> n = S.normal.normalized();
+  const Vec<2> t(-n[1], n[0]);
+  struct Interval { double lo, hi; std::size_t c; };
+  std::vector<Interval> iv;
+  for (std::size_t c = 0; c < S.contours.size(); ++c) {
+    const Points<2>& P = S.contours[c];
+    if (P.rows() != 2)
+      throw InputError(file, con(k, c), "a 2D contour is one interval: exactly 2 points, not " + std::to_string(P.rows()));
+    for (int e = 0; e < 2; ++e) {
+      const double off = std::abs(n.dot(P.row(e).transpose() - S.origin));
+      if (off > tol)
+        throw InputError(file, con(k, c), "end " + std::to_string(e) + " is off the line by " + fmt(off) +
+                                              " (tolerance " + fmt(tol) + ")");
+    }
+    const double a = t.dot(P.row(0).transpose() - S.origin), b = t.dot(P.row(1).transpose() - S.origin);
+    if (std::abs(b - a) <= tol) throw InputError(file, con(k, c), "the interval has zero length");
+    iv.push_back({std::min(a, b), std::max(a, b), c});
+  }
+  std::sort(iv.begin(), iv.end(), [](const Interval& x, const Interval& y) { return x.lo < y.lo; });
+  for (std::size_t i = 1, last = 0; i < iv.size(); ++i) {
+    if (iv[i].lo <= iv[last].hi + tol) {
+      const std::size_t a = std::min(iv[i].c, iv[last].c), b = std::max(iv[i].c, iv[last].c);
+      throw InputError(file, sec(k), "contours " + std::to_string(a) + " and " + std::to_string(b) +
+                                         " overlap or touch (the intervals of a line must be disjoint)");
+    }
+    if (iv[i].hi > iv[last].hi) last = i;
+  }
+}
+
+// One edge of a contour in the plane's 2D frame.
+struct Edge {
+  std::size_t contour;
+  std::size_t index;   // position in the contour's de-duplicated ring
+  K::Segment_2 seg;
+  int x0, y0, x1, y1;  // cells covered by its bounding box
+};
+
+// Rings on one plane: on the plane, >= 3 distinct points, simple, mutually disjoint.
+void check_section(const Section<3>& S, std::size_t k, const std::string& file, double tol, std::size_t& repeats,
+                   std::string& first_repeat) {
+  const Vec<3> n = S.normal.normalized();
+  int axis = 0;
+  n.cwiseAbs().minCoeff(&axis);
+  const Vec<3> u = n.cross(Vec<3>::Unit(axis)).normalized();
+  const Vec<3> v = n.cross(u);
+
+  std::vector<std::vector<K::Point_2>> rings(S.contours.size());
+  std::vector<std::vector<Eigen::Index>> source(S.contours.size());   // ring point -> contour row
+  for (std::size_t c = 0; c < S.contours.size(); ++c) {
+    const Points<3>& P = S.contours[c];
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Vec<3> p = P.row(i).transpose();
+      const double off = std::abs(n.dot(p - S.origin));
+      if (off > tol)
+        throw InputError(file, con(k, c), "point " + std::to_string(i) + " is off the plane by " + fmt(off) +
+                                              " (tolerance " + fmt(tol) + ")");
+    }
+    // Drop consecutive points closer than tol (also across the wrap-around).
+    std::vector<Eigen::Index> keep;
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      if (keep.empty() || (P.row(i) - P.row(keep.back())).norm() > tol) keep.push_back(i);
+    while (keep.size() > 1 && (P.row(keep.back()) - P.row(keep.front())).norm() <= tol) keep.pop_back();
+    if (keep.size() < 3)
+      throw InputError(file, con(k, c), "has fewer than 3 distinct points (" + std::to_string(keep.size()) + ")");
+    if (Eigen::Index(keep.size()) < P.rows()) {
+      if (repeats++ == 0) first_repeat = con(k, c);
+    }
+    for (Eigen::Index i : keep) {
+      const Vec<3> p = P.row(i).transpose();
+      rings[c].emplace_back(p.dot(u), p.dot(v));
+    }
+    source[c] = std::move(keep);
+  }
+
+  // Candidate edge pairs from a uniform grid over the section, each pair tested once: in the
+  // first cell (lowest x, then y) that both edges' boxes cover.
+  std::vector<Edge> edges;
+  CGAL::Bbox_2 box;
+  for (const auto& r : rings)
+    for (const auto& p : r) box += p.bbox();
+  std::size_t total = 0;
+  for (const auto& r : rings) total += r.size();
+  if (total == 0) return;
+  const int G = std::clamp(int(std::sqrt(double(total))), 1, 256);
+  const double w = std::max(box.xmax() - box.xmin(), 1e-300), h = std::max(box.ymax() - box.ymin(), 1e-300);
+  auto cell = [&](double x, double lo, double ext) { return std::clamp(int((x - lo) / ext * G), 0, G - 1); };
+  for (std::size_t c = 0; c < rings.size(); ++c) {
+    const auto& r = rings[c];
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      K::Segment_2 s(r[i], r[(i + 1) % r.size()]);
+      const auto b = s.bbox();
+      edges.push_back({c, i, s, cell(b.xmin(), box.xmin(), w), cell(b.ymin(), box.ymin(), h),
+                       cell(b.xmax(), box.xmin(), w), cell(b.ymax(), box.ymin(), h)});
+    }
+  }
+  std::vector<std::vector<std::size_t>> grid(std::size_t(G) * G);
+  for (std::size_t e = 0; e < edges.size(); ++e)
+    for (int y = edges[e].y0; y <= edges[e].y1; ++y)
+      for (int x = edges[e].x0; x <= edges[e].x1; ++x) grid[std::size_t(y) * G + x].push_back(e);
+
+  for (int y = 0; y < G; ++y)
+    for (int x = 0; x < G; ++x) {
+      const auto& in = grid[std::size_t(y) * G + x];
+      for (std::size_t ia = 0; ia < in.size(); ++ia)
+        for (std::size_t ib = ia + 1; ib < in.size(); ++ib) {
+          const Edge& a = edges[in[ia]];
+          const Edge& b = edges[in[ib]];
+          if (std::max(a.x0, b.x0) != x || std::max(a.y0, b.y0) != y) continue;
+          if (a.contour != b.contour) {
+            if (CGAL::do_intersect(a.seg, b.seg))
+              throw InputError(file, sec(k), "contours " + std::to_string(std::min(a.contour, b.contour)) + " and " +
+                                                 std::to_string(std::max(a.contour, b.contour)) + " cross or touch");
+            continue;
+          }
+          const auto& r = rings[a.contour];
+          const std::size_t m = r.size();
+          // Edges sharing a vertex meet there; they overlap only if they fold back on a line.
+          bool bad;
+          if ((a.index + 1) % m == b.index || (b.index + 1) % m == a.index) {
+            const Edge& first = (a.index + 1) % m == b.index ? a : b;
+            const Edge& second = &first == &a ? b : a;
+            const auto& p = first.seg.source();
+            const auto& q = first.seg.target();
+            const auto& s = second.seg.target();
+            bad = CGAL::collinear(p, q, s) && (q - p) * (s - q) < 0;
+          } else {
+            bad = CGAL::do_intersect(a.seg, b.seg);
+          }
+          if (bad) {
+            const auto& src = source[a.contour];
+            throw InputError(file, con(k, a.contour),
+                             "the contour intersects itself (edges starting at points " +
+                                 std::to_string(src[std::min(a.index, b.index)]) + " and " +
+                                 std::to_string(src[std::max(a.index, b.index)]) + ")");
+          }
+        }
+    }
+}
+
+}  // namespace
+
+template <int D>
+void validate_sections(const Sections<D>& s, const std::string& file, const ValidationOptions& options) {
+  if (s.sections.empty()) throw InputError(file, "", "no sections");
+  check_finite(s, file);
+  const Box<D> dom = s.domain ? *s.domain : default_domain(s);
+  const double tol = options.tolerance * dom.diagonal().norm();
+
+  std::size_t repeats = 0;
+  std::string first_repeat;
+  for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    if constexpr (D == 2) check_section(s.sections[k], k, file, tol);
+    else check_section(s.sections[k], k, file, tol, repeats, first_repeat);
+  }
+  if (repeats)
+    warn((file.empty() ? std::string() : file + ": ") + first_repeat +
+         (repeats > 1 ? " and " + std::to_string(repeats - 1) + " more contours" : std::string()) +
+         " repeat consecutive points (closer than the tolerance); they count once");
+
+  // Same hyperplane within the domain: the two signed distances agree (up to sign) at every
+  // corner of the domain, hence everywhere inside it.
+  std::vector<Vec<D>> corners;
+  for (int m = 0; m < (1 << D); ++m) {
+    Vec<D> c;
+    for (int a = 0; a < D; ++a) c[a] = (m >> a & 1) ? dom.max()[a] : dom.min()[a];
+    corners.push_back(c);
+  }
+  std::vector<Vec<D>> normals;
+  for (const auto& S : s.sections) normals.push_back(S.normal.normalized());
+  for (std::size_t i = 0; i < s.sections.size(); ++i)
+    for (std::size_t j = i + 1; j < s.sections.size(); ++j) {
+      const double dot = normals[i].dot(normals[j]);
+      if (std::abs(dot) < 0.5) continue;
+      const double sign = dot > 0 ? 1.0 : -1.0;
+      double worst = 0;
+      for (const auto& c : corners)
+        worst = std::max(worst, std::abs(normals[i].dot(c - s.sections[i].origin) -
+                                         sign * normals[j].dot(c - s.sections[j].origin)));
+      if (worst <= tol)
+        throw InputError(file, "sections " + std::to_string(i) + " and " + std::to_string(j),
+                         "both lie on the same " + std::string(D == 2 ? "line" : "plane") +
+                             "; duplicate sections are not supported (merge them or remove one)");
+    }
+}
+
+template void validate_sections<2>(const Sections<2>&, const std::string&, const ValidationOptions&);
+template void validate_sections<3>(const Sections<3>&, const std::string&, const ValidationOptions&);
+
+}  // namespace xsr
