@@ -54,6 +54,13 @@ foreach(t ${XSR_TESTS})
   endif()
 endforeach()
 
+# The thesis's experiments, as programs a user can copy.
+foreach(example examples2d/thesis_2d examples3d/thesis_3d)
+  get_filename_component(name ${example} NAME)
+  add_executable(${name} ${example}.cpp)
+  target_link_libraries(${name} PRIVATE xsr)
+endforeach()
+
 if(benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/tools/bench.cpp)
   add_executable(xsr_bench tools/bench.cpp)
   target_link_libraries(xsr_bench PRIVATE xsr benchmark::benchmark)

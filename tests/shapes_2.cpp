@@ -21,17 +21,8 @@ xsr::TriangleMesh box_mesh(double sx, double sy, double sz) {
   return m;
 }
 
-std::string find_mesh(const std::string& name) {
-  std::vector<std::string> dirs;
-#ifdef XSR_DATA_DIR
-  dirs.push_back(std::string(XSR_DATA_DIR) + "/meshes/");
-  dirs.push_back(std::string(XSR_DATA_DIR) + "/");
-#endif
-  dirs.push_back("/tmp/cgaldata/data/meshes/");
-  for (const auto& d : dirs)
-    if (std::filesystem::exists(d + name)) return d + name;
-  return "";
-}
+// The meshes of Debian's libcgal-demo, unpacked by `make test` into the build tree.
+std::string find_mesh(const std::string& name) { return std::string(XSR_DATA_DIR) + "/meshes/" + name; }
 
 // Area covered by the projected triangles, counted on an n by n raster of cell centres: an
 // estimate of the silhouette's area that shares no code with the polygon union.
@@ -155,10 +146,7 @@ TEST_CASE("mesh_silhouette: the thesis's hand and rabbit are valid with the area
   for (const auto& [name, axis] : cases) {
     CAPTURE(name);
     const std::string path = find_mesh(name);
-    if (path.empty()) {
-      WARN_MESSAGE(false, "mesh not found (libcgal-demo data): silhouette check skipped");
-      continue;
-    }
+    REQUIRE(std::filesystem::exists(path));
     const auto m = xsr::read_mesh(path);
     const auto s = xsr::mesh_silhouette(m, axis);
     CHECK(xsr::bg::is_valid(s));

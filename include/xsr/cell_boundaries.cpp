@@ -131,6 +131,8 @@ struct Builder {
     const double len = (xb - xa).norm();
     const std::vector<int> L = intersect(P.vertex_planes[a], P.vertex_planes[b]);
     std::vector<std::pair<double, int>> split = {{0.0, a}, {1.0, b}};
+    struct Hit { double se, tk; int s, c, k; bool at_vertex; };   // a contour segment crossing the edge
+    std::vector<Hit> hits;
     for (int p : L) {
       if (!P.is_cut(p)) continue;
       const int s = p - P.first_cut;
@@ -150,8 +152,7 @@ struct Builder {
           const Vec2 a2 = F(xa), b2 = F(xb), e = b2 - a2;
           const int n = int(sec.contours[c].rows());
           for (int k = 0; k < n; ++k) {
-            const Vec<3> q0 = contour_point(s, c, k), q1 = contour_point(s, c, k + 1);
-            const Vec2 p0 = F(q0), p1 = F(q1), g = p1 - p0;
+            const Vec2 p0 = F(contour_point(s, c, k)), p1 = F(contour_point(s, c, k + 1)), g = p1 - p0;
             const double lk = g.norm();
             const double denom = cross2(e, g);
             if (std::abs(denom) <= 1e-14 * len * lk) continue;   // parallel
@@ -159,27 +160,37 @@ struct Builder {
             const double tk = cross2(p0 - a2, e) / denom;       // along the contour segment
             if (se * len < -snap || (1 - se) * len < -snap) continue;
             if (tk * lk < -snap || (1 - tk) * lk <= snap) continue;   // the next segment's start
-            const bool at_a = std::abs(se) * len <= snap, at_b = std::abs(1 - se) * len <= snap;
-            if (std::abs(tk) * lk <= snap) {   // the contour vertex k lies on the edge
-              if (at_a) { alias_contour_vertex(s, c, k, a); continue; }
-              if (at_b) { alias_contour_vertex(s, c, k, b); continue; }
-              const int id = contour_vertex(s, c, k);
-              for (int q : L) add_plane(B.planes[id], q);
-              split.push_back({se, id});
-              continue;
-            }
-            const Vec<3> normal = contour_edge_normals[flat(s, c)][k];
-            int id;
-            if (at_a) { id = a; mark_contour(a, normal); }
-            else if (at_b) { id = b; mark_contour(b, normal); }
-            else {
-              id = add_vertex(xa + se * (xb - xa), L);
-              mark_contour(id, normal);
-              split.push_back({se, id});
-            }
-            crossings[{s, c, k}].push_back({tk, id});
+            hits.push_back({se, tk, s, c, k, std::abs(tk) * lk <= snap});
           }
         }
+      }
+    }
+    if constexpr (D == 3) {
+      // Hits closer than `snap` along the edge are one point: where the contours of the two
+      // planes through the edge meet their common line (consistent sections always do), or a
+      // contour vertex lying on the edge.
+      std::sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.se < y.se; });
+      for (std::size_t i = 0; i < hits.size();) {
+        std::size_t j = i;
+        while (j + 1 < hits.size() && (hits[j + 1].se - hits[j].se) * len <= snap) ++j;
+        const double se = hits[i].se;
+        const bool at_a = std::abs(se) * len <= snap, at_b = std::abs(1 - se) * len <= snap;
+        int id = at_a ? a : (at_b ? b : -1);
+        for (std::size_t m = i; m <= j && id < 0; ++m)
+          if (hits[m].at_vertex) id = contour_vertex(hits[m].s, hits[m].c, hits[m].k);
+        if (id < 0) id = add_vertex(xa + se * (xb - xa), L);
+        for (int q : L) add_plane(B.planes[id], q);
+        for (std::size_t m = i; m <= j; ++m) {
+          const Hit& h = hits[m];
+          if (h.at_vertex) {
+            alias_contour_vertex(h.s, h.c, h.k, id);
+          } else {
+            mark_contour(id, contour_edge_normals[flat(h.s, h.c)][h.k]);
+            crossings[{h.s, h.c, h.k}].push_back({h.tk, id});
+          }
+        }
+        if (!at_a && !at_b) split.push_back({se, id});
+        i = j + 1;
       }
     }
     std::sort(split.begin(), split.end());
@@ -441,8 +452,8 @@ double default_face_spacing(const Sections<D>& sections, const Box<D>& domain) {
   const double diag = domain.diagonal().norm();
   if constexpr (D == 2) return diag / 200.0;
   const double m = median_segment(sections);
-  if (m <= 0.0) return diag / 40.0;
-  return std::clamp(2.0 * m, diag / 200.0, diag / 20.0);
+  if (m <= 0.0) return diag / 30.0;
+  return std::clamp(4.0 * m, diag / 60.0, diag / 15.0);
 }
 
 template <int D>

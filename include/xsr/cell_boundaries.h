@@ -13,8 +13,10 @@ namespace xsr {
 
 struct FaceMeshOptions {
   // Target edge length of the face meshes away from the contours, in world units.
-  // 0: automatic — 3D: twice the median contour segment length, clamped to
-  // [diagonal/200, diagonal/20] (diagonal/40 without contours); 2D: diagonal/200.
+  // 0: automatic — 3D: four times the median contour segment length, clamped to
+  // [diagonal/60, diagonal/15] (diagonal/30 without contours); 2D: diagonal/200. The contours'
+  // own points are always kept: this spacing only sets how coarse the faces are away from them,
+  // which is where the evaluation's cost lies.
   double spacing = 0.0;
   // Contour points closer than this (relative to the domain diagonal) to an arrangement vertex
   // or edge are snapped onto it.

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The main job: cut the femur of Debian's libcgal-demo by 7 planes, reconstruct it, measure it.
+set -eu
+build=${1:-build}
+xsr=$build/bin/xsr
+out=$build/demo
+mkdir -p "$out"
+mesh=$build/data/meshes/femur.off
+
+echo "== femur.off cut by 7 random planes (seed 1)"
+$xsr slice "$mesh" --random 7 --seed 1 -o "$out/femur_sections.json"
+$xsr reconstruct "$out/femur_sections.json" -o "$out/femur.off" --resolution 128 --timings
+echo "== metrics against the original (DESIGN 3.4; section_error in world units)"
+$xsr eval "$mesh" "$out/femur.off" --sections "$out/femur_sections.json"
+
+echo "== 2D: the flower cut by eight radial lines"
+$xsr reconstruct "examples2d/flower_sections.json" -o "$out/flower.svg" --reference examples2d/flower.wkt --quiet
+$xsr reconstruct "examples2d/flower_sections.json" -o "$out/flower.wkt" --quiet
+$xsr eval examples2d/flower.wkt "$out/flower.wkt" --sections examples2d/flower_sections.json
+echo "wrote $out/femur.off and $out/flower.svg"

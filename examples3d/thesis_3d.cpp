@@ -1,0 +1,74 @@
+// The thesis's 3D experiments (Section 6.2, Tables 6.7-6.8) and more shapes of Debian's
+// libcgal-demo: each closed mesh is cut by random planes (fixed seeds), reconstructed with
+// sdf+hermite, sdf+linear, chi and local, and compared with the original (DESIGN 3.4).
+//
+//   thesis_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]
+//
+// Writes OUT_DIR/<mesh>_sections.json, OUT_DIR/<mesh>_<method>.off and OUT_DIR/results_3d.md.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "xsr/marching_cubes.h"
+#include "xsr/mesh_io.h"
+#include "xsr/metrics.h"
+#include "xsr/reconstruct.h"
+#include "xsr/sections_io.h"
+#include "xsr/slice.h"
+
+using namespace xsr;
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::cerr << "usage: thesis_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]\n";
+    return 2;
+  }
+  const std::string dir = argv[1], out = argv[2];
+  const int resolution = argc > 3 ? std::atoi(argv[3]) : 128;
+  struct Case { std::string mesh; int planes; unsigned seed; };
+  std::vector<Case> cases = {{"femur", 7, 1}, {"hand", 16, 1}, {"bunny00", 12, 1},
+                             {"elephant", 12, 1}, {"knot1", 12, 1}, {"eight", 10, 1}};
+  if (argc > 4) {
+    std::vector<Case> chosen;
+    for (int i = 4; i < argc; ++i)
+      for (const auto& c : cases)
+        if (c.mesh == argv[i]) chosen.push_back(c);
+    cases = chosen;
+  }
+  struct Method { const char* name; FieldKind field; Interpolation interpolation; };
+  const Method methods[] = {{"sdf+hermite", FieldKind::sdf, Interpolation::hermite},
+                            {"sdf+linear", FieldKind::sdf, Interpolation::linear},
+                            {"chi", FieldKind::chi, Interpolation::hermite},
+                            {"local", FieldKind::local, Interpolation::hermite}};
+
+  std::ofstream table(out + "/results_3d.md");
+  table << "| mesh | planes | method | V̂ | Â | d̂_H | section error / h | grid | seconds |\n"
+           "|---|---:|---|---:|---:|---:|---:|---|---:|\n";
+  for (const auto& c : cases) {
+    const TriangleMesh original = read_mesh(dir + "/" + c.mesh + ".off");
+    Box<3> box;
+    for (int i = 0; i < original.V.rows(); ++i) box.extend(original.V.row(i).transpose());
+    const Sections<3> S = slice_mesh(original, random_planes<3>(box, c.planes, c.seed));
+    write_sections<3>(S, out + "/" + c.mesh + "_sections.json");
+    for (const auto& m : methods) {
+      ReconstructOptions o;
+      o.resolution = resolution;
+      o.field.field = m.field;
+      o.evaluate.interpolation = m.interpolation;
+      Reconstruction<3> R = reconstruct<3>(S, o);
+      const TriangleMesh mesh = marching_cubes(R.grid);
+      write_mesh(mesh, out + "/" + c.mesh + "_" + m.name + ".off");
+      const Metrics3 e = metrics_3(original, mesh);
+      const double section = section_error_3(mesh, S);
+      char row[320];
+      std::snprintf(row, sizeof row, "| %s | %d | %s | %.4f | %.4f | %.4f | %.2f | %dx%dx%d | %.1f |\n",
+                    c.mesh.c_str(), c.planes, m.name, e.volume_ratio, e.area_ratio, e.hausdorff,
+                    section / R.grid.spacing, R.grid.size[0], R.grid.size[1], R.grid.size[2], R.timings.total);
+      table << row << std::flush;
+      std::cout << row << std::flush;
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,136 @@
+// The command line: every bad input exits with status 2 and a message naming the file, the
+// section and the problem (DESIGN 3.3); valid edge cases succeed.
+#include <doctest/doctest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run { int status; std::string err; };
+
+fs::path scratch() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("xsr_cli_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const fs::path p = scratch() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+Run xsr(const std::string& args) {
+  const std::string err = (scratch() / "stderr.txt").string();
+  const std::string cmd = std::string(XSR_BINARY) + " " + args + " > /dev/null 2> " + err;
+  const int raw = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
+}
+
+// Exit status 2 and a message holding each of the given pieces.
+void bad(const std::string& args, std::initializer_list<std::string> pieces) {
+  const Run r = xsr(args);
+  INFO("xsr ", args, "\nstderr: ", r.err);
+  CHECK(r.status == 2);
+  for (const auto& p : pieces) CHECK(r.err.find(p) != std::string::npos);
+}
+
+// Two lines across the unit disc, each with its interval.
+const char* good_2d = R"({"dimension": 2, "sections": [
+  {"origin": [0, 0], "normal": [0, 1], "contours": [[[-1, 0], [1, 0]]]},
+  {"origin": [0, 0], "normal": [1, 0], "contours": [[[0, -1], [0, 1]]]}]})";
+
+std::string sections_2d(const std::string& second) {
+  return std::string(R"({"dimension": 2, "sections": [
+  {"origin": [0, 0], "normal": [0, 1], "contours": [[[-1, 0], [1, 0]]]}, )") + second + "]}";
+}
+
+std::string square(double z, double s, double off = 0.0) {
+  std::ostringstream o;
+  o << "[[" << -s << "," << -s << "," << z << "],[" << s << "," << -s << "," << z << "],[" << s << "," << s << ","
+    << z + off << "],[" << -s << "," << s << "," << z << "]]";
+  return o.str();
+}
+std::string sections_3d(const std::string& second) {
+  return R"({"dimension": 3, "sections": [{"origin": [0,0,0], "normal": [0,0,1], "contours": [)" + square(0, 1) +
+         "]}, " + second + "]}";
+}
+
+}  // namespace
+
+TEST_CASE("2D: valid input reconstructs; a line that misses the shape is used") {
+  const std::string in = write("good2.json", good_2d);
+  const std::string out = (scratch() / "good2.wkt").string();
+  CHECK(xsr("reconstruct " + in + " -o " + out + " --resolution 32 --quiet").status == 0);
+  CHECK(fs::file_size(out) > 20);
+  const std::string miss = write("miss2.json", sections_2d(R"({"origin": [0, 3], "normal": [0, 1], "contours": []})"));
+  CHECK(xsr("reconstruct " + miss + " -o " + out + " --resolution 32 --quiet").status == 0);
+}
+
+TEST_CASE("2D bad input: exit 2 with file, section and problem") {
+  const std::string out = (scratch() / "o.wkt").string();
+  auto rec = [&](const std::string& file) { return "reconstruct " + file + " -o " + out + " --quiet"; };
+  bad(rec((scratch() / "missing.json").string()), {"missing.json", "cannot read"});
+  bad(rec(write("malformed.json", "{\"dimension\": 2, \"sections\": [")), {"malformed.json", "malformed JSON"});
+  bad(rec(write("dim.json", R"({"dimension": 4, "sections": []})")), {"dim.json", "dimension"});
+  bad(rec(write("zero.json", sections_2d(R"({"origin": [0, 0], "normal": [0, 0], "contours": []})"))),
+      {"zero.json", "section 1", "normal is zero"});
+  bad(rec(write("inf.json", sections_2d(R"({"origin": [0, 1e999], "normal": [0, 1], "contours": []})"))),
+      {"inf.json", "section 1", "finite"});
+  bad(rec(write("off.json", sections_2d(R"({"origin": [0, 0.5], "normal": [0, 1], "contours": [[[0, 0.5], [1, 0.7]]]})"))),
+      {"off.json", "section 1", "off the line"});
+  bad(rec(write("overlap.json", sections_2d(R"({"origin": [0, 0.5], "normal": [0, 1], "contours": [[[-0.5, 0.5], [0.3, 0.5]], [[0.1, 0.5], [0.6, 0.5]]]})"))),
+      {"overlap.json", "section 1", "overlap"});
+  bad(rec(write("dup.json", sections_2d(R"({"origin": [5, 0], "normal": [0, -2], "contours": [[[-1, 0], [1, 0]]]})"))),
+      {"dup.json", "sections 0 and 1"});
+  bad(rec(write("none.json", R"({"dimension": 2, "sections": []})")), {"none.json", "no sections"});
+  const std::string good = write("g.json", good_2d);
+  bad("reconstruct " + good + " -o " + out + " --resolution abc", {"resolution"});
+  bad("reconstruct " + good + " -o " + out + " --resolution 0", {"resolution"});
+  bad("reconstruct " + good + " -o " + out + " --resolution -5", {"resolution"});
+  bad("reconstruct " + good + " -o " + out + " --resolution 2000000000", {"resolution", "MiB"});
+  bad("reconstruct " + good + " -o " + (scratch() / "o.off").string(), {"o.off", ".wkt or .svg"});
+  bad("reconstruct " + good + " -o " + out + " --field nope", {"field", "nope"});
+  bad("reconstruct " + good + " -o " + out + " --backend nope", {"backend", "nope"});
+}
+
+TEST_CASE("3D bad input: exit 2 with file, section and problem") {
+  const std::string out = (scratch() / "o.off").string();
+  auto rec = [&](const std::string& file) { return "reconstruct " + file + " -o " + out + " --quiet --resolution 16"; };
+  bad(rec(write("offplane.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [)" + square(0.5, 0.5, 0.1) + "]}"))),
+      {"offplane.json", "section 1", "off the plane"});
+  bad(rec(write("few.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,0,0.5],[0,0,0.5]]]})"))),
+      {"few.json", "section 1", "fewer than 3"});
+  bad(rec(write("bowtie.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,1,0.5],[1,0,0.5],[0,1,0.5]]]})"))),
+      {"bowtie.json", "section 1", "intersect"});
+  bad(rec(write("cross.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [)" + square(0.5, 0.5) +
+                                          ", [[0,0,0.5],[1,0,0.5],[1,0.2,0.5],[0,0.2,0.5]]]}"))),
+      {"cross.json", "section 1", "cross"});
+  bad(rec(write("dup3.json", sections_3d(R"({"origin": [0,0,0], "normal": [0,0,-3], "contours": []})"))),
+      {"dup3.json", "sections 0 and 1"});
+  bad(rec(write("zero3.json", sections_3d(R"({"origin": [0,0,0], "normal": [0,0,0], "contours": []})"))),
+      {"zero3.json", "section 1", "normal is zero"});
+  bad(rec(write("nan3.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,0,-1e999],[0,1,0.5]]]})"))),
+      {"nan3.json", "section 1", "finite"});
+  // .csl: counts that do not match their contents, and a file cut short
+  const std::string csl = "CSLC\n2 2\n1 4 1 0 0 1 0\n-1 -1 0\n1 -1 0\n1 1 0\n-1 1 0\n4 1 0 1 2 3\n";
+  bad(rec(write("short.csl", csl)), {"short.csl", "section 1", "ends early"});
+  bad(rec(write("count.csl", "CSLC\n1 2\n1 5 1 0 0 1 0\n-1 -1 0\n1 -1 0\n1 1 0\n-1 1 0\n4 1 0 1 2 3\n")),
+      {"count.csl", "section 0"});
+  bad(rec(write("labels.csl", "CSLC\n1 3\n1 0 0 0 0 1 0\n")), {"labels.csl", "materials"});
+}

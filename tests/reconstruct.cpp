@@ -1,0 +1,139 @@
+// End to end: sections of known shapes -> reconstruct -> extract -> DESIGN 3.4 metrics.
+#include <doctest/doctest.h>
+
+#include "analytic_sections.h"
+#include "mesh_checks.h"
+#include "xsr/marching_cubes.h"
+#include "xsr/marching_squares.h"
+#include "xsr/metrics.h"
+#include "xsr/reconstruct.h"
+#include "xsr/shapes_2.h"
+#include "xsr/slice.h"
+
+using namespace xsr;
+
+namespace {
+Section<2> line(const Vec<2>& origin, double angle) {
+  Section<2> s;
+  s.origin = origin;
+  s.normal = Vec<2>(-std::sin(angle), std::cos(angle));
+  return s;
+}
+
+struct Result2 { Metrics2 m; double section_error, spacing; bool valid; };
+Result2 run_2d(const MultiPolygon2& shape, const std::vector<Section<2>>& lines, int resolution) {
+  const Sections<2> S = slice_polygon(shape, lines);
+  ReconstructOptions o;
+  o.resolution = resolution;
+  const Reconstruction<2> R = reconstruct<2>(S, o);
+  const MultiPolygon2 rec = marching_squares(R.grid);
+  return {metrics_2(shape, rec), section_error_2(rec, S), R.grid.spacing, bg::is_valid(rec)};
+}
+}  // namespace
+
+// Bounds: the thesis reports for its own method (Tables 6.1, 6.2) triangle ΔÂ 9.3 %, d̂_H 20.8 %
+// and flower ΔÂ 25.3 %, d̂_H 1.95 %; our shapes and lines differ, so we do not copy its figures,
+// but a reconstruction that meets its own sections and is not worse than the thesis's method
+// on the same kind of input stays well under them. Measured (resolution 256): see docs/results_2d.md.
+TEST_CASE("2D end to end: the flower from eight radial lines") {
+  std::vector<Section<2>> lines;
+  for (int k = 0; k < 8; ++k) lines.push_back(line({0, 0}, M_PI * k / 8));
+  const Result2 r = run_2d(flower_shape(6), lines, 256);
+  CHECK(r.valid);
+  CHECK(r.section_error <= r.spacing);   // R ∩ line = the intervals within one grid spacing
+  CHECK(r.m.sym_diff < 0.25);
+  CHECK(r.m.hausdorff < 0.0195);
+}
+
+TEST_CASE("2D end to end: the triangle from five lines") {
+  const std::vector<Section<2>> lines = {line({0.5, 0.05}, 0.0), line({0.5, 0.45}, 0.1), line({0.25, 0.3}, 1.3),
+                                         line({0.7, 0.2}, 2.0), line({0.45, 0.3}, 0.9)};
+  const Result2 r = run_2d(triangle_shape(), lines, 256);
+  CHECK(r.valid);
+  CHECK(r.section_error <= r.spacing);
+  CHECK(r.m.sym_diff < 0.093);
+  CHECK(r.m.hausdorff < 0.208);
+}
+
+namespace {
+struct Result3 { TriangleMesh mesh; Metrics3 m; double section_error, spacing; };
+Result3 run_3d(const TriangleMesh& shape, const std::vector<Section<3>>& planes, int resolution) {
+  const Sections<3> S = slice_mesh(shape, planes);
+  ReconstructOptions o;
+  o.resolution = resolution;
+  const Reconstruction<3> R = reconstruct<3>(S, o);
+  Result3 r;
+  r.mesh = marching_cubes(R.grid);
+  r.m = metrics_3(shape, r.mesh);
+  r.section_error = section_error_3(r.mesh, S);
+  r.spacing = R.grid.spacing;
+  return r;
+}
+std::vector<Section<3>> planes_of(const std::vector<std::pair<Vec<3>, Vec<3>>>& list) {
+  std::vector<Section<3>> p;
+  for (auto& [o, n] : list) {
+    Section<3> s;
+    s.origin = o;
+    s.normal = n.normalized();
+    p.push_back(s);
+  }
+  return p;
+}
+}  // namespace
+
+// Bounds: a sphere seen through three orthogonal planes and two oblique ones is nearly
+// determined; the volume may err by the gaps between the contours (a few %), d̂_H by a few grid
+// spacings over the diagonal (2 % at resolution 48). Section error: within one grid spacing.
+TEST_CASE("3D end to end: a sphere from five planes is closed and meets every contour") {
+  TriangleMesh sphere;
+  {
+    // a fine UV sphere of radius 1 (outward)
+    const int n = 48, m = 24;
+    sphere.V.resize(n * (m - 1) + 2, 3);
+    for (int i = 0; i < n; ++i)
+      for (int j = 1; j < m; ++j) {
+        const double u = 2 * M_PI * i / n, v = M_PI * j / m;
+        sphere.V.row(i * (m - 1) + j - 1) << std::sin(v) * std::cos(u), std::sin(v) * std::sin(u), std::cos(v);
+      }
+    const int top = n * (m - 1), bottom = top + 1;
+    sphere.V.row(top) << 0, 0, 1;
+    sphere.V.row(bottom) << 0, 0, -1;
+    std::vector<Eigen::Vector3i> F;
+    for (int i = 0; i < n; ++i) {
+      const int i2 = (i + 1) % n;
+      F.push_back({top, i * (m - 1), i2 * (m - 1)});
+      for (int j = 0; j + 1 < m - 1; ++j) {
+        const int a = i * (m - 1) + j, b = i2 * (m - 1) + j;
+        F.push_back({a, a + 1, b + 1});
+        F.push_back({a, b + 1, b});
+      }
+      F.push_back({bottom, i2 * (m - 1) + m - 2, i * (m - 1) + m - 2});
+    }
+    sphere.F.resize(F.size(), 3);
+    for (std::size_t f = 0; f < F.size(); ++f) sphere.F.row(f) = F[f].transpose();
+  }
+  REQUIRE(test::mesh_volume(sphere) > 0);
+  const auto planes = planes_of({{{0, 0, 0.1}, {0, 0, 1}}, {{0.05, 0, 0}, {1, 0, 0}}, {{0, -0.1, 0}, {0, 1, 0}},
+                                 {{0.3, 0.3, 0}, {1, 1, 0.3}}, {{-0.2, 0, 0.3}, {-0.5, 0.4, 1}}});
+  const Result3 r = run_3d(sphere, planes, 48);
+  CHECK(test::closed_oriented_manifold(r.mesh));
+  CHECK(test::euler_characteristic(r.mesh) == 2);
+  CHECK(r.section_error <= r.spacing);
+  CHECK(r.m.volume_ratio == doctest::Approx(1.0).epsilon(0.05));
+  CHECK(r.m.hausdorff < 0.02);
+}
+
+// Bounds: a torus (R = 1, r = 0.35) through its equator plane, two meridian planes and two
+// oblique ones: genus 1 must survive; the tube between the planes is interpolated, so the
+// volume may err by ~10 %, d̂_H by a few % of the diagonal.
+TEST_CASE("3D end to end: a torus from five planes keeps its genus and meets every contour") {
+  const TriangleMesh torus = test::torus_mesh(1.0, 0.35, 96, 32);
+  const auto planes = planes_of({{{0, 0, 0.02}, {0, 0, 1}}, {{0.01, 0, 0}, {1, 0, 0}}, {{0, 0.01, 0}, {0, 1, 0}},
+                                 {{0, 0, 0}, {1, 1, 0}}, {{0, 0, 0}, {1, -1, 0}}});
+  const Result3 r = run_3d(torus, planes, 64);
+  CHECK(test::closed_oriented_manifold(r.mesh));
+  CHECK(test::euler_characteristic(r.mesh) == 0);
+  CHECK(r.section_error <= r.spacing);
+  CHECK(r.m.volume_ratio == doctest::Approx(1.0).epsilon(0.1));
+  CHECK(r.m.hausdorff < 0.04);
+}
