@@ -32,11 +32,13 @@ struct Method {
   const char* name;
   FieldKind field;
   Interpolation interpolation;
+  GradientKind gradient = GradientKind::distance;
 };
 const Method methods[] = {{"sdf+hermite", FieldKind::sdf, Interpolation::hermite},
                           {"sdf+linear", FieldKind::sdf, Interpolation::linear},
                           {"chi", FieldKind::chi, Interpolation::hermite},
-                          {"local", FieldKind::local, Interpolation::hermite}};
+                          {"local", FieldKind::local, Interpolation::hermite},
+                          {"sdf+hermite-g0", FieldKind::sdf, Interpolation::hermite, GradientKind::zero}};
 
 Box<2> box_of(const MultiPolygon2& m) {
   bg::model::box<Point2> b;
@@ -65,9 +67,9 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   {
     Case c{"triangle", triangle_shape(), {}};
-    // five lines across the triangle, none through a corner
-    c.lines = {line({0.5, 0.05}, 0.0), line({0.5, 0.45}, 0.1), line({0.25, 0.3}, 1.3),
-               line({0.7, 0.2}, 2.0), line({0.45, 0.3}, 0.9)};
+    // five lines across the triangle, one near each corner, none through a corner
+    c.lines = {line({0.5, 0.04}, 0.02), line({0.3, 0.62}, -0.08), line({0.2, 0.3}, 1.25),
+               line({0.75, 0.2}, 2.1), line({0.5, 0.3}, -0.5)};
     cases.push_back(c);
   }
   {
@@ -77,12 +79,12 @@ int main(int argc, char** argv) {
   }
   {
     Case c{"hand", mesh_silhouette(read_mesh(meshes + "/hand.off"), 0), {}};
-    c.lines = random_planes<2>(box_of(c.shape), 10, 6);
+    c.lines = spread_planes<2>(box_of(c.shape), 10, 1);
     cases.push_back(c);
   }
   {
     Case c{"rabbit", mesh_silhouette(read_mesh(meshes + "/bunny00.off"), 2), {}};
-    c.lines = random_planes<2>(box_of(c.shape), 11, 4);
+    c.lines = spread_planes<2>(box_of(c.shape), 11, 1);
     cases.push_back(c);
   }
 
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
       ReconstructOptions o;
       o.resolution = resolution;
       o.field.field = m.field;
+      o.field.gradient = m.gradient;
       o.evaluate.interpolation = m.interpolation;
       const Reconstruction<2> R = reconstruct<2>(S, o);
       const MultiPolygon2 shape = marching_squares(R.grid);

@@ -1,5 +1,6 @@
 // The thesis's 3D experiments (Section 6.2, Tables 6.7-6.8) and more shapes of Debian's
-// libcgal-demo: each closed mesh is cut by random planes (fixed seeds), reconstructed with
+// libcgal-demo: each closed mesh is cut by planes spread over it (slice.h spread_planes, fixed
+// seeds), reconstructed with
 // sdf+hermite, sdf+linear, chi and local, and compared with the original (DESIGN 3.4).
 //
 //   thesis_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]
@@ -37,11 +38,17 @@ int main(int argc, char** argv) {
         if (c.mesh == argv[i]) chosen.push_back(c);
     cases = chosen;
   }
-  struct Method { const char* name; FieldKind field; Interpolation interpolation; };
+  struct Method {
+    const char* name;
+    FieldKind field;
+    Interpolation interpolation;
+    GradientKind gradient = GradientKind::distance;
+  };
   const Method methods[] = {{"sdf+hermite", FieldKind::sdf, Interpolation::hermite},
                             {"sdf+linear", FieldKind::sdf, Interpolation::linear},
                             {"chi", FieldKind::chi, Interpolation::hermite},
-                            {"local", FieldKind::local, Interpolation::hermite}};
+                            {"local", FieldKind::local, Interpolation::hermite},
+                            {"sdf+hermite-g0", FieldKind::sdf, Interpolation::hermite, GradientKind::zero}};
 
   std::ofstream table(out + "/results_3d.md");
   table << "| mesh | planes | method | V̂ | Â | d̂_H | section error / h | grid | seconds |\n"
@@ -50,12 +57,13 @@ int main(int argc, char** argv) {
     const TriangleMesh original = read_mesh(dir + "/" + c.mesh + ".off");
     Box<3> box;
     for (int i = 0; i < original.V.rows(); ++i) box.extend(original.V.row(i).transpose());
-    const Sections<3> S = slice_mesh(original, random_planes<3>(box, c.planes, c.seed));
+    const Sections<3> S = slice_mesh(original, spread_planes<3>(box, c.planes, c.seed));
     write_sections<3>(S, out + "/" + c.mesh + "_sections.json");
     for (const auto& m : methods) {
       ReconstructOptions o;
       o.resolution = resolution;
       o.field.field = m.field;
+      o.field.gradient = m.gradient;
       o.evaluate.interpolation = m.interpolation;
       Reconstruction<3> R = reconstruct<3>(S, o);
       const TriangleMesh mesh = marching_cubes(R.grid);

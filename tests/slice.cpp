@@ -309,3 +309,22 @@ TEST_CASE("read_planes: reads planes and lines, names the bad entry") {
   CHECK_THROWS_AS(xsr::read_planes<3>(temp_file("junk.json", "{not json")), xsr::InputError);
   CHECK_THROWS_AS(xsr::read_planes<3>("/nonexistent/planes.json"), xsr::InputError);
 }
+
+TEST_CASE("spread_planes: k planes, most across the longest axis within 25 degrees, the rest along it") {
+  const xsr::Box<3> box(xsr::Vec<3>(0, 0, 0), xsr::Vec<3>(1, 4, 2));   // longest axis: y
+  const auto P = xsr::spread_planes<3>(box, 7, 3);
+  REQUIRE(P.size() == 7);
+  int across = 0, along = 0;
+  for (const auto& s : P) {
+    CHECK(s.normal.norm() == doctest::Approx(1.0));
+    CHECK(box.contains(s.origin));
+    if (std::abs(s.normal.y()) >= std::cos(25.0 * M_PI / 180.0) - 1e-12) ++across;
+    if (std::abs(s.normal.y()) < 1e-12) ++along;
+  }
+  CHECK(across == 5);
+  CHECK(along == 2);
+  const auto Q = xsr::spread_planes<3>(box, 7, 3);
+  for (std::size_t i = 0; i < P.size(); ++i) CHECK(P[i].normal == Q[i].normal);
+  const auto L = xsr::spread_planes<2>(xsr::Box<2>(xsr::Vec<2>(0, 0), xsr::Vec<2>(3, 1)), 5, 1);
+  CHECK(L.size() == 5);
+}

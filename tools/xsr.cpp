@@ -1,6 +1,6 @@
 // xsr: reconstruct shapes from cross sections (DESIGN 3.3).
 //   xsr reconstruct INPUT -o OUTPUT [options]
-//   xsr slice SHAPE -o OUT (--random K [--seed S] | --planes PLANES.json)
+//   xsr slice SHAPE -o OUT (--random K | --spread K | --planes PLANES.json) [--seed S]
 //   xsr eval REFERENCE RECONSTRUCTION [--sections INPUT]
 //   xsr info --devices
 // Exit status: 0 success, 2 bad usage or invalid input, 1 any other failure.
@@ -43,7 +43,7 @@ bool is_mesh(const std::string& e) { return e == ".off" || e == ".obj" || e == "
 
 struct ReconstructArgs {
   std::string input, output, save_field, reference, backend, field = "sdf", interpolation = "hermite",
-      gradient = "zero";
+      gradient = "distance";
   int resolution = 128, threads = 0;
   double domain_scale = 1.1, spacing = 0.0, max_memory_mib = 8192;
   bool quiet = false, timings = false;
@@ -115,13 +115,13 @@ int reconstruct_command(const ReconstructArgs& a) {
 
 struct SliceArgs {
   std::string shape, output, planes;
-  int random = 0;
+  int random = 0, spread = 0;
   unsigned seed = 1;
 };
 
 int slice_command(const SliceArgs& a) {
-  if (a.planes.empty() == (a.random <= 0))
-    throw InputError("", "slice", "give either --random K (K >= 1) or --planes PLANES.json");
+  if (int(!a.planes.empty()) + int(a.random > 0) + int(a.spread > 0) != 1)
+    throw InputError("", "slice", "give one of --random K, --spread K (K >= 1) or --planes PLANES.json");
   if (extension(a.shape) == ".wkt") {
     const MultiPolygon2 shape = read_wkt(a.shape);
     std::vector<Section<2>> lines;
@@ -129,8 +129,8 @@ int slice_command(const SliceArgs& a) {
     else {
       bg::model::box<Point2> b;
       bg::envelope(shape, b);
-      lines = random_planes<2>(Box<2>(Vec<2>(b.min_corner().x(), b.min_corner().y()),
-                                      Vec<2>(b.max_corner().x(), b.max_corner().y())), a.random, a.seed);
+      const Box<2> box(Vec<2>(b.min_corner().x(), b.min_corner().y()), Vec<2>(b.max_corner().x(), b.max_corner().y()));
+      lines = a.random > 0 ? random_planes<2>(box, a.random, a.seed) : spread_planes<2>(box, a.spread, a.seed);
     }
     write_sections<2>(slice_polygon(shape, lines), a.output);
     return 0;
@@ -141,7 +141,7 @@ int slice_command(const SliceArgs& a) {
   else {
     Box<3> b;
     for (int i = 0; i < mesh.V.rows(); ++i) b.extend(mesh.V.row(i).transpose());
-    planes = random_planes<3>(b, a.random, a.seed);
+    planes = a.random > 0 ? random_planes<3>(b, a.random, a.seed) : spread_planes<3>(b, a.spread, a.seed);
   }
   write_sections<3>(slice_mesh(mesh, planes), a.output);
   return 0;
@@ -202,6 +202,7 @@ int main(int argc, char** argv) {
   sl->add_option("shape", s.shape, "2D: .wkt; 3D: .off .obj .ply .stl")->required();
   sl->add_option("-o,--output", s.output, "sections file (.json, or .csl in 3D)")->required();
   sl->add_option("--random", s.random, "K random planes through the shape's box");
+  sl->add_option("--spread", s.spread, "K planes spread over the shape: most across its longest axis");
   sl->add_option("--seed", s.seed, "random seed")->capture_default_str();
   sl->add_option("--planes", s.planes, "planes file {\"planes\": [{\"origin\": .., \"normal\": ..}]}");
 

@@ -18,7 +18,9 @@ enum class GradientKind { zero, distance };
 
 struct FieldOptions {
   FieldKind field = FieldKind::sdf;            // which field the thesis compares
-  GradientKind gradient = GradientKind::zero;  // off-contour gradient (on contours: the in-plane inward normal)
+  // Off-contour gradient (on contours it is always the in-plane inward normal). The distance
+  // field's gradient is the default: it beats 0 in docs/results_2d.md and results_3d.md.
+  GradientKind gradient = GradientKind::distance;
 };
 
 template <int D>

@@ -219,9 +219,52 @@ std::vector<Section<D>> random_planes(const Box<D>& box, int k, unsigned seed) {
   return out;
 }
 
+template <int D>
+std::vector<Section<D>> spread_planes(const Box<D>& box, int k, unsigned seed) {
+  if (k < 1) throw InputError("", "", "the number of spread planes must be >= 1");
+  if (box.isEmpty()) throw InputError("", "", "spread planes need a non-empty box");
+  std::mt19937 g(seed);
+  int axis = 0;
+  box.sizes().maxCoeff(&axis);
+  const int along = D == 2 ? (k >= 3 ? 1 : 0) : (k >= 4 ? 2 : (k >= 2 ? 1 : 0)), across = k - along;
+  std::vector<Section<D>> out;
+  const double max_tilt = 25.0 * M_PI / 180.0;
+  for (int i = 0; i < across; ++i) {   // across the longest axis, evenly spaced, tilted
+    Section<D> s;
+    s.origin = box.center();
+    s.origin[axis] = box.min()[axis] + box.sizes()[axis] * (0.05 + 0.9 * (i + 0.5) / across);
+    Vec<D> t;
+    do {
+      for (int a = 0; a < D; ++a) t[a] = normal01(g);
+      t[axis] = 0.0;
+    } while (t.norm() < 1e-9);
+    const double tilt = max_tilt * uniform01(g);
+    s.normal = (std::cos(tilt) * Vec<D>::Unit(axis) + std::sin(tilt) * t.normalized()).normalized();
+    out.push_back(s);
+  }
+  for (int i = 0; i < along; ++i) {    // containing the longest axis, through the centre
+    Section<D> s;
+    s.origin = box.center();
+    Vec<D> n;
+    do {
+      for (int a = 0; a < D; ++a) n[a] = normal01(g);
+      n[axis] = 0.0;
+    } while (n.norm() < 1e-9);
+    if constexpr (D == 3) {   // two lengthwise planes about 90 degrees apart
+      if (i == 1) n = Vec<3>::Unit(axis).cross(out.back().normal).normalized();
+    }
+    s.normal = n.normalized();
+    s.origin += 0.05 * (uniform01(g) - 0.5) * box.sizes().minCoeff() * s.normal;
+    out.push_back(s);
+  }
+  return out;
+}
+
 template std::vector<Section<2>> read_planes<2>(const std::string&);
 template std::vector<Section<3>> read_planes<3>(const std::string&);
 template std::vector<Section<2>> random_planes<2>(const Box<2>&, int, unsigned);
 template std::vector<Section<3>> random_planes<3>(const Box<3>&, int, unsigned);
+template std::vector<Section<2>> spread_planes<2>(const Box<2>&, int, unsigned);
+template std::vector<Section<3>> spread_planes<3>(const Box<3>&, int, unsigned);
 
 }  // namespace xsr

@@ -37,4 +37,11 @@ Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<
 template <int D>
 std::vector<Section<D>> random_planes(const Box<D>& box, int k, unsigned seed);
 
+// k hyperplanes spread over the box the way one samples an object's main features: k - 2 of
+// them (3D, k >= 4; 2D: k - 1 for k >= 3) across the longest axis, evenly spaced over its middle 90 % and tilted
+// by up to 25 degrees in random directions; the others contain the longest axis (2D: one line
+// along it; 3D: two planes about 90 degrees apart), through the centre. Deterministic for a seed.
+template <int D>
+std::vector<Section<D>> spread_planes(const Box<D>& box, int k, unsigned seed);
+
 }  // namespace xsr
