@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 DATA   = $(BUILD)/data/meshes/femur.off
 
-.PHONY: all deps build data demo test bench clean
+.PHONY: all deps build data demo test bench clean experiments
 all: build
 
 deps:
@@ -31,3 +31,12 @@ bench: build data
 
 clean:
 	rm -rf $(BUILD)
+
+# The thesis's experiments: 2D figures and table into docs/2d, the 3D table into docs/3d
+# (the 3D meshes stay in build/experiments). RES3 sets the 3D grid resolution.
+RES3 ?= 96
+experiments: build data
+	@mkdir -p docs/2d docs/3d $(BUILD)/experiments
+	$(BUILD)/bin/thesis_2d $(BUILD)/data/meshes docs/2d --resolution 256
+	$(BUILD)/bin/thesis_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
+	cp $(BUILD)/experiments/results_3d.md docs/3d/results_3d.md

@@ -14,7 +14,7 @@ echo "== metrics against the original (DESIGN 3.4; section_error in world units)
 $xsr eval "$mesh" "$out/femur.off" --sections "$out/femur_sections.json"
 
 echo "== 2D: the flower cut by eight radial lines"
-$xsr reconstruct "examples2d/flower_sections.json" -o "$out/flower.svg" --reference examples2d/flower.wkt --quiet
-$xsr reconstruct "examples2d/flower_sections.json" -o "$out/flower.wkt" --quiet
-$xsr eval examples2d/flower.wkt "$out/flower.wkt" --sections examples2d/flower_sections.json
+$xsr reconstruct "docs/2d/flower_sections.json" -o "$out/flower.svg" --reference docs/2d/flower.wkt --quiet
+$xsr reconstruct "docs/2d/flower_sections.json" -o "$out/flower.wkt" --quiet
+$xsr eval docs/2d/flower.wkt "$out/flower.wkt" --sections docs/2d/flower_sections.json
 echo "wrote $out/femur.off and $out/flower.svg"
