@@ -23,8 +23,16 @@ data: deps
 demo: build data
 	@examples3d/demo.sh $(BUILD)
 
+# Every test on the Release build, then a fast subset again under AddressSanitizer and
+# UndefinedBehaviorSanitizer (the stages where memory errors would hide, and the command line).
+SAN      = build-sanitize
+SAN_SET  = partition_domain|cell_boundaries|mean_value_coordinates|hermite_mvc|marching_squares|marching_cubes|sections_io|validate_sections|shape_wkt|cli
 test: build data
 	@cd $(BUILD) && ctest --output-on-failure
+	@cmake -S . -B $(SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" > /dev/null
+	@cmake --build $(SAN) -j $(JOBS) --target xsr_tests xsr_cli
+	@mkdir -p $(SAN)/data && rm -rf $(SAN)/data/meshes && ln -s $(CURDIR)/$(BUILD)/data/meshes $(SAN)/data/meshes
+	@cd $(SAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -R '^($(SAN_SET))$$'
 
 bench: build data
 	@$(BUILD)/bin/xsr_bench

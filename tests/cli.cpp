@@ -82,6 +82,14 @@ TEST_CASE("2D: valid input reconstructs; a line that misses the shape is used") 
   CHECK(xsr("reconstruct " + miss + " -o " + out + " --resolution 32 --quiet").status == 0);
 }
 
+TEST_CASE("a section given twice with the same contours is merged with a warning") {
+  const std::string in = write("twice.json", sections_2d(R"({"origin": [5, 0], "normal": [0, -2], "contours": [[[1, 0], [-1, 0]]]})"));
+  const Run r = xsr("reconstruct " + in + " -o " + (scratch() / "twice.wkt").string() + " --resolution 32 --quiet");
+  CHECK(r.status == 0);
+  CHECK(r.err.find("sections 0 and 1") != std::string::npos);
+  CHECK(r.err.find("merged") != std::string::npos);
+}
+
 TEST_CASE("2D bad input: exit 2 with file, section and problem") {
   const std::string out = (scratch() / "o.wkt").string();
   auto rec = [&](const std::string& file) { return "reconstruct " + file + " -o " + out + " --quiet"; };
@@ -96,8 +104,8 @@ TEST_CASE("2D bad input: exit 2 with file, section and problem") {
       {"off.json", "section 1", "off the line"});
   bad(rec(write("overlap.json", sections_2d(R"({"origin": [0, 0.5], "normal": [0, 1], "contours": [[[-0.5, 0.5], [0.3, 0.5]], [[0.1, 0.5], [0.6, 0.5]]]})"))),
       {"overlap.json", "section 1", "overlap"});
-  bad(rec(write("dup.json", sections_2d(R"({"origin": [5, 0], "normal": [0, -2], "contours": [[[-1, 0], [1, 0]]]})"))),
-      {"dup.json", "sections 0 and 1"});
+  bad(rec(write("dup.json", sections_2d(R"({"origin": [5, 0], "normal": [0, -2], "contours": [[[-1, 0], [0.5, 0]]]})"))),
+      {"dup.json", "sections 0 and 1", "contours differ"});
   bad(rec(write("none.json", R"({"dimension": 2, "sections": []})")), {"none.json", "no sections"});
   const std::string good = write("g.json", good_2d);
   bad("reconstruct " + good + " -o " + out + " --resolution abc", {"resolution"});

@@ -271,3 +271,41 @@ TEST_CASE("validate_sections: the tolerance scales with the domain") {
   s.domain = Box<2>(Vec<2>(-1000, -1000), Vec<2>(1000, 1000));   // a huge user domain
   CHECK(problem(s) == "");
 }
+
+TEST_CASE("merge_duplicate_sections: planes 1e-9 rad apart with equal contours merge, different contours fail") {
+  using namespace xsr;
+  auto square = [](double z) {
+    Points<3> P(4, 3);
+    P << -1, -1, z, 1, -1, z, 1, 1, z, -1, 1, z;
+    return P;
+  };
+  Sections<3> S;
+  Section<3> a;
+  a.origin = Vec<3>::Zero();
+  a.normal = Vec<3>::UnitZ();
+  a.contours = {square(0)};
+  Section<3> b = a;
+  b.normal = Vec<3>(1e-9, 0, 1).normalized();       // 1e-9 rad from a
+  b.contours[0] = b.contours[0].colwise().reverse().eval();   // other direction and start
+  Section<3> c;
+  c.origin = Vec<3>(0, 0, 0.5);
+  c.normal = Vec<3>::UnitX();
+  S.sections = {a, c, b};
+  CHECK(merge_duplicate_sections<3>(S, "f.json") == 1);
+  CHECK(S.sections.size() == 2);
+  CHECK_NOTHROW(validate_sections<3>(S, "f.json"));
+
+  Sections<3> T;
+  Section<3> d = b;
+  d.contours[0] *= 0.5;
+  T.sections = {a, d};
+  try {
+    merge_duplicate_sections<3>(T, "g.json");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    CHECK(m.find("g.json") != std::string::npos);
+    CHECK(m.find("sections 0 and 1") != std::string::npos);
+    CHECK(m.find("contours differ") != std::string::npos);
+  }
+}

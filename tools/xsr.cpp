@@ -54,7 +54,7 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 }
 
 template <int D>
-int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const ReconstructOptions& o) {
+int run_reconstruct(Sections<D> S, const ReconstructArgs& a, const ReconstructOptions& o) {
   const std::string ext = extension(a.output);
   if (D == 2 && ext != ".wkt" && ext != ".svg")
     throw InputError(a.output, "", "a 2D reconstruction is written as .wkt or .svg, not '" + ext + "'");
@@ -65,6 +65,7 @@ int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Recons
     if (D != 2) throw InputError(a.reference, "", "--reference is for 2D figures");
     reference = read_wkt(a.reference);
   }
+  merge_duplicate_sections<D>(S, a.input);
   validate_sections<D>(S, a.input);
   Reconstruction<D> R = reconstruct<D>(S, o);
   const auto t = std::chrono::steady_clock::now();

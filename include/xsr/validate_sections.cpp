@@ -190,6 +190,48 @@ void check_section(const Section<3>& S, std::size_t k, const std::string& file, 
 
 }  // namespace
 
+// Same hyperplane within the domain: the two signed distances agree (up to sign) at every
+// corner of the domain, hence everywhere inside it.
+template <int D>
+bool same_hyperplane(const Section<D>& a, const Section<D>& b, const Box<D>& dom, double tol) {
+  const Vec<D> na = a.normal.normalized(), nb = b.normal.normalized();
+  const double dot = na.dot(nb);
+  if (std::abs(dot) < 0.5) return false;
+  const double sign = dot > 0 ? 1.0 : -1.0;
+  for (int m = 0; m < (1 << D); ++m) {
+    Vec<D> c;
+    for (int k = 0; k < D; ++k) c[k] = (m >> k & 1) ? dom.max()[k] : dom.min()[k];
+    if (std::abs(na.dot(c - a.origin) - sign * nb.dot(c - b.origin)) > tol) return false;
+  }
+  return true;
+}
+
+// Every point of each contour lies within tol of a point of the other one.
+template <int D>
+bool same_point_set(const Points<D>& p, const Points<D>& q, double tol) {
+  for (int i = 0; i < p.rows(); ++i) {
+    bool found = false;
+    for (int j = 0; j < q.rows() && !found; ++j) found = (p.row(i) - q.row(j)).norm() <= tol;
+    if (!found) return false;
+  }
+  return true;
+}
+
+// The same contours, in any order, starting point or direction.
+template <int D>
+bool same_contours(const Section<D>& a, const Section<D>& b, double tol) {
+  if (a.contours.size() != b.contours.size()) return false;
+  std::vector<bool> used(b.contours.size(), false);
+  for (const auto& c : a.contours) {
+    bool found = false;
+    for (std::size_t j = 0; j < b.contours.size() && !found; ++j)
+      if (!used[j] && same_point_set<D>(c, b.contours[j], tol) && same_point_set<D>(b.contours[j], c, tol))
+        found = used[j] = true;
+    if (!found) return false;
+  }
+  return true;
+}
+
 template <int D>
 void validate_sections(const Sections<D>& s, const std::string& file, const ValidationOptions& options) {
   if (s.sections.empty()) throw InputError(file, "", "no sections");
@@ -208,33 +250,42 @@ void validate_sections(const Sections<D>& s, const std::string& file, const Vali
          (repeats > 1 ? " and " + std::to_string(repeats - 1) + " more contours" : std::string()) +
          " repeat consecutive points (closer than the tolerance); they count once");
 
-  // Same hyperplane within the domain: the two signed distances agree (up to sign) at every
-  // corner of the domain, hence everywhere inside it.
-  std::vector<Vec<D>> corners;
-  for (int m = 0; m < (1 << D); ++m) {
-    Vec<D> c;
-    for (int a = 0; a < D; ++a) c[a] = (m >> a & 1) ? dom.max()[a] : dom.min()[a];
-    corners.push_back(c);
-  }
-  std::vector<Vec<D>> normals;
-  for (const auto& S : s.sections) normals.push_back(S.normal.normalized());
   for (std::size_t i = 0; i < s.sections.size(); ++i)
-    for (std::size_t j = i + 1; j < s.sections.size(); ++j) {
-      const double dot = normals[i].dot(normals[j]);
-      if (std::abs(dot) < 0.5) continue;
-      const double sign = dot > 0 ? 1.0 : -1.0;
-      double worst = 0;
-      for (const auto& c : corners)
-        worst = std::max(worst, std::abs(normals[i].dot(c - s.sections[i].origin) -
-                                         sign * normals[j].dot(c - s.sections[j].origin)));
-      if (worst <= tol)
+    for (std::size_t j = i + 1; j < s.sections.size(); ++j)
+      if (same_hyperplane(s.sections[i], s.sections[j], dom, tol))
         throw InputError(file, "sections " + std::to_string(i) + " and " + std::to_string(j),
                          "both lie on the same " + std::string(D == 2 ? "line" : "plane") +
                              "; duplicate sections are not supported (merge them or remove one)");
+}
+
+template <int D>
+int merge_duplicate_sections(Sections<D>& s, const std::string& file, const ValidationOptions& options) {
+  if (s.sections.empty()) return 0;
+  check_finite(s, file);
+  const Box<D> dom = s.domain ? *s.domain : default_domain(s);
+  const double tol = options.tolerance * dom.diagonal().norm();
+  std::vector<std::size_t> index(s.sections.size());   // position in the file
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = i;
+  int merged = 0;
+  for (std::size_t i = 0; i < s.sections.size(); ++i)
+    for (std::size_t j = i + 1; j < s.sections.size();) {
+      if (!same_hyperplane(s.sections[i], s.sections[j], dom, tol)) { ++j; continue; }
+      const std::string both = "sections " + std::to_string(index[i]) + " and " + std::to_string(index[j]);
+      if (!same_contours(s.sections[i], s.sections[j], tol))
+        throw InputError(file, both, "lie on the same " + std::string(D == 2 ? "line" : "plane") +
+                                         " but their contours differ");
+      warn((file.empty() ? std::string() : file + ": ") + both + " lie on the same " +
+           (D == 2 ? "line" : "plane") + " with the same contours: merged into one");
+      s.sections.erase(s.sections.begin() + std::ptrdiff_t(j));
+      index.erase(index.begin() + std::ptrdiff_t(j));
+      ++merged;
     }
+  return merged;
 }
 
 template void validate_sections<2>(const Sections<2>&, const std::string&, const ValidationOptions&);
 template void validate_sections<3>(const Sections<3>&, const std::string&, const ValidationOptions&);
+template int merge_duplicate_sections<2>(Sections<2>&, const std::string&, const ValidationOptions&);
+template int merge_duplicate_sections<3>(Sections<3>&, const std::string&, const ValidationOptions&);
 
 }  // namespace xsr

@@ -25,4 +25,11 @@ struct ValidationOptions {
 template <int D>
 void validate_sections(const Sections<D>& s, const std::string& file, const ValidationOptions& options = {});
 
+// Sections given twice (the same hyperplane within the tolerance, either normal sign, e.g. planes
+// 1e-9 rad apart): with the same contours (any order, start or direction) the later one is
+// dropped with a warning; with different contours InputError names both. Returns how many were
+// merged. Run it before validate_sections, which refuses any duplicate left.
+template <int D>
+int merge_duplicate_sections(Sections<D>& s, const std::string& file, const ValidationOptions& options = {});
+
 }  // namespace xsr
