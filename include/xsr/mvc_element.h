@@ -71,6 +71,9 @@ XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, 
   }
   const double det = u[0] * (u[4] * u[8] - u[5] * u[7]) - u[1] * (u[3] * u[8] - u[5] * u[6]) +
                      u[2] * (u[3] * u[7] - u[4] * u[6]);
+  /* x on the triangle's plane outside it, or a degenerate (zero-area) triangle: no solid angle,
+   * and the formula below would divide one rounding error by another. */
+  if (fabs(det) <= 1e-14) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
   const double sgn = det < 0.0 ? -1.0 : 1.0;
   for (i = 0; i < 3; ++i) sth[i] = sin(theta[i]);
   for (i = 0; i < 3; ++i) {
