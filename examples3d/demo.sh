@@ -9,7 +9,7 @@ mesh=$build/data/meshes/femur.off
 
 echo "== femur.off cut by 7 planes spread along it (seed 1)"
 $xsr slice "$mesh" --spread 7 --seed 1 -o "$out/femur_sections.json"
-$xsr reconstruct "$out/femur_sections.json" -o "$out/femur.off" --resolution 128 --timings
+$xsr reconstruct "$out/femur_sections.json" -o "$out/femur.off" --resolution 96 --timings
 echo "== metrics against the original (DESIGN 3.4; section_error in world units)"
 $xsr eval "$mesh" "$out/femur.off" --sections "$out/femur_sections.json"
 
