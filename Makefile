@@ -1,7 +1,6 @@
 # Two commands: `make demo` and `make test`. Both install what is missing, then build.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
-DATA   = $(BUILD)/data/meshes/femur.off
 
 .PHONY: all deps build data demo test bench clean experiments
 all: build
@@ -15,10 +14,7 @@ build: deps
 
 # Meshes of Debian's libcgal-demo, unpacked into the build tree (nothing fetched is committed).
 data: deps
-	@mkdir -p $(BUILD)/data
-	@test -f $(DATA) || tar xzf /usr/share/doc/libcgal-dev/data.tar.gz -C $(BUILD) \
-	    data/meshes/femur.off data/meshes/hand.off data/meshes/bunny00.off \
-	    data/meshes/elephant.off data/meshes/knot1.off data/meshes/eight.off data/meshes/sphere.off
+	@.ci/unpack-data $(BUILD)
 
 demo: build data
 	@examples3d/demo.sh $(BUILD)
