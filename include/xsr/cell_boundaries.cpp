@@ -7,9 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
+
+#include "xsr/error.h"
 
 namespace xsr {
 namespace {
@@ -122,6 +125,46 @@ struct Builder {
     return f;
   }
 
+  // Where the contours of two planes through an arrangement edge cross it at points farther
+  // apart than `snap` and than polygons of one smooth shape would (scanned or traced data rarely
+  // agree exactly), each plane keeps its own
+  // crossing; the places and the largest gap are counted here and reported once. Each crossing
+  // is paired with every other section's nearest crossing on the same edge; gaps beyond
+  // `max_gap` are not one place seen twice but different parts of the shape.
+  int disagree_places = 0;
+  double disagree_gap = 0.0, max_gap = 0.0;
+  std::pair<int, int> disagree_sections{-1, -1};
+  template <class Hit>
+  double segment_length(const Hit& h) const {
+    return (contour_point(h.s, h.c, h.k + 1) - contour_point(h.s, h.c, h.k)).norm();
+  }
+  template <class Hit>
+  void report_disagreements(const std::vector<Hit>& hits, double len) {
+    std::set<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      std::map<int, std::size_t> nearest;   // other section -> its nearest crossing
+      for (std::size_t j = 0; j < hits.size(); ++j) {
+        if (hits[j].s == hits[i].s) continue;
+        auto it = nearest.find(hits[j].s);
+        if (it == nearest.end() || std::abs(hits[j].se - hits[i].se) < std::abs(hits[it->second].se - hits[i].se))
+          nearest[hits[j].s] = j;
+      }
+      for (auto [sec, j] : nearest) pairs.insert({std::min(i, j), std::max(i, j)});
+    }
+    for (auto [i, j] : pairs) {
+      const double gap = std::abs(hits[i].se - hits[j].se) * len;
+      // Two polygons approximating one smooth shape cross a line at chord points up to a
+      // sagitta (about segment² / 8R) apart: only gaps beyond a tenth of the longer segment count.
+      const double chord = std::max(segment_length(hits[i]), segment_length(hits[j]));
+      if (gap <= std::max(snap, 0.1 * chord) || gap > max_gap) continue;
+      ++disagree_places;
+      if (gap > disagree_gap) {
+        disagree_gap = gap;
+        disagree_sections = {std::min(hits[i].s, hits[j].s), std::max(hits[i].s, hits[j].s)};
+      }
+    }
+  }
+
   // Splits arrangement edge a-b into its chain.
   void build_chain(int a, int b) {
     const std::uint64_t key = edge_key(a, b);
@@ -166,6 +209,7 @@ struct Builder {
       }
     }
     if constexpr (D == 3) {
+      report_disagreements(hits, len);
       // Hits closer than `snap` along the edge are one point: where the contours of the two
       // planes through the edge meet their common line (consistent sections always do), or a
       // contour vertex lying on the edge.
@@ -471,7 +515,15 @@ CellBoundaries<D> mesh_cell_boundaries(const Partition<D>& P, const Sections<D>&
   for (const auto& sec : S.sections) { bld.section_offset.push_back(offset); offset += int(sec.contours.size()); }
   if constexpr (D == 3) {
     contour_normals(bld);
+    bld.max_gap = 0.1 * P.domain.diagonal().norm();
     mesh_faces_3(bld);
+    if (bld.disagree_places) {
+      std::ostringstream m;
+      m << "contours of two sections cross their common line at different points in " << bld.disagree_places
+        << " places, largest gap " << bld.disagree_gap << " (sections " << bld.disagree_sections.first << " and "
+        << bld.disagree_sections.second << "): the sections disagree there, each keeps its own crossing";
+      warn(m.str());
+    }
   } else {
     mesh_faces_2(bld);
   }

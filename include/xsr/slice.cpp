@@ -123,7 +123,8 @@ Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Sectio
     const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
     std::vector<std::vector<Eigen::Vector3d>> rings;
     for (const auto& pl : polylines) {
-      if (pl.size() < 2 || pl.front() != pl.back())
+      if (pl.size() <= 1) continue;   // a plane touching the mesh at one vertex: no contour
+      if (pl.front() != pl.back())
         throw InputError("", "section " + std::to_string(pi), "the cut gives an open polyline: the mesh is not closed");
       std::vector<Eigen::Vector3d> r;
       for (std::size_t i = 0; i + 1 < pl.size(); ++i) {
