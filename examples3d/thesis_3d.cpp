@@ -6,7 +6,9 @@
 //   thesis_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]
 //
 // Writes OUT_DIR/<mesh>_sections.json, OUT_DIR/<mesh>_<method>.off and OUT_DIR/results_3d.md.
+#include <algorithm>
 #include <cstdio>
+#include <set>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -20,6 +22,17 @@
 #include "xsr/slice.h"
 
 using namespace xsr;
+
+namespace {
+// Euler characteristic V - E + F: 2 per sphere-like component, minus 2 per handle.
+int euler_characteristic(const TriangleMesh& m) {
+  std::set<std::pair<int, int>> edges;
+  for (int f = 0; f < m.F.rows(); ++f)
+    for (int j = 0; j < 3; ++j)
+      edges.insert({std::min(m.F(f, j), m.F(f, (j + 1) % 3)), std::max(m.F(f, j), m.F(f, (j + 1) % 3))});
+  return int(m.V.rows()) - int(edges.size()) + int(m.F.rows());
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -51,8 +64,8 @@ int main(int argc, char** argv) {
                             {"sdf+hermite-g0", FieldKind::sdf, Interpolation::hermite, GradientKind::zero}};
 
   std::ofstream table(out + "/results_3d.md");
-  table << "| mesh | planes | method | V̂ | Â | d̂_H | section error / h | grid | seconds |\n"
-           "|---|---:|---|---:|---:|---:|---:|---|---:|\n";
+  table << "| mesh | planes | method | V̂ | Â | d̂_H | section error / h | χ (original) | grid | seconds |\n"
+           "|---|---:|---|---:|---:|---:|---:|---:|---|---:|\n";
   for (const auto& c : cases) {
     const TriangleMesh original = read_mesh(dir + "/" + c.mesh + ".off");
     Box<3> box;
@@ -71,9 +84,10 @@ int main(int argc, char** argv) {
       const Metrics3 e = metrics_3(original, mesh);
       const double section = section_error_3(mesh, S);
       char row[320];
-      std::snprintf(row, sizeof row, "| %s | %d | %s | %.4f | %.4f | %.4f | %.2f | %dx%dx%d | %.1f |\n",
+      std::snprintf(row, sizeof row, "| %s | %d | %s | %.4f | %.4f | %.4f | %.2f | %d (%d) | %dx%dx%d | %.1f |\n",
                     c.mesh.c_str(), c.planes, m.name, e.volume_ratio, e.area_ratio, e.hausdorff,
-                    section / R.grid.spacing, R.grid.size[0], R.grid.size[1], R.grid.size[2], R.timings.total);
+                    section / R.grid.spacing, euler_characteristic(mesh), euler_characteristic(original),
+                    R.grid.size[0], R.grid.size[1], R.grid.size[2], R.timings.total);
       table << row << std::flush;
       std::cout << row << std::flush;
     }
