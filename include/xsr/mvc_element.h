@@ -55,17 +55,22 @@ XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, 
     if (d[i] <= eps) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; w[i] = 1.0; return XSR_ON_ELEMENT; }
     u[3 * i] = s[3 * i] / d[i]; u[3 * i + 1] = s[3 * i + 1] / d[i]; u[3 * i + 2] = s[3 * i + 2] / d[i];
   }
-  double h = 0.0;
+  /* theta_i: the angle between u_{i+1} and u_{i-1}. With l = |a - b|, m = |a + b| for unit a, b:
+   * theta = 2 atan2(l, m), sin theta = l m / 2, cos theta = (m^2 - l^2) / 4 -- no further trig. */
+  double cth[3], h = 0.0;
   for (i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3; /* theta_i: angle between u_{i+1} and u_{i-1} */
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
     const double dx = u[3 * a] - u[3 * b], dy = u[3 * a + 1] - u[3 * b + 1], dz = u[3 * a + 2] - u[3 * b + 2];
     const double px = u[3 * a] + u[3 * b], py = u[3 * a + 1] + u[3 * b + 1], pz = u[3 * a + 2] + u[3 * b + 2];
-    theta[i] = 2.0 * atan2(sqrt(dx * dx + dy * dy + dz * dz), sqrt(px * px + py * py + pz * pz));
+    const double l = sqrt(dx * dx + dy * dy + dz * dz), m = sqrt(px * px + py * py + pz * pz);
+    theta[i] = 2.0 * atan2(l, m);
+    sth[i] = 0.5 * l * m;
+    cth[i] = 0.25 * (m * m - l * l);
     h += 0.5 * theta[i];
   }
   if (XSR_PI - h < 1e-9) { /* x inside the triangle: its barycentric coordinates */
     double sum = 0.0;
-    for (i = 0; i < 3; ++i) { w[i] = sin(theta[i]) * d[(i + 2) % 3] * d[(i + 1) % 3]; sum += w[i]; }
+    for (i = 0; i < 3; ++i) { w[i] = sth[i] * d[(i + 2) % 3] * d[(i + 1) % 3]; sum += w[i]; }
     for (i = 0; i < 3; ++i) w[i] /= sum;
     return XSR_ON_ELEMENT;
   }
@@ -75,11 +80,11 @@ XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, 
    * and the formula below would divide one rounding error by another. */
   if (fabs(det) <= 1e-14) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
   const double sgn = det < 0.0 ? -1.0 : 1.0;
-  for (i = 0; i < 3; ++i) sth[i] = sin(theta[i]);
+  const double sh = sin(h), ch = cos(h);
   for (i = 0; i < 3; ++i) {
     const double denom = sth[(i + 1) % 3] * sth[(i + 2) % 3];
     if (fabs(denom) <= 1e-300) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
-    c[i] = 2.0 * sin(h) * sin(h - theta[i]) / denom - 1.0;
+    c[i] = 2.0 * sh * (sh * cth[i] - ch * sth[i]) / denom - 1.0; /* sin(h - theta_i) expanded */
     if (c[i] > 1.0) c[i] = 1.0;
     if (c[i] < -1.0) c[i] = -1.0;
     sn[i] = sgn * sqrt(1.0 - c[i] * c[i]);
