@@ -114,6 +114,13 @@ TEST_CASE("2D bad input: exit 2 with file, section and problem") {
   bad("reconstruct " + good + " -o " + out + " --resolution 2000000000", {"resolution", "MiB"});
   bad("reconstruct " + good + " -o " + (scratch() / "o.off").string(), {"o.off", ".wkt or .svg"});
   bad("reconstruct " + good + " -o " + out + " --field nope", {"field", "nope"});
+  // shapes (.wkt) for slice, eval and --reference
+  const std::string badwkt = write("bad.wkt", "POLYGON((0 0, 1 0, 1 1");
+  bad("slice " + badwkt + " --random 3 -o " + (scratch() / "s.json").string(), {"bad.wkt", "malformed WKT"});
+  bad("eval " + badwkt + " " + badwkt, {"bad.wkt", "malformed WKT"});
+  bad("reconstruct " + good + " -o " + (scratch() / "f.svg").string() + " --reference " + badwkt, {"bad.wkt"});
+  bad("slice " + write("sq.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " -o " + (scratch() / "s.json").string(),
+      {"--random", "--planes"});
   bad("reconstruct " + good + " -o " + out + " --backend nope", {"backend", "nope"});
 }
 

@@ -8,6 +8,25 @@
 
 namespace xsr {
 namespace {
+// Consecutive contour points closer than validate_sections's tolerance count once (it warns
+// about them): drop the repeats here, so the face meshes never see two coincident vertices.
+template <int D>
+Sections<D> without_repeated_points(const Sections<D>& S, double tol) {
+  Sections<D> out = S;
+  if constexpr (D == 3)
+    for (auto& sec : out.sections)
+      for (auto& c : sec.contours) {
+        std::vector<int> keep;
+        for (int i = 0; i < c.rows(); ++i)
+          if (keep.empty() || (c.row(i) - c.row(keep.back())).norm() > tol) keep.push_back(i);
+        while (keep.size() > 1 && (c.row(keep.back()) - c.row(keep.front())).norm() <= tol) keep.pop_back();
+        Points<D> p(keep.size(), D);
+        for (std::size_t i = 0; i < keep.size(); ++i) p.row(i) = c.row(keep[i]);
+        c = p;
+      }
+  return out;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -36,11 +55,12 @@ double grid_memory(const Box<D>& domain, int resolution) {
 }
 
 template <int D>
-Reconstruction<D> reconstruct(const Sections<D>& S, const ReconstructOptions& o) {
+Reconstruction<D> reconstruct(const Sections<D>& input, const ReconstructOptions& o) {
   if (o.resolution < 2) throw InputError("", "--resolution", "must be an integer of at least 2, got " + std::to_string(o.resolution));
   const auto t_start = std::chrono::steady_clock::now();
   Reconstruction<D> R;
-  R.domain = S.domain ? *S.domain : default_domain(S, o.domain_scale);
+  R.domain = input.domain ? *input.domain : default_domain(input, o.domain_scale);
+  const Sections<D> S = without_repeated_points(input, 1e-6 * R.domain.diagonal().norm());
   const double bytes = grid_memory(R.domain, o.resolution);
   if (!(bytes <= o.max_memory)) {
     std::ostringstream m;

@@ -250,8 +250,9 @@ class CslTokens {
   }
   int line() const { return line_; }
   // Each token needs at least 2 characters (itself and a separator): caps counts read from the
-  // file before anything is allocated for them.
-  bool can_hold(long tokens) const { return tokens <= long(text_.size() - pos_) / 2 + 1; }
+  // file before anything is allocated for them. `items` of `per` tokens each; divides rather
+  // than multiplies, so a huge count cannot overflow.
+  bool can_hold(long items, long per = 1) const { return items <= (long(text_.size() - pos_) / 2 + 1) / per; }
   static bool parse_integer(const std::string& tok, long& v) {
     const char* b = tok.data();
     const char* e = b + tok.size();
@@ -367,7 +368,7 @@ Sections<3> parse_csl(const std::string& text, const std::string& name) {
     const Vec<3> n = abcd.head<3>() / len;
     const double d = abcd[3] / len;
 
-    if (!t.can_hold(3 * nv)) throw InputError(name, where, "the file ends early: it is too short for " + std::to_string(nv) + " vertices");
+    if (!t.can_hold(nv, 3)) throw InputError(name, where, "the file ends early: it is too short for " + std::to_string(nv) + " vertices");
     Points<3> V(nv, 3);
     Vec<3> centroid = Vec<3>::Zero();
     for (long i = 0; i < nv; ++i) {

@@ -11,6 +11,11 @@
 #include "xsr/error.h"
 
 namespace xsr {
+namespace {
+// Larger coordinates are refused: Boost.Geometry's robust predicates rescale them to 64-bit
+// integers and throw boost::numeric::positive_overflow from about 1e19 on.
+constexpr double kMaxWktCoordinate = 1e15;
+}  // namespace
 
 MultiPolygon2 parse_wkt(const std::string& text, const std::string& name) {
   std::size_t b = 0;
@@ -40,13 +45,28 @@ MultiPolygon2 parse_wkt(const std::string& text, const std::string& name) {
   } catch (const std::exception& ex) {
     throw InputError(name, "", std::string("malformed WKT: ") + ex.what());
   }
-  bool finite = true;
-  bg::for_each_point(m, [&](const Point2& p) { finite = finite && std::isfinite(p.x()) && std::isfinite(p.y()); });
-  if (!finite) throw InputError(name, "", "the shape has non-finite coordinates");
+  // Name the first point that is not finite or beyond what the validity check can handle.
+  for (std::size_t p = 0; p < m.size(); ++p)
+    for (std::size_t r = 0; r <= m[p].inners().size(); ++r) {
+      const auto& ring = r == 0 ? m[p].outer() : m[p].inners()[r - 1];
+      for (std::size_t i = 0; i < ring.size(); ++i) {
+        const double x = ring[i].x(), y = ring[i].y();
+        const std::string where = "polygon " + std::to_string(p) + ", ring " + std::to_string(r) + ", point " + std::to_string(i);
+        if (!std::isfinite(x) || !std::isfinite(y)) throw InputError(name, where, "the coordinates are not finite");
+        if (!(std::abs(x) <= kMaxWktCoordinate && std::abs(y) <= kMaxWktCoordinate))
+          throw InputError(name, where, "a coordinate exceeds the supported magnitude of 1e15");
+      }
+    }
   if (bg::num_points(m) == 0) throw InputError(name, "", "the shape is empty");
-  bg::correct(m);
-  std::string reason;
-  if (!bg::is_valid(m, reason)) throw InputError(name, "", "invalid shape: " + reason);
+  try {
+    bg::correct(m);
+    std::string reason;
+    if (!bg::is_valid(m, reason)) throw InputError(name, "", "invalid shape: " + reason);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& ex) {   // e.g. boost::numeric overflow in the robust predicates
+    throw InputError(name, "", std::string("cannot validate the shape: ") + ex.what());
+  }
   if (!(bg::area(m) > 0)) throw InputError(name, "", "the shape has no area");
   return m;
 }

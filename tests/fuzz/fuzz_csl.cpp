@@ -1,0 +1,39 @@
+// libFuzzer harness: the .csl reader (parse_csl), the input checks (merge_duplicate_sections,
+// validate_sections) and a to_csl/parse_csl round trip of what was read.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include "fuzz_common.h"
+#include "xsr/sections_io.h"
+#include "xsr/validate_sections.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  xsr_fuzz::silence_warnings();
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  xsr::Sections<3> s;
+  try {
+    s = xsr::parse_csl(text, "fuzz.csl");
+  } catch (const xsr::InputError&) {
+    return 0;
+  }
+  // The reader only returns finite numbers and unit normals.
+  for (const auto& sec : s.sections) {
+    XSR_FUZZ_CHECK(sec.origin.allFinite());
+    XSR_FUZZ_CHECK(std::abs(sec.normal.norm() - 1.0) <= 1e-12);
+    for (const auto& c : sec.contours) XSR_FUZZ_CHECK(c.allFinite());
+  }
+  // What the writer makes, the reader takes back: same planes, same contour sizes.
+  const xsr::Sections<3> back = xsr::parse_csl(xsr::to_csl(s), "round trip");
+  XSR_FUZZ_CHECK(back.sections.size() == s.sections.size());
+  for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    XSR_FUZZ_CHECK(back.sections[k].contours.size() == s.sections[k].contours.size());
+    for (std::size_t c = 0; c < s.sections[k].contours.size(); ++c)
+      XSR_FUZZ_CHECK(back.sections[k].contours[c].rows() == s.sections[k].contours[c].rows());
+  }
+  try {
+    xsr::merge_duplicate_sections(s, "fuzz.csl");
+    xsr::validate_sections(s, "fuzz.csl");
+  } catch (const xsr::InputError&) {
+  }
+  return 0;
+}

@@ -1,0 +1,59 @@
+// libFuzzer harness: the JSON sections reader (parse_sections_json), then the checks every
+// reconstruction runs (merge_duplicate_sections, validate_sections), then a write/read round
+// trip. InputError is the one accepted way to refuse input; anything else is a finding.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include "fuzz_common.h"
+#include "xsr/sections_io.h"
+#include "xsr/validate_sections.h"
+
+namespace {
+
+// What a file read back from to_json must hold: the same points bit for bit (the writer
+// promises that), the same normals up to renormalisation.
+template <int D>
+void check_round_trip(const xsr::Sections<D>& s) {
+  const xsr::AnySections back = xsr::parse_sections_json(xsr::to_json(s), "round trip");
+  XSR_FUZZ_CHECK(back.dimension == D);
+  const xsr::Sections<D>& r = [&]() -> const xsr::Sections<D>& {
+    if constexpr (D == 2) return back.s2; else return back.s3;
+  }();
+  XSR_FUZZ_CHECK(r.sections.size() == s.sections.size());
+  XSR_FUZZ_CHECK(r.domain.has_value() == s.domain.has_value());
+  for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    const auto& a = s.sections[k];
+    const auto& b = r.sections[k];
+    XSR_FUZZ_CHECK(a.origin == b.origin);
+    XSR_FUZZ_CHECK((a.normal - b.normal).norm() <= 1e-12);
+    XSR_FUZZ_CHECK(a.contours.size() == b.contours.size());
+    for (std::size_t c = 0; c < a.contours.size(); ++c) XSR_FUZZ_CHECK(a.contours[c] == b.contours[c]);
+  }
+}
+
+template <int D>
+void check(xsr::Sections<D>& s) {
+  check_round_trip(s);
+  try {
+    xsr::merge_duplicate_sections(s, "fuzz.json");
+    xsr::validate_sections(s, "fuzz.json");
+  } catch (const xsr::InputError&) {
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  xsr_fuzz::silence_warnings();
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  xsr::AnySections a;
+  try {
+    a = xsr::parse_sections_json(text, "fuzz.json");
+  } catch (const xsr::InputError&) {
+    return 0;
+  }
+  XSR_FUZZ_CHECK(a.dimension == 2 || a.dimension == 3);
+  if (a.dimension == 2) check(a.s2);
+  else check(a.s3);
+  return 0;
+}

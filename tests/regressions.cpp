@@ -1,0 +1,84 @@
+// Regression tests for what the fuzzers of tests/fuzz/ found (`make fuzz`): each case is the
+// minimized input of one finding, and asserts that it is now refused as an InputError that
+// names the place, rather than crashing or escaping as another exception type.
+#include <doctest/doctest.h>
+
+#include <exception>
+#include <functional>
+#include <string>
+#include "xsr/error.h"
+#include "xsr/reconstruct.h"
+#include "xsr/sections_io.h"
+#include "xsr/shape_wkt.h"
+#include "xsr/validate_sections.h"
+
+using namespace xsr;
+
+namespace {
+
+// "input error: <message>" for an InputError, "other: <what>" for any other exception, "" for none.
+std::string outcome(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return std::string("input error: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("other: ") + e.what();
+  }
+  return "";
+}
+
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST_CASE("fuzz wkt: huge coordinates are an input error naming the point, not a Boost overflow") {
+  // fuzz_wkt crash-c0bf034b: bg::is_valid threw boost::numeric::positive_overflow.
+  const std::string r = outcome([] { parse_wkt("POLYGON((0 0,1e308 0,0e308 1e308,0 5))", "huge.wkt"); });
+  CHECK(has(r, "input error: huge.wkt: polygon 0, ring 0, point 1"));
+}
+
+TEST_CASE("fuzz wkt: a non-finite coordinate is named by its point") {
+  const std::string r = outcome([] { parse_wkt("POLYGON((0 0,1 0,1 1,0 1,0 0),(0.2 0.2,0.2 0.4,nan 0.4,0.2 0.2))", "nan.wkt"); });
+  CHECK(has(r, "input error: nan.wkt: polygon 0, ring 1, point 2"));
+  CHECK(has(r, "not finite"));
+}
+
+TEST_CASE("fuzz wkt: coordinates up to the supported magnitude read, beyond it are refused") {
+  const MultiPolygon2 m = parse_wkt("POLYGON((0 0,1e15 0,1e15 1e15,0 0))", "big.wkt");
+  CHECK(bg::area(m) > 0);
+  // 1e19 is where Boost.Geometry's rescaling overflowed.
+  CHECK(has(outcome([] { parse_wkt("POLYGON((0 0,1e19 0,1e19 1e19,0 0))", "big.wkt"); }), "input error: big.wkt: polygon 0, ring 0, point 1"));
+}
+
+TEST_CASE("fuzz csl: a huge vertex count is an input error naming the section, not a signed overflow") {
+  // fuzz_csl crash-a03d9405: can_hold(3 * nv) overflowed a long (UBSan: signed integer overflow).
+  const std::string r = outcome([] { parse_csl("CSLC\n1 2\n1 7777777777777777773 0 0 0 1 0\n0 0 0\n", "big.csl"); });
+  CHECK(has(r, "input error: big.csl: section 0 (plane 1)"));
+  CHECK(has(r, "too short for 7777777777777777773 vertices"));
+}
+
+TEST_CASE("fuzz csl: the largest count a long holds is refused the same way") {
+  const std::string r = outcome([] { parse_csl("CSLC\n1 2\n1 9223372036854775807 0 0 0 1 0\n", "max.csl"); });
+  CHECK(has(r, "input error: max.csl: section 0 (plane 1)"));
+}
+
+// validate_sections tolerates consecutive repeated contour points with a warning
+// (validate_sections.h); mesh_cell_boundaries used to throw "face mesh: vertices N and M
+// coincide" on them, so the command line exited 1 on input it accepted. reconstruct now drops
+// the repeats first. fuzz_reconstruct crash-b3b11044, minimized by hand.
+TEST_CASE("fuzz reconstruct: a contour with a repeated consecutive point reconstructs") {
+  const std::string text =
+      R"({"dimension": 3, "sections": [{"origin": [0, 0, 0], "normal": [0, 0, 1],)"
+      R"( "contours": [[[0, 0, 0], [1, 0, 0], [1, 0, 0], [0, 1, 0]]]}]})";
+  AnySections a = parse_sections_json(text, "repeat.json");
+  REQUIRE(a.dimension == 3);
+  const WarningSink old = set_warning_sink([](const std::string&) {});
+  validate_sections(a.s3, "repeat.json");   // accepted, with a warning
+  set_warning_sink(old);
+  ReconstructOptions o;
+  o.resolution = 10;
+  o.evaluate.threads = 1;
+  const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
+  CHECK(r == "");   // accepted input must reconstruct
+}
