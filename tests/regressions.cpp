@@ -82,3 +82,15 @@ TEST_CASE("fuzz reconstruct: a contour with a repeated consecutive point reconst
   const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
   CHECK(r == "");   // accepted input must reconstruct
 }
+
+// Boost's WKT reader accepted empty coordinates; with them, is_valid reached signed overflow in
+// its integer rescaling (fuzz_wkt, minimized). Both are refused or gone now.
+TEST_CASE("fuzz wkt: empty coordinates are malformed WKT") {
+  for (const char* text : {"MULTIPOLYGON(((9,,3 2)(,9000000,2 2)))", "POLYGON((0 0,1 0,1 1,))", "POLYGON((,0 0,1 0,1 1))"}) {
+    CAPTURE(text);
+    const std::string r = outcome([&] { parse_wkt(text, "e.wkt"); });
+    CHECK(has(r, "input error"));
+    CHECK(has(r, "e.wkt"));
+    CHECK(has(r, "malformed WKT"));
+  }
+}

@@ -1,6 +1,12 @@
 // Boost.Geometry types for 2D shapes and reconstructions: counter-clockwise outer rings,
 // clockwise holes, closed rings (last point repeats the first), as WKT writes them.
 #pragma once
+// Boost 1.74 rescales coordinates to 64-bit integers in its robust predicates, which overflows
+// (undefined behaviour, found by fuzzing) on large inputs; later versions drop the rescaling by
+// default. This is the only header of xsr that includes Boost.Geometry.
+#ifndef BOOST_GEOMETRY_NO_ROBUSTNESS
+#define BOOST_GEOMETRY_NO_ROBUSTNESS
+#endif
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/multi_polygon.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>

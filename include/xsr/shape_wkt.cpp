@@ -28,6 +28,16 @@ MultiPolygon2 parse_wkt(const std::string& text, const std::string& name) {
   std::string keyword = text.substr(b, e - b);
   for (char& c : keyword) c = char(std::toupper(static_cast<unsigned char>(c)));
 
+  // Boost's reader lets empty coordinates through ("(,9 2", "1 2,,3 4", "3 4,)"): refuse them.
+  char previous = 0;
+  for (std::size_t i = e; i < end; ++i) {
+    const char c = text[i];
+    if (std::isspace(static_cast<unsigned char>(c))) continue;
+    if ((c == ',' && (previous == '(' || previous == ',')) || (c == ')' && previous == ','))
+      throw InputError(name, "", "malformed WKT: an empty coordinate at character " + std::to_string(i - b));
+    previous = c;
+  }
+
   MultiPolygon2 m;
   try {
     if (keyword == "POLYGON") {
