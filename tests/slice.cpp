@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include "test_meshes.h"
+
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -12,42 +14,7 @@
 #include "xsr/shapes_2.h"
 
 namespace {
-// Test meshes built in code (shared text, pasted into each test's anonymous namespace).
-// A unit icosphere scaled by r: `levels` midpoint subdivisions of an icosahedron, outward CCW.
-xsr::TriangleMesh icosphere(int levels, double r = 1.0) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-  for (auto& p : v) p.normalize();
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto m = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      v.push_back((v[a] + v[b]).normalized());
-      return mid[key] = int(v.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> g;
-    for (auto& q : f) {
-      const int a = m(q[0], q[1]), b = m(q[1], q[2]), c = m(q[2], q[0]);
-      g.push_back({q[0], a, c});
-      g.push_back({q[1], b, a});
-      g.push_back({q[2], c, b});
-      g.push_back({a, b, c});
-    }
-    f.swap(g);
-  }
-  xsr::TriangleMesh mesh;
-  mesh.V.resize(Eigen::Index(v.size()), 3);
-  for (std::size_t i = 0; i < v.size(); ++i) mesh.V.row(Eigen::Index(i)) = r * v[i].transpose();
-  mesh.F.resize(Eigen::Index(f.size()), 3);
-  for (std::size_t i = 0; i < f.size(); ++i) mesh.F.row(Eigen::Index(i)) << f[i][0], f[i][1], f[i][2];
-  return mesh;
-}
+using xsr::test::icosphere;
 
 // Torus around the z axis: tube of radius r around the circle of radius R, nu by nv quads.
 xsr::TriangleMesh torus(double R, double r, int nu, int nv) {

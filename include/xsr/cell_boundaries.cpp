@@ -32,16 +32,6 @@ std::uint64_t edge_key(int a, int b) {
   return (std::uint64_t(a) << 32) | std::uint64_t(b);
 }
 
-std::vector<int> intersect(const std::vector<int>& a, const std::vector<int>& b) {
-  std::vector<int> r;
-  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(r));
-  return r;
-}
-void add_plane(std::vector<int>& planes, int p) {
-  auto it = std::lower_bound(planes.begin(), planes.end(), p);
-  if (it == planes.end() || *it != p) planes.insert(it, p);
-}
-
 // 2D coordinates of a point in the frame of a plane (D = 3) or its parameter on a line (D = 2).
 struct PlaneFrame {
   Vec<3> o, u, v, n;
@@ -172,7 +162,7 @@ struct Builder {
     if (a > b) std::swap(a, b);
     const Vec<D> xa = P.vertices[a], xb = P.vertices[b];
     const double len = (xb - xa).norm();
-    const std::vector<int> L = intersect(P.vertex_planes[a], P.vertex_planes[b]);
+    const std::vector<int> L = common_planes(P.vertex_planes[a], P.vertex_planes[b]);
     std::vector<std::pair<double, int>> split = {{0.0, a}, {1.0, b}};
     struct Hit { double se, tk; int s, c, k; bool at_vertex; };   // a contour segment crossing the edge
     std::vector<Hit> hits;

@@ -13,29 +13,20 @@
 #include <cmath>
 
 #include "xsr/error.h"
+#include "xsr/surface_mesh.h"
 #include "xsr/slice.h"
 
 namespace xsr {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Mesh = CGAL::Surface_mesh<K::Point_3>;
+using K = SurfaceKernel;
+using Mesh = SurfaceMesh;
 namespace PMP = CGAL::Polygon_mesh_processing;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Mesh to_surface_mesh(const TriangleMesh& m, const char* what) {
+Mesh nonempty_surface_mesh(const TriangleMesh& m, const char* what) {
   if (m.F.rows() == 0) throw InputError("", what, "empty mesh");
-  Mesh sm;
-  std::vector<Mesh::Vertex_index> vs;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) vs.push_back(sm.add_vertex(K::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2))));
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k)
-      if (m.F(f, k) < 0 || m.F(f, k) >= m.V.rows())
-        throw InputError("", std::string(what) + " face " + std::to_string(f), "vertex index out of range");
-    if (sm.add_face(vs[std::size_t(m.F(f, 0))], vs[std::size_t(m.F(f, 1))], vs[std::size_t(m.F(f, 2))]) == Mesh::null_face())
-      throw InputError("", std::string(what) + " face " + std::to_string(f), "non-manifold or inconsistently oriented face");
-  }
-  return sm;
+  return xsr::to_surface_mesh(m, what);
 }
 
 // In-hyperplane distance from p (on the hyperplane with unit normal n) to the boundary of
@@ -163,8 +154,8 @@ double section_error_2(const MultiPolygon2& reconstruction, const Sections<2>& s
 }
 
 Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruction) {
-  const Mesh o = to_surface_mesh(reference, "reference");
-  const Mesh r = to_surface_mesh(reconstruction, "reconstruction");
+  const Mesh o = nonempty_surface_mesh(reference, "reference");
+  const Mesh r = nonempty_surface_mesh(reconstruction, "reconstruction");
   Metrics3 m;
   const double ao = PMP::area(o), ar = PMP::area(r);
   if (!(ao > 0)) throw InputError("", "reference", "zero surface area");
@@ -191,7 +182,7 @@ Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruc
 double section_error_3(const TriangleMesh& reconstruction, const Sections<3>& s) {
   const Box<3> dom = s.domain ? *s.domain : default_domain(s);
   const double step = 1e-3 * dom.diagonal().norm();
-  const Mesh r = to_surface_mesh(reconstruction, "reconstruction");
+  const Mesh r = nonempty_surface_mesh(reconstruction, "reconstruction");
   CGAL::Polygon_mesh_slicer<Mesh, K> slicer(r);
   auto pt = [](const Eigen::RowVector3d& p) { return K::Point_3(p.x(), p.y(), p.z()); };
   double err = 0;

@@ -8,6 +8,17 @@
 
 namespace xsr {
 
+std::vector<int> common_planes(const std::vector<int>& a, const std::vector<int>& b) {
+  std::vector<int> r;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(r));
+  return r;
+}
+
+void add_plane(std::vector<int>& planes, int p) {
+  auto it = std::lower_bound(planes.begin(), planes.end(), p);
+  if (it == planes.end() || *it != p) planes.insert(it, p);
+}
+
 void plane_frame(const Vec<3>& n, Vec<3>& u, Vec<3>& v) {
   const int a = std::abs(n.x()) < 0.6 ? 0 : (std::abs(n.y()) < 0.6 ? 1 : 2);
   u = n.cross(Vec<3>::Unit(a)).normalized();
@@ -18,17 +29,6 @@ namespace {
 
 template <int D>
 using FaceT = typename Partition<D>::Face;
-
-std::vector<int> merge_planes(const std::vector<int>& a, const std::vector<int>& b) {
-  std::vector<int> r;
-  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(r));
-  return r;
-}
-
-void add_plane(std::vector<int>& planes, int p) {
-  auto it = std::lower_bound(planes.begin(), planes.end(), p);
-  if (it == planes.end() || *it != p) planes.insert(it, p);
-}
 
 // Orders the points of a convex (D-1)-polytope lying on a hyperplane so that they run
 // counter-clockwise seen from the side `outward` points to (D = 2: the edge with the cell on its
@@ -108,7 +108,7 @@ struct Clipper {
     if (it != crossing.end()) return it->second;
     const double t = dist[a] / (dist[a] - dist[b]);
     const Vec<D> x = P.vertices[a] + t * (P.vertices[b] - P.vertices[a]);
-    std::vector<int> planes = merge_planes(P.vertex_planes[a], P.vertex_planes[b]);
+    std::vector<int> planes = common_planes(P.vertex_planes[a], P.vertex_planes[b]);
     add_plane(planes, plane);
     const int id = int(P.vertices.size());
     P.vertices.push_back(x);

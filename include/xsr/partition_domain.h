@@ -62,6 +62,10 @@ template <int D>
 Partition<D> partition_domain(const Box<D>& domain, const std::vector<Hyperplane<D>>& cuts,
                               const PartitionOptions& options = {});
 
+// Sorted lists of hyperplane ids (Partition::vertex_planes): the ids in both, and adding one.
+std::vector<int> common_planes(const std::vector<int>& a, const std::vector<int>& b);
+void add_plane(std::vector<int>& planes, int plane);
+
 // A right-handed orthonormal frame (u, v) of a plane with unit normal n (u x v = n).
 void plane_frame(const Vec<3>& n, Vec<3>& u, Vec<3>& v);
 

@@ -12,26 +12,14 @@
 #include <random>
 
 #include "xsr/error.h"
+#include "xsr/surface_mesh.h"
 
 namespace xsr {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Mesh = CGAL::Surface_mesh<K::Point_3>;
+using K = SurfaceKernel;
+using Mesh = SurfaceMesh;
 
-Mesh to_surface_mesh(const TriangleMesh& m) {
-  Mesh sm;
-  std::vector<Mesh::Vertex_index> vs;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) vs.push_back(sm.add_vertex(K::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2))));
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k)
-      if (m.F(f, k) < 0 || m.F(f, k) >= m.V.rows())
-        throw InputError("", "mesh face " + std::to_string(f), "vertex index out of range");
-    if (sm.add_face(vs[std::size_t(m.F(f, 0))], vs[std::size_t(m.F(f, 1))], vs[std::size_t(m.F(f, 2))]) == Mesh::null_face())
-      throw InputError("", "mesh face " + std::to_string(f), "non-manifold or inconsistently oriented face");
-  }
-  return sm;
-}
 
 // Twice the signed area of a contour in the plane's frame (u, v) with u × v = normal.
 double signed_area(const std::vector<Eigen::Vector2d>& q) {
