@@ -94,3 +94,25 @@ TEST_CASE("fuzz wkt: empty coordinates are malformed WKT") {
     CHECK(has(r, "malformed WKT"));
   }
 }
+
+// Contours lying along the domain's side (collinear with arrangement edges, the case of a user
+// domain that touches them): their vertices on those edges were missed, and the face mesh met
+// two vertices at one point (fuzz_reconstruct crash-71668c79).
+TEST_CASE("fuzz reconstruct: contours along the domain's boundary reconstruct") {
+  const std::string text = R"({"dimension": 3, "sections": [
+ {"origin": [0, 0, 0], "normal": [0, 0, 1], "contours": [
+   [[0, 0, 0], [4, 0, 0], [4, 4, 0], [0, 4, 0]], [[1, 1, 0], [1, 3, 0], [3, 3, 0], [3, 1, 0]]]},
+ {"origin": [2, 2, 0], "normal": [0, 1, 0], "contours": [[[0, 2, -1], [4, 2, -1], [4, 2, 1], [0, 2, 1]]]},
+ {"origin": [2, 2, 0.5], "normal": [1, 1, 0.3], "contours": []}],
+ "domain": {"min": [-0, -1, -2], "max": [5, 5, 2]}})";
+  AnySections a = parse_sections_json(text, "side.json");
+  REQUIRE(a.dimension == 3);
+  const WarningSink old = set_warning_sink([](const std::string&) {});
+  validate_sections(a.s3, "side.json");
+  ReconstructOptions o;
+  o.resolution = 12;
+  o.evaluate.threads = 1;
+  const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
+  set_warning_sink(old);
+  CHECK(r == "");
+}

@@ -188,7 +188,12 @@ struct Builder {
             const Vec2 p0 = F(contour_point(s, c, k)), p1 = F(contour_point(s, c, k + 1)), g = p1 - p0;
             const double lk = g.norm();
             const double denom = cross2(e, g);
-            if (std::abs(denom) <= 1e-14 * len * lk) continue;   // parallel
+            if (std::abs(denom) <= 1e-14 * len * lk) {   // parallel: a contour vertex may lie on the edge
+              const double se = (p0 - a2).dot(e) / (len * len);
+              const bool on_line = std::abs(cross2(e, p0 - a2)) / len <= snap;
+              if (on_line && se * len >= -snap && (1 - se) * len >= -snap) hits.push_back({se, 0.0, s, c, k, true});
+              continue;
+            }
             const double se = cross2(p0 - a2, g) / denom;       // along the edge
             const double tk = cross2(p0 - a2, e) / denom;       // along the contour segment
             if (se * len < -snap || (1 - se) * len < -snap) continue;
