@@ -116,3 +116,22 @@ TEST_CASE("fuzz reconstruct: contours along the domain's boundary reconstruct") 
   set_warning_sink(old);
   CHECK(r == "");
 }
+
+// A user domain without volume, or one that does not hold the contours, is refused by
+// validate_sections (fuzz_reconstruct: it reached the face mesher as coincident vertices).
+TEST_CASE("fuzz reconstruct: a flat domain or contours outside the domain are input errors") {
+  const std::string flat = R"({"dimension": 3, "sections": [{"origin": [0, 0, 0], "normal": [0, 0, 1],
+    "contours": [[[0, 0, 0], [1, 0, 0], [0, 1, 0]]]}], "domain": {"min": [0, -1, -1], "max": [0, 2, 1]}})";
+  AnySections a = parse_sections_json(flat, "flat.json");
+  const std::string r = outcome([&] { validate_sections(a.s3, "flat.json"); });
+  CHECK(has(r, "input error"));
+  CHECK(has(r, "flat.json"));
+  CHECK(has(r, "domain"));
+  const std::string outside = R"({"dimension": 3, "sections": [{"origin": [0, 0, 0], "normal": [0, 0, 1],
+    "contours": [[[0, 0, 0], [4, 0, 0], [0, 1, 0]]]}], "domain": {"min": [-1, -1, -1], "max": [2, 2, 1]}})";
+  a = parse_sections_json(outside, "out.json");
+  const std::string q = outcome([&] { validate_sections(a.s3, "out.json"); });
+  CHECK(has(q, "input error"));
+  CHECK(has(q, "section 0, contour 0"));
+  CHECK(has(q, "outside the domain"));
+}

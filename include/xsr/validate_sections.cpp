@@ -238,6 +238,20 @@ void validate_sections(const Sections<D>& s, const std::string& file, const Vali
   check_finite(s, file);
   const Box<D> dom = s.domain ? *s.domain : default_domain(s);
   const double tol = options.tolerance * dom.diagonal().norm();
+  if (s.domain) {   // a user domain must have volume and hold every contour
+    for (int a = 0; a < D; ++a)
+      if (!(dom.max()[a] > dom.min()[a]))
+        throw InputError(file, "domain", "has no extent along axis " + std::to_string(a));
+    for (std::size_t k = 0; k < s.sections.size(); ++k)
+      for (std::size_t c = 0; c < s.sections[k].contours.size(); ++c) {
+        const Points<D>& P = s.sections[k].contours[c];
+        for (Eigen::Index i = 0; i < P.rows(); ++i) {
+          const Vec<D> p = P.row(i).transpose();
+          if ((p - dom.min()).minCoeff() < -tol || (dom.max() - p).minCoeff() < -tol)
+            throw InputError(file, con(k, c), "point " + std::to_string(i) + " lies outside the domain");
+        }
+      }
+  }
 
   std::size_t repeats = 0;
   std::string first_repeat;
