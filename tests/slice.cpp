@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include "mesh_checks.h"
 #include "test_meshes.h"
 
 #include <array>
@@ -15,26 +16,6 @@
 
 namespace {
 using xsr::test::icosphere;
-
-// Torus around the z axis: tube of radius r around the circle of radius R, nu by nv quads.
-xsr::TriangleMesh torus(double R, double r, int nu, int nv) {
-  xsr::TriangleMesh m;
-  m.V.resize(nu * nv, 3);
-  m.F.resize(2 * nu * nv, 3);
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2 * M_PI * i / nu, w = 2 * M_PI * j / nv;
-      m.V.row(i * nv + j) << (R + r * std::cos(w)) * std::cos(u), (R + r * std::cos(w)) * std::sin(u), r * std::sin(w);
-    }
-  auto id = [&](int i, int j) { return ((i + nu) % nu) * nv + (j + nv) % nv; };
-  int k = 0;
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      m.F.row(k++) << id(i, j), id(i + 1, j), id(i + 1, j + 1);
-      m.F.row(k++) << id(i, j), id(i + 1, j + 1), id(i, j + 1);
-    }
-  return m;
-}
 
 // Largest distance between the ends of an edge: bounds how far the mesh strays from the sphere.
 double max_edge(const xsr::TriangleMesh& m) {
@@ -114,7 +95,7 @@ TEST_CASE("slice_mesh: a plane missing the mesh gives an empty section") {
 
 TEST_CASE("slice_mesh: a torus gives nested rings across its hole and two separate rings through its tube") {
   const double R = 2, r = 0.5;
-  const xsr::TriangleMesh m = torus(R, r, 64, 32);
+  const xsr::TriangleMesh m = xsr::test::torus_mesh(R, r, 64, 32);
   const Eigen::Vector3d z(0, 0, 1), y(0, 1, 0);
   const auto s = xsr::slice_mesh(m, {plane({0, 0, 0.1}, z), plane({0, 0.2, 0}, y)});
   REQUIRE(s.sections.size() == 2);
