@@ -83,3 +83,33 @@ TEST_CASE("3D mean value coordinates: boundary values on faces and at vertices")
     CHECK(l[F(t, 0)] == doctest::Approx(1.0));
   }
 }
+
+TEST_CASE("xsr_atan2_nonneg agrees with std::atan2 to the last bits on the closed quadrant") {
+  // Dense in the ratio, including the reduction's switch points (k/8 +- 1/16, ratio 1) and both
+  // axes, then random pairs at all scales.
+  double worst = 0.0;
+  auto check = [&](double y, double x) {
+    const double ours = element::xsr_atan2_nonneg(y, x), ref = std::atan2(y, x);
+    worst = std::max(worst, std::abs(ours - ref));
+    CHECK(std::abs(ours - ref) <= 4e-16 * ref);
+    CHECK(ours >= 0.0);
+    CHECK(ours <= 0.5 * XSR_PI);
+  };
+  for (int i = 0; i <= 20000; ++i) {
+    const double t = i / 20000.0;
+    check(t, 1.0);
+    check(1.0, t);
+  }
+  for (int k = 0; k <= 16; ++k)
+    for (double d : {-1e-15, 0.0, 1e-15}) check(std::max(0.0, k / 16.0 + d), 1.0);
+  check(0.0, 2.0);
+  check(2.0, 0.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> e(-300.0, 300.0), u(0.0, 1.0);
+  for (int i = 0; i < 20000; ++i) {
+    const double s = std::pow(10.0, e(rng) / 10.0);
+    check(s * u(rng), s * u(rng));
+  }
+  CHECK(std::isnan(element::xsr_atan2_nonneg(std::nan(""), 1.0)));
+  MESSAGE("largest |xsr_atan2_nonneg - std::atan2| = " << worst);
+}

@@ -2,7 +2,9 @@
 // (grid point x boundary simplex) pairs per second, and the whole reconstruction time of the
 // thesis's femur (7 random planes, seed 1) at resolutions 64, 128 and 250 (docs/performance.md).
 //
-//   xsr_bench [FEMUR.off] [--seed=S] [--benchmark_filter=...]
+//   xsr_bench [FEMUR.off] [--seed=S] [--threads=N] [--benchmark_filter=...]
+// --threads: the CPU backend's threads (default: every core); PoCL's are set by its own
+// POCL_MAX_PTHREAD_COUNT.
 // FEMUR.off defaults to $XSR_DATA_DIR/meshes/femur.off, else build/data/meshes/femur.off
 // (make bench runs it from the repository root). Without a usable OpenCL device the OpenCL
 // benchmarks report the error and are skipped.
@@ -26,6 +28,8 @@
 using namespace xsr;
 
 namespace {
+
+int cpu_threads = 0;   // --threads
 
 // The femur's sections and, for the throughput benchmark, the evaluator's input at one
 // resolution (everything reconstruct<3> does before interpolation).
@@ -85,8 +89,11 @@ void interpolation(benchmark::State& state, const Input* in, Backend backend) {
   }
   EvaluateOptions o;
   o.backend = backend;
+  o.threads = cpu_threads;
   Grid<3> grid = in->grid;
   EvaluateStats st;
+  // One untimed run: PoCL compiles a kernel's work-group code at its first launch.
+  evaluate_grid<3>(in->cells, in->batches, grid, in->eps, o, &st);
   for (auto _ : state) {
     evaluate_grid<3>(in->cells, in->batches, grid, in->eps, o, &st);
     benchmark::DoNotOptimize(grid.values.data());
@@ -106,6 +113,7 @@ void reconstruction(benchmark::State& state, const Input* in, Backend backend, i
   ReconstructOptions o;
   o.resolution = resolution;
   o.evaluate.backend = backend;
+  o.evaluate.threads = cpu_threads;
   Timings t;
   for (auto _ : state) {
     const Reconstruction<3> r = reconstruct<3>(in->sections, o);
@@ -127,8 +135,14 @@ int main(int argc, char** argv) {
   unsigned seed = 1;   // the planes of docs/performance.md
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("--seed=", 0) == 0) seed = unsigned(std::stoul(a.substr(7)));
-    else if (a[0] != '-') path = a;
+    try {
+      if (a.rfind("--seed=", 0) == 0) seed = unsigned(std::stoul(a.substr(7)));
+      else if (a.rfind("--threads=", 0) == 0) cpu_threads = std::stoi(a.substr(10));
+      else if (a[0] != '-') path = a;
+    } catch (const std::exception&) {
+      std::fprintf(stderr, "xsr_bench: %s: not a number\n", a.c_str());
+      return 2;
+    }
   }
   if (path.empty()) {
     const char* dir = std::getenv("XSR_DATA_DIR");

@@ -1,6 +1,6 @@
 /* Per-element mean value mathematics, written once in the common subset of C++ and OpenCL C so
  * the CPU backend and the OpenCL kernels cannot drift (DESIGN 1.3, 2). Included by
- * mean_value_coordinates.h (C++) and by kernels/*.cl (prepended at build time).
+ * mean_value_coordinates.h (C++) and prepended to the kernels in kernels/ at build time.
  *
  * An element is one boundary simplex: a segment (2D) or a triangle (3D). s holds the vectors
  * from the evaluation point x to the element's vertices (s[i*D + a]). The function adds the
@@ -16,9 +16,11 @@
 #ifdef __OPENCL_VERSION__
 #define XSR_FN inline
 #define XSR_PRIVATE __private
+#define XSR_CONSTANT __constant
 #else
 #define XSR_FN inline
 #define XSR_PRIVATE
+#define XSR_CONSTANT static const
 #endif
 
 #define XSR_ACCUMULATE 0
@@ -46,6 +48,29 @@ XSR_FN int xsr_mvc_segment(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, d
   return XSR_ACCUMULATE;
 }
 
+/* atan(k / 8), k = 0..8 */
+XSR_CONSTANT double xsr_atan_eighths[9] = {
+    0.0, 0.12435499454676143503, 0.24497866312686415417, 0.3587706702705722204, 0.46364760900080611621,
+    0.55859931534356243597, 0.6435011087932843868, 0.71882999962162450542, 0.78539816339744830962};
+
+/* atan2(y, x) in [0, pi/2] for y, x >= 0, not both 0 -- the only case the weights need. Written
+ * out rather than taken from the maths library because OpenCL implementations' atan2 is several
+ * times slower than glibc's (PoCL: 4x) and because both backends then round identically.
+ * t = min/max in [0, 1]; atan t = atan c + atan r with c = k/8 nearest t and
+ * r = (t - c)/(1 + t c), |r| <= 1/16, where the alternating series to r^13 leaves a relative
+ * error below r^14/15 = 1e-18. */
+XSR_FN double xsr_atan2_nonneg(double y, double x) {
+  const int swap = y > x;
+  const double t = swap ? x / y : y / x;
+  const int k = t <= 1.0 ? (int)(8.0 * t + 0.5) : 0; /* NaN: k = 0, and NaN comes out */
+  const double c = 0.125 * k;
+  const double r = (t - c) / (1.0 + t * c), r2 = r * r;
+  const double p =
+      1.0 - r2 * (1.0 / 3 - r2 * (1.0 / 5 - r2 * (1.0 / 7 - r2 * (1.0 / 9 - r2 * (1.0 / 11 - r2 * (1.0 / 13))))));
+  const double a = xsr_atan_eighths[k] + r * p;
+  return swap ? 0.5 * XSR_PI - a : a;
+}
+
 /* Ju, Schaefer & Warren's mean value weights of a triangle (robust form). */
 XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, double eps) {
   double d[3], u[9], theta[3], c[3], sn[3], sth[3];
@@ -55,18 +80,24 @@ XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, 
     if (d[i] <= eps) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; w[i] = 1.0; return XSR_ON_ELEMENT; }
     u[3 * i] = s[3 * i] / d[i]; u[3 * i + 1] = s[3 * i + 1] / d[i]; u[3 * i + 2] = s[3 * i + 2] / d[i];
   }
-  /* theta_i: the angle between u_{i+1} and u_{i-1}. With l = |a - b|, m = |a + b| for unit a, b:
-   * theta = 2 atan2(l, m), sin theta = l m / 2, cos theta = (m^2 - l^2) / 4 -- no further trig. */
-  double cth[3], h = 0.0;
+  /* theta_i: the angle between u_{i+1} and u_{i-1}. With l = |a - b|, m = |a + b| for unit a, b
+   * (so l^2 + m^2 = 4): theta = 2 phi, phi = atan2(l, m), (cos phi, sin phi) = (m, l) / 2,
+   * sin theta = l m / 2, cos theta = (m^2 - l^2) / 4. h = sum of the phi_i, and
+   * (cos h, sin h) is the product of the (cos phi_i, sin phi_i) -- one arctangent per angle and
+   * no other transcendental function. */
+  double cth[3], h = 0.0, ch = 1.0, sh = 0.0;
   for (i = 0; i < 3; ++i) {
     const int a = (i + 1) % 3, b = (i + 2) % 3;
     const double dx = u[3 * a] - u[3 * b], dy = u[3 * a + 1] - u[3 * b + 1], dz = u[3 * a + 2] - u[3 * b + 2];
     const double px = u[3 * a] + u[3 * b], py = u[3 * a + 1] + u[3 * b + 1], pz = u[3 * a + 2] + u[3 * b + 2];
     const double l = sqrt(dx * dx + dy * dy + dz * dz), m = sqrt(px * px + py * py + pz * pz);
-    theta[i] = 2.0 * atan2(l, m);
+    const double phi = xsr_atan2_nonneg(l, m), cphi = 0.5 * m, sphi = 0.5 * l, cprev = ch;
+    theta[i] = 2.0 * phi;
     sth[i] = 0.5 * l * m;
     cth[i] = 0.25 * (m * m - l * l);
-    h += 0.5 * theta[i];
+    h += phi;
+    ch = cprev * cphi - sh * sphi;
+    sh = cprev * sphi + sh * cphi;
   }
   if (XSR_PI - h < 1e-9) { /* x inside the triangle: its barycentric coordinates */
     double sum = 0.0;
@@ -80,7 +111,6 @@ XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, 
    * and the formula below would divide one rounding error by another. */
   if (fabs(det) <= 1e-14) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
   const double sgn = det < 0.0 ? -1.0 : 1.0;
-  const double sh = sin(h), ch = cos(h);
   for (i = 0; i < 3; ++i) {
     const double denom = sth[(i + 1) % 3] * sth[(i + 2) % 3];
     if (fabs(denom) <= 1e-300) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
