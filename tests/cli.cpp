@@ -122,6 +122,12 @@ TEST_CASE("2D bad input: exit 2 with file, section and problem") {
   bad("slice " + write("sq.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " -o " + (scratch() / "s.json").string(),
       {"--random", "--planes"});
   bad("reconstruct " + good + " -o " + out + " --backend nope", {"backend", "nope"});
+  // numeric options out of range or not numbers: refused by name, never replaced by a default
+  for (const char* v : {"nan", "-1", "1e-12"}) bad("reconstruct " + good + " -o " + out + " --spacing " + v, {"--spacing"});
+  for (const char* v : {"nan", "0", "-5"}) bad("reconstruct " + good + " -o " + out + " --max-memory " + v, {"--max-memory"});
+  for (const char* v : {"-3", "100000000"}) bad("reconstruct " + good + " -o " + out + " --threads " + v, {"--threads"});
+  for (const char* v : {"inf", "0.5", "nan"})
+    bad("reconstruct " + good + " -o " + out + " --domain-scale " + v, {"--domain-scale"});
 }
 
 TEST_CASE("3D bad input: exit 2 with file, section and problem") {

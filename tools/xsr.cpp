@@ -108,8 +108,6 @@ int reconstruct_command(const ReconstructArgs& a) {
   o.evaluate.backend = parse_backend(backend.empty() ? "cpu" : backend);
   o.evaluate.threads = a.threads;
   o.evaluate.progress = !a.quiet;
-  if (!(a.domain_scale >= 1.0) || !std::isfinite(a.domain_scale))
-    throw InputError("", "--domain-scale", "must be a finite number of at least 1");
   const AnySections s = read_sections(a.input);
   return s.dimension == 2 ? run_reconstruct<2>(s.s2, a, o) : run_reconstruct<3>(s.s3, a, o);
 }

@@ -7,6 +7,11 @@
 #ifndef BOOST_GEOMETRY_NO_ROBUSTNESS
 #define BOOST_GEOMETRY_NO_ROBUSTNESS
 #endif
+// Boost.Geometry 1.74 itself includes a header Boost has deprecated; its #pragma message is noise
+// in every build.
+#ifndef BOOST_ALLOW_DEPRECATED_HEADERS
+#define BOOST_ALLOW_DEPRECATED_HEADERS
+#endif
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/multi_polygon.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>

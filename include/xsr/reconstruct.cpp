@@ -54,12 +54,40 @@ double grid_memory(const Box<D>& domain, int resolution) {
   return n * 20.0;
 }
 
+namespace {
+
+[[noreturn]] void bad_option(const char* option, const std::string& problem, double got) {
+  std::ostringstream m;
+  m << problem << ", got " << got;
+  throw InputError("", option, m.str());
+}
+
+// Every option a caller can get wrong is refused by name, before any work: none is silently
+// replaced by a default.
+void check_options(const ReconstructOptions& o) {
+  if (o.resolution < 2) bad_option("--resolution", "must be an integer of at least 2", o.resolution);
+  if (!(o.domain_scale >= 1.0) || !std::isfinite(o.domain_scale))
+    bad_option("--domain-scale", "must be a finite number of at least 1", o.domain_scale);
+  if (!(o.max_memory > 0.0)) bad_option("--max-memory", "must be a positive number of MiB", o.max_memory / double(1 << 20));
+  if (o.evaluate.threads < 0 || o.evaluate.threads > 1024)
+    bad_option("--threads", "must be between 0 (every core) and 1024", o.evaluate.threads);
+  const double h = o.face_mesh.spacing;
+  if (!(h >= 0.0) || !std::isfinite(h)) bad_option("--spacing", "must be a finite length, or 0 for automatic", h);
+}
+
+}  // namespace
+
 template <int D>
 Reconstruction<D> reconstruct(const Sections<D>& input, const ReconstructOptions& o) {
-  if (o.resolution < 2) throw InputError("", "--resolution", "must be an integer of at least 2, got " + std::to_string(o.resolution));
   const auto t_start = std::chrono::steady_clock::now();
   Reconstruction<D> R;
+  check_options(o);
   R.domain = input.domain ? *input.domain : default_domain(input, o.domain_scale);
+  // A finer face mesh has over 1e4 vertices along each side of a face: hours, not a better shape.
+  const double diagonal = R.domain.diagonal().norm();
+  if (o.face_mesh.spacing > 0.0 && o.face_mesh.spacing < 1e-4 * diagonal)
+    bad_option("--spacing", "must be at least 1e-4 of the domain's diagonal (" + std::to_string(diagonal) + ")",
+               o.face_mesh.spacing);
   const Sections<D> S = without_repeated_points(input, 1e-6 * R.domain.diagonal().norm());
   const double bytes = grid_memory(R.domain, o.resolution);
   if (!(bytes <= o.max_memory)) {

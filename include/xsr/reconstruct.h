@@ -9,6 +9,9 @@
 
 namespace xsr {
 
+// reconstruct<D> refuses (InputError naming the option) a resolution below 2, a domain_scale
+// below 1, a max_memory that is not positive, threads outside [0, 1024], and a spacing that is
+// negative, not finite or finer than 1e-4 of the domain's diagonal.
 struct ReconstructOptions {
   int resolution = 128;                  // grid samples along the domain's longest side
   double domain_scale = 1.1;             // Ω: the contours' box scaled by this about its centre
