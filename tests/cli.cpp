@@ -82,6 +82,24 @@ TEST_CASE("2D: valid input reconstructs; a line that misses the shape is used") 
   CHECK(xsr("reconstruct " + miss + " -o " + out + " --resolution 32 --quiet").status == 0);
 }
 
+TEST_CASE("contours narrower than the grid spacing and an empty result are reported with a warning") {
+  const std::string out = (scratch() / "small.wkt").string();
+  // a short interval beside the unit cross: kept, with a warning naming it
+  const std::string small =
+      write("small.json", sections_2d(R"({"origin": [0, 0.5], "normal": [0, 1], "contours": [[[0, 0.5], [0.01, 0.5]]]})"));
+  Run r = xsr("reconstruct " + small + " -o " + out + " --resolution 32 --quiet");
+  CHECK(r.status == 0);
+  CHECK(r.err.find("1 contour(s) (the first: section 1, contour 0) are narrower than the grid spacing") != std::string::npos);
+  CHECK(r.err.find("empty") == std::string::npos);
+  // a domain 1000 times the shape at 16 samples: nothing is left, and the user is told
+  const std::string huge = write("hugedomain.json", std::string(good_2d).insert(std::string(good_2d).size() - 1,
+                                                                                R"(, "domain": {"min": [-1000, -1000], "max": [1000, 1000]})"));
+  r = xsr("reconstruct " + huge + " -o " + out + " --resolution 16 --quiet");
+  CHECK(r.status == 0);
+  CHECK(r.err.find("the reconstruction is empty") != std::string::npos);
+  CHECK(r.err.find("raise --resolution") != std::string::npos);
+}
+
 TEST_CASE("a section given twice with the same contours is merged with a warning") {
   const std::string in = write("twice.json", sections_2d(R"({"origin": [5, 0], "normal": [0, -2], "contours": [[[1, 0], [-1, 0]]]})"));
   const Run r = xsr("reconstruct " + in + " -o " + (scratch() / "twice.wkt").string() + " --resolution 32 --quiet");
@@ -128,6 +146,12 @@ TEST_CASE("2D bad input: exit 2 with file, section and problem") {
   for (const char* v : {"-3", "100000000"}) bad("reconstruct " + good + " -o " + out + " --threads " + v, {"--threads"});
   for (const char* v : {"inf", "0.5", "nan"})
     bad("reconstruct " + good + " -o " + out + " --domain-scale " + v, {"--domain-scale"});
+  // too many cells (two lines make four) and absurd plane counts: refused before the work
+  bad("reconstruct " + good + " -o " + out + " --max-cells 3", {"--max-cells", "4 cells"});
+  for (const char* v : {"0", "nan"}) bad("reconstruct " + good + " -o " + out + " --max-cells " + v, {"--max-cells"});
+  bad("slice " + write("sq2.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --random 20000 -o " +
+          (scratch() / "s.json").string(),
+      {"--random", "at most 10000"});
 }
 
 TEST_CASE("3D bad input: exit 2 with file, section and problem") {

@@ -122,6 +122,11 @@ TEST_CASE("mesh_io: bad files are InputError naming the file") {
   CHECK(throws_naming(write_text("garbage.off", "this is not a mesh\n")));
   CHECK(throws_naming(write_text("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n")));
   CHECK(throws_naming(write_text("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")));
+  // a huge coordinate (eval crashed on 1e300 before it was refused): named with its vertex
+  const std::string huge = write_text("huge.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e300 0\n3 0 1 2\n");
+  CHECK(throws_naming(huge));
+  CHECK_THROWS_WITH_AS(xsr::read_mesh(huge), doctest::Contains("vertex 2: a coordinate exceeds the supported magnitude"),
+                       xsr::InputError);
   xsr::TriangleMesh m = icosphere(0);
   CHECK_THROWS_AS(xsr::write_mesh(m, temp_path("out.xyz")), xsr::InputError);
   m.F(0, 0) = 99;

@@ -148,3 +148,47 @@ TEST_CASE("3D end to end: a torus from five planes keeps its genus and meets eve
   CHECK(r.m.volume_ratio < 1.05);
   CHECK(r.m.hausdorff < 0.052);
 }
+
+// No absolute length hides anywhere in the pipeline: the same sections scaled by a power of two
+// (exact in floating point, so any difference comes from a threshold that is not relative) give
+// the same field scaled by the same factor, at every grid point, down to tiny and up to large
+// units of length.
+TEST_CASE("reconstruction does not depend on the unit of length") {
+  auto scaled = [](auto S, double a) {
+    for (auto& s : S.sections) {
+      s.origin *= a;
+      for (auto& c : s.contours) c *= a;
+    }
+    return S;
+  };
+  auto compare = [](const auto& R1, const auto& Ra, double a) {
+    REQUIRE(R1.grid.values.size() == Ra.grid.values.size());
+    double worst = 0.0;
+    int nan_mismatch = 0;
+    for (std::size_t i = 0; i < R1.grid.values.size(); ++i) {
+      const double v1 = R1.grid.values[i], va = Ra.grid.values[i] / a;
+      if (std::isnan(v1) != std::isnan(va)) ++nan_mismatch;
+      else if (!std::isnan(v1)) worst = std::max(worst, std::abs(va - v1));
+    }
+    CHECK(nan_mismatch == 0);
+    CHECK(worst <= 1e-12 * R1.domain.diagonal().norm());
+  };
+  ReconstructOptions o;
+  o.resolution = 24;
+  Sections<3> S3;
+  for (const auto& [p, n] : std::vector<std::pair<Vec<3>, Vec<3>>>{
+           {{0, 0, 0.1}, {0, 0, 1}}, {{0.05, 0, 0}, {1, 0, 0}}, {{0.3, 0.3, 0}, {1, 1, 0.3}}})
+    S3.sections.push_back(test::sphere_section(Vec<3>(0, 0, 0), 1.0, p, n, 32));
+  Sections<2> S2;
+  for (double angle : {0.1, 1.2, 2.3}) {
+    const Vec<2> n(std::cos(angle), std::sin(angle));
+    S2.sections.push_back(test::disc_section(Vec<2>(0, 0), 1.0, 0.2 * n, n));
+  }
+  const Reconstruction<3> R3 = reconstruct<3>(S3, o);
+  const Reconstruction<2> R2 = reconstruct<2>(S2, o);
+  for (double a : {std::ldexp(1.0, -70), std::ldexp(1.0, 40)}) {
+    CAPTURE(a);
+    compare(R3, reconstruct<3>(scaled(S3, a), o), a);
+    compare(R2, reconstruct<2>(scaled(S2, a), o), a);
+  }
+}

@@ -256,6 +256,12 @@ TEST_CASE("read_planes: reads planes and lines, names the bad entry") {
   CHECK_THROWS_AS(xsr::read_planes<3>(zero), xsr::InputError);
   CHECK_THROWS_AS(xsr::read_planes<3>(temp_file("junk.json", "{not json")), xsr::InputError);
   CHECK_THROWS_AS(xsr::read_planes<3>("/nonexistent/planes.json"), xsr::InputError);
+  const auto far = temp_file("far.json", R"({"planes":[{"origin":[0,0,1e300],"normal":[0,0,1]}]})");
+  CHECK_THROWS_WITH_AS(xsr::read_planes<3>(far), doctest::Contains("plane 0: the origin exceeds the supported magnitude"),
+                       xsr::InputError);
+  // huge normal components are fine: only the direction counts
+  const auto big = temp_file("big.json", R"({"planes":[{"origin":[0,0,1],"normal":[0,1e300,1e300]}]})");
+  CHECK((xsr::read_planes<3>(big)[0].normal - xsr::Vec<3>(0, 1, 1).normalized()).norm() < 1e-15);
 }
 
 TEST_CASE("spread_planes: k planes, most across the longest axis within 25 degrees, the rest along it") {

@@ -132,6 +132,43 @@ TEST_CASE("validate_sections: zero or non-finite normal, origin or coordinates")
   CHECK(has(m, "point 2 is not finite"));
 }
 
+TEST_CASE("validate_sections: coordinates beyond 1e15 and contours too small for their position") {
+  Sections<3> s = good_3d();
+  s.sections[2].origin[0] = 2e15;
+  std::string m = problem(s);
+  CHECK(has(m, "section 2"));
+  CHECK(has(m, "origin exceeds the supported magnitude of 1e15"));
+
+  s = good_3d();
+  s.sections[0].contours[2](1, 1) = -1e300;
+  m = problem(s);
+  CHECK(has(m, "section 0, contour 2"));
+  CHECK(has(m, "point 1 exceeds the supported magnitude"));
+
+  Sections<2> t = good_2d();
+  t.domain = Box<2>(Vec<2>(-1e16, -5), Vec<2>(5, 5));
+  CHECK(has(problem(t), "domain: a corner exceeds the supported magnitude"));
+
+  // 1e-3 wide at 1e12 from the origin: below the coordinates' rounding (1e-12 relative).
+  Sections<2> far;
+  far.sections.push_back(line_y(1e12, {{1e12, 1e12 + 1e-3}}));
+  m = problem(far);
+  CHECK(has(m, "the contours span only"));
+  CHECK(has(m, "rescale or recentre"));
+  // The same interval near the origin, and a shape 1e-50 wide, are fine: tolerances are
+  // relative to the contours' size.
+  Sections<2> near;
+  near.sections.push_back(line_y(0.0, {{0.0, 1e-3}}));
+  CHECK(problem(near) == "");
+  Sections<3> tiny;
+  tiny.sections.push_back(plane_z(0.0, {square(0, 0, 1e-50, 0)}));
+  CHECK(problem(tiny) == "");
+  // Squared lengths would underflow below 1e-100.
+  Sections<3> minute;
+  minute.sections.push_back(plane_z(0.0, {square(0, 0, 1e-200, 0)}));
+  CHECK(has(problem(minute), "the contours span only"));
+}
+
 TEST_CASE("validate_sections: 2D interval end off its line") {
   Sections<2> s = good_2d();
   s.sections[1].contours[0](1, 1) = 0.51;

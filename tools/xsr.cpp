@@ -45,12 +45,26 @@ struct ReconstructArgs {
   std::string input, output, save_field, reference, backend, field = "sdf", interpolation = "hermite",
       gradient = "distance";
   int resolution = 128, threads = 0;
-  double domain_scale = 1.1, spacing = 0.0, max_memory_mib = 8192;
+  double domain_scale = 1.1, spacing = 0.0, max_memory_mib = 8192, max_cells = 500000;
   bool quiet = false, timings = false;
 };
 
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int D>
+bool has_contours(const Sections<D>& S) {
+  for (const auto& s : S.sections)
+    if (!s.contours.empty()) return true;
+  return false;
+}
+
+void warn_empty(double spacing) {
+  std::ostringstream m;
+  m << "the reconstruction is empty although the sections have contours: the grid (spacing " << spacing
+    << ") is too coarse for them; raise --resolution";
+  warn(m.str());
 }
 
 template <int D>
@@ -72,6 +86,7 @@ int run_reconstruct(Sections<D> S, const ReconstructArgs& a, const ReconstructOp
   if constexpr (D == 2) {
     const MultiPolygon2 shape = marching_squares(R.grid);
     R.timings.extraction = seconds(t);
+    if (shape.empty() && has_contours(S)) warn_empty(R.grid.spacing);
     if (ext == ".wkt") write_wkt(shape, a.output);
     else {
       SvgOptions svg;
@@ -81,6 +96,7 @@ int run_reconstruct(Sections<D> S, const ReconstructArgs& a, const ReconstructOp
   } else {
     const TriangleMesh mesh = marching_cubes(R.grid);
     R.timings.extraction = seconds(t);
+    if (mesh.F.rows() == 0 && has_contours(S)) warn_empty(R.grid.spacing);
     write_mesh(mesh, a.output);
   }
   R.timings.total += R.timings.extraction;
@@ -100,6 +116,9 @@ int reconstruct_command(const ReconstructArgs& a) {
   o.field.field = parse_field_kind(a.field);
   o.field.gradient = parse_gradient_kind(a.gradient);
   o.face_mesh.spacing = a.spacing;
+  if (!(a.max_cells >= 1.0 && a.max_cells <= 1e9))
+    throw InputError("", "--max-cells", "must be between 1 and 1e9, got " + std::to_string(a.max_cells));
+  o.partition.max_cells = std::size_t(a.max_cells);
   if (a.interpolation == "hermite") o.evaluate.interpolation = Interpolation::hermite;
   else if (a.interpolation == "linear") o.evaluate.interpolation = Interpolation::linear;
   else throw InputError("", "--interpolation", "unknown interpolation '" + a.interpolation + "' (expected hermite or linear)");
@@ -121,6 +140,8 @@ struct SliceArgs {
 int slice_command(const SliceArgs& a) {
   if (int(!a.planes.empty()) + int(a.random > 0) + int(a.spread > 0) != 1)
     throw InputError("", "slice", "give one of --random K, --spread K (K >= 1) or --planes PLANES.json");
+  if (a.random > 10000 || a.spread > 10000)
+    throw InputError("", a.random ? "--random" : "--spread", "at most 10000 planes (far more than a reconstruction can use)");
   if (extension(a.shape) == ".wkt") {
     const MultiPolygon2 shape = read_wkt(a.shape);
     std::vector<Section<2>> lines;
@@ -193,6 +214,7 @@ int main(int argc, char** argv) {
   rec->add_option("--domain-scale", r.domain_scale, "domain: the contours' box scaled by this")->capture_default_str();
   rec->add_option("--spacing", r.spacing, "face-mesh spacing in world units (0: automatic)")->capture_default_str();
   rec->add_option("--max-memory", r.max_memory_mib, "largest grid in MiB")->capture_default_str();
+  rec->add_option("--max-cells", r.max_cells, "most cells the planes may cut the domain into")->capture_default_str();
   rec->add_flag("--timings", r.timings, "print seconds per stage as JSON on stderr");
   rec->add_flag("--quiet", r.quiet, "no progress or summary");
 

@@ -6,7 +6,7 @@
 
 namespace xsr {
 namespace element {
-using std::atan2; using std::cos; using std::fabs; using std::sin; using std::sqrt;
+using std::cos; using std::fabs; using std::sqrt;
 #include "xsr/mvc_element.h"
 }  // namespace element
 

@@ -142,6 +142,8 @@ TriangleMesh read_mesh(const std::string& path) {
   if (m.V.rows() == 0 || m.F.rows() == 0) throw InputError(path, "", "the mesh has no triangle");
   for (Eigen::Index i = 0; i < m.V.rows(); ++i)
     if (!m.V.row(i).allFinite()) throw InputError(path, "vertex " + std::to_string(i), "non-finite coordinate");
+    else if (!(m.V.row(i).cwiseAbs().maxCoeff() <= max_coordinate))
+      throw InputError(path, "vertex " + std::to_string(i), "a coordinate exceeds the supported magnitude of 1e15");
   if (m.N.rows() && !m.N.allFinite()) m.N.resize(0, 3);
   return m;
 }

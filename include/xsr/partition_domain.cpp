@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string>
 #include <unordered_map>
+#include "xsr/error.h"
 
 namespace xsr {
 
@@ -210,6 +212,11 @@ Partition<D> partition_domain(const Box<D>& domain, const std::vector<Hyperplane
       next.push_back(std::move(cn));
     }
     P.cells = std::move(next);
+    if (P.cells.size() > options.max_cells)
+      throw InputError("", "sections", "the first " + std::to_string(k + 1) + " of " + std::to_string(cuts.size()) +
+                                           " planes already cut the domain into " + std::to_string(P.cells.size()) +
+                                           " cells, over the limit of " + std::to_string(options.max_cells) +
+                                           " (--max-cells); use fewer sections");
   }
 
   for (int c = 0; c < int(P.cells.size()); ++c) {

@@ -4,6 +4,7 @@
 // a vertex is classified once against each hyperplane, and the point where an edge crosses a
 // hyperplane is created once for that edge, so neighbouring cells can never disagree.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 #include "xsr/types.h"
@@ -12,6 +13,7 @@ namespace xsr {
 
 struct PartitionOptions {
   double tolerance = 1e-9;   // relative to the domain diagonal: a vertex this close to a hyperplane lies on it
+  std::size_t max_cells = 500000;   // more cells are refused (InputError): hours of work, not a better shape
 };
 
 template <int D>

@@ -75,6 +75,27 @@ void check_options(const ReconstructOptions& o) {
   if (!(h >= 0.0) || !std::isfinite(h)) bad_option("--spacing", "must be a finite length, or 0 for automatic", h);
 }
 
+// Contours narrower than the grid spacing fall between samples and may vanish: say so.
+template <int D>
+void warn_small_contours(const Sections<D>& S, double spacing) {
+  std::size_t small = 0;
+  std::string first;
+  for (std::size_t k = 0; k < S.sections.size(); ++k)
+    for (std::size_t c = 0; c < S.sections[k].contours.size(); ++c) {
+      const Points<D>& P = S.sections[k].contours[c];
+      const Vec<D> lo = P.colwise().minCoeff().transpose(), hi = P.colwise().maxCoeff().transpose();
+      if (P.rows() && (hi - lo).maxCoeff() < spacing) {
+        if (!small++) first = "section " + std::to_string(k) + ", contour " + std::to_string(c);
+      }
+    }
+  if (small) {
+    std::ostringstream m;
+    m << small << " contour(s) (the first: " << first << ") are narrower than the grid spacing " << spacing
+      << " and may vanish from the result; raise --resolution";
+    warn(m.str());
+  }
+}
+
 }  // namespace
 
 template <int D>
@@ -117,6 +138,7 @@ Reconstruction<D> reconstruct(const Sections<D>& input, const ReconstructOptions
 
   t = std::chrono::steady_clock::now();
   R.grid = make_grid<D>(R.domain, o.resolution);
+  warn_small_contours<D>(S, R.grid.spacing);
   const std::vector<CellBatch> batches = batch_grid_points<D>(P, R.grid, o.evaluate.threads);
   evaluate_grid<D>(cells, batches, R.grid, 1e-12 * R.domain.diagonal().norm(), o.evaluate, &R.timings.evaluate);
   R.timings.interpolation = seconds_since(t);

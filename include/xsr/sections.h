@@ -37,8 +37,11 @@ Box<D> default_domain(const Sections<D>& s, double scale = 1.1) {
     for (const auto& sec : s.sections) b.extend(sec.origin);
   const Vec<D> c = b.center();
   Vec<D> half = 0.5 * scale * b.sizes();
-  const double minimum = 1e-3 * std::max(half.maxCoeff(), 1.0);
-  half = half.cwiseMax(minimum);   // never a flat domain
+  // Never a flat domain; relative to the contours' size, so that the reconstruction does not
+  // depend on the unit of length. Without contours (only origins) the unit is the coordinates'.
+  const double minimum =
+      half.maxCoeff() > 0.0 ? 1e-3 * half.maxCoeff() : 1e-3 * std::max(1.0, c.cwiseAbs().maxCoeff());
+  half = half.cwiseMax(minimum);
   return Box<D>(c - half, c + half);
 }
 

@@ -149,8 +149,8 @@ Sections<D> sections_from_json(const json& root, const std::string& name) {
     Section<D> sec;
     sec.origin = vector<D>(field(js, "origin", name, where), name, where, "origin");
     const Vec<D> n = vector<D>(field(js, "normal", name, where), name, where, "normal");
-    const double len = n.norm();
-    if (!(len > 0) || !std::isfinite(len)) throw InputError(name, where, "the normal is zero");
+    const double len = n.stableNorm();   // no overflow for huge components
+    if (!(len > 0)) throw InputError(name, where, "the normal is zero");
     sec.normal = n / len;
     const json& jc = field(js, "contours", name, where);
     if (!jc.is_array()) throw InputError(name, where, std::string("\"contours\" must be an array, not ") + jc.type_name());
@@ -363,8 +363,8 @@ Sections<3> parse_csl(const std::string& text, const std::string& name) {
     const long nc = t.count(where, "the number of components");
     Eigen::Vector4d abcd;
     for (int a = 0; a < 4; ++a) abcd[a] = t.real(where, std::string("plane coefficient ") + "ABCD"[a]);
-    const double len = abcd.head<3>().norm();
-    if (!(len > 0) || !std::isfinite(len)) throw InputError(name, where, "the plane's normal (A, B, C) is zero");
+    const double len = abcd.head<3>().stableNorm();   // no overflow for huge coefficients
+    if (!(len > 0)) throw InputError(name, where, "the plane's normal (A, B, C) is zero");
     const Vec<3> n = abcd.head<3>() / len;
     const double d = abcd[3] / len;
 

@@ -9,14 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 #include "xsr/error.h"
+#include "xsr/types.h"
 
 namespace xsr {
-namespace {
-// Larger coordinates are refused: Boost.Geometry's robust predicates rescale them to 64-bit
-// integers and throw boost::numeric::positive_overflow from about 1e19 on.
-constexpr double kMaxWktCoordinate = 1e15;
-}  // namespace
-
 MultiPolygon2 parse_wkt(const std::string& text, const std::string& name) {
   std::size_t b = 0;
   while (b < text.size() && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
@@ -63,7 +58,7 @@ MultiPolygon2 parse_wkt(const std::string& text, const std::string& name) {
         const double x = ring[i].x(), y = ring[i].y();
         const std::string where = "polygon " + std::to_string(p) + ", ring " + std::to_string(r) + ", point " + std::to_string(i);
         if (!std::isfinite(x) || !std::isfinite(y)) throw InputError(name, where, "the coordinates are not finite");
-        if (!(std::abs(x) <= kMaxWktCoordinate && std::abs(y) <= kMaxWktCoordinate))
+        if (!(std::abs(x) <= max_coordinate && std::abs(y) <= max_coordinate))
           throw InputError(name, where, "a coordinate exceeds the supported magnitude of 1e15");
       }
     }

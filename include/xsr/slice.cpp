@@ -86,8 +86,11 @@ std::vector<Section<D>> read_planes(const std::string& path) {
     Section<D> s;
     s.origin = read_vector<D>(p, "origin", path, where);
     const Vec<D> n = read_vector<D>(p, "normal", path, where);
-    if (!(n.norm() > 0)) throw InputError(path, where, "zero normal");
-    s.normal = n.normalized();
+    if (!(s.origin.cwiseAbs().maxCoeff() <= max_coordinate))
+      throw InputError(path, where, "the origin exceeds the supported magnitude of 1e15");
+    const double len = n.stableNorm();   // no overflow for huge components
+    if (!(len > 0)) throw InputError(path, where, "zero normal");
+    s.normal = n / len;
     out.push_back(s);
   }
   return out;

@@ -6,6 +6,11 @@
 
 namespace xsr {
 
+// The largest coordinate magnitude xsr accepts in any input (sections, domains, planes, meshes,
+// WKT shapes): products of a few coordinates stay far from overflow, and Boost.Geometry's WKT
+// validity check stays exact. Larger inputs are refused (rescale them).
+constexpr double max_coordinate = 1e15;
+
 template <int D> using Vec = Eigen::Matrix<double, D, 1>;
 template <int D> using Hyperplane = Eigen::Hyperplane<double, D>;
 template <int D> using Box = Eigen::AlignedBox<double, D>;

@@ -27,23 +27,46 @@ bool finite(const Vec<D>& v) {
   return v.allFinite();
 }
 
+// Every number finite and within max_coordinate; the contours span a length that rounding
+// resolves at their position.
 template <int D>
-void check_finite(const Sections<D>& s, const std::string& file) {
+void check_numbers(const Sections<D>& s, const std::string& file) {
+  const auto too_large = [](const Vec<D>& p) { return !(p.cwiseAbs().maxCoeff() <= max_coordinate); };
+  const std::string limit = "exceeds the supported magnitude of 1e15 (rescale the input)";
+  Box<D> extent;
+  double largest = 0.0;
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
     const Section<D>& S = s.sections[k];
     if (!finite<D>(S.origin)) throw InputError(file, sec(k), "the origin is not finite");
+    if (too_large(S.origin)) throw InputError(file, sec(k), "the origin " + limit);
     if (!finite<D>(S.normal)) throw InputError(file, sec(k), "the normal is not finite");
     if (!(S.normal.norm() > 0)) throw InputError(file, sec(k), "the normal is zero");
     for (std::size_t c = 0; c < S.contours.size(); ++c) {
       const Points<D>& P = S.contours[c];
-      for (Eigen::Index i = 0; i < P.rows(); ++i)
-        if (!P.row(i).allFinite()) throw InputError(file, con(k, c), "point " + std::to_string(i) + " is not finite");
+      for (Eigen::Index i = 0; i < P.rows(); ++i) {
+        const Vec<D> p = P.row(i).transpose();
+        if (!finite<D>(p)) throw InputError(file, con(k, c), "point " + std::to_string(i) + " is not finite");
+        if (too_large(p)) throw InputError(file, con(k, c), "point " + std::to_string(i) + " " + limit);
+        extent.extend(p);
+        largest = std::max(largest, p.cwiseAbs().maxCoeff());
+      }
     }
   }
   if (s.domain) {
     if (!s.domain->min().allFinite() || !s.domain->max().allFinite())
       throw InputError(file, "domain", "the domain is not finite");
+    if (too_large(s.domain->min()) || too_large(s.domain->max())) throw InputError(file, "domain", "a corner " + limit);
     if (s.domain->isEmpty()) throw InputError(file, "domain", "the domain is empty (min exceeds max)");
+  }
+  // Tolerances are relative to the domain's size; below these bounds they fall under the
+  // coordinates' rounding (1e-12 of the largest) or squared lengths underflow (1e-100).
+  // (A span of 0 is left to the per-contour checks, which name the contour.)
+  const double span = extent.isEmpty() ? 0.0 : extent.diagonal().stableNorm();
+  if (span > 0.0 && !(span >= std::max(1e-100, 1e-12 * largest))) {
+    std::ostringstream m;
+    m << "the contours span only " << span << " at coordinates up to " << largest
+      << "; xsr needs a span of at least 1e-100 and 1e-12 of the largest coordinate (rescale or recentre the input)";
+    throw InputError(file, "", m.str());
   }
 }
 
@@ -235,7 +258,7 @@ bool same_contours(const Section<D>& a, const Section<D>& b, double tol) {
 template <int D>
 void validate_sections(const Sections<D>& s, const std::string& file, const ValidationOptions& options) {
   if (s.sections.empty()) throw InputError(file, "", "no sections");
-  check_finite(s, file);
+  check_numbers(s, file);
   const Box<D> dom = s.domain ? *s.domain : default_domain(s);
   const double tol = options.tolerance * dom.diagonal().norm();
   if (s.domain) {   // a user domain must have volume and hold every contour
@@ -275,7 +298,7 @@ void validate_sections(const Sections<D>& s, const std::string& file, const Vali
 template <int D>
 int merge_duplicate_sections(Sections<D>& s, const std::string& file, const ValidationOptions& options) {
   if (s.sections.empty()) return 0;
-  check_finite(s, file);
+  check_numbers(s, file);
   const Box<D> dom = s.domain ? *s.domain : default_domain(s);
   const double tol = options.tolerance * dom.diagonal().norm();
   std::vector<std::size_t> index(s.sections.size());   // position in the file
