@@ -178,4 +178,8 @@ TEST_CASE("3D bad input: exit 2 with file, section and problem") {
   bad(rec(write("count.csl", "CSLC\n1 2\n1 5 1 0 0 1 0\n-1 -1 0\n1 -1 0\n1 1 0\n-1 1 0\n4 1 0 1 2 3\n")),
       {"count.csl", "section 0"});
   bad(rec(write("labels.csl", "CSLC\n1 3\n1 0 0 0 0 1 0\n")), {"labels.csl", "materials"});
+  const std::string flat = write("flat.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0.3 0.3 0\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  bad("eval " + flat + " " + flat, {"flat.off: reference", "zero volume"});
+  bad("eval " + write("far.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e300 0\n3 0 1 2\n") + " " + flat,
+      {"far.off", "vertex 2", "supported magnitude"});
 }

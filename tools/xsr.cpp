@@ -175,17 +175,27 @@ std::string number(double x) {
   return o.str();
 }
 
+// The metrics name the reference's problem ("reference: zero volume"); prefix its path.
+template <class F>
+auto named(const std::string& ref, F metrics) {
+  try {
+    return metrics();
+  } catch (const InputError& e) {
+    throw InputError(ref + ": " + e.what());
+  }
+}
+
 int eval_command(const std::string& ref, const std::string& rec, const std::string& sections) {
   if (extension(ref) == ".wkt") {
     const MultiPolygon2 A = read_wkt(ref), R = read_wkt(rec);
-    Metrics2 m = metrics_2(A, R);
+    const Metrics2 m = named(ref, [&] { return metrics_2(A, R); });
     std::cout << "{\"sym_diff\": " << number(m.sym_diff) << ", \"hausdorff\": " << number(m.hausdorff);
     if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_2(R, read_sections_2(sections)));
     std::cout << "}\n";
     return 0;
   }
   const TriangleMesh A = read_mesh(ref), R = read_mesh(rec);
-  Metrics3 m = metrics_3(A, R);
+  const Metrics3 m = named(ref, [&] { return metrics_3(A, R); });
   std::cout << "{\"volume_ratio\": " << number(m.volume_ratio) << ", \"area_ratio\": " << number(m.area_ratio)
             << ", \"hausdorff\": " << number(m.hausdorff);
   if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_3(R, read_sections_3(sections)));
