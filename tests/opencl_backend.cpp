@@ -4,8 +4,9 @@
 // Tolerance: |opencl - cpu| <= 1e-9 * (1 + max|f_cpu|) at every grid point. Both backends run
 // the same double-precision formulas (mvc_element.h, compiled once as C++ and once as OpenCL C,
 // with FP contraction off on the device) in the same order over the boundary simplices; what
-// remains are last-bit differences of libm (atan2, sin, cos) and of summation order in the
-// final sums, i.e. a few ulps per term amplified at most by the condition of the normalisation.
+// remains are last-bit differences of the device's cos (in the lift; the arctangent is
+// mvc_element.h's own, sqrt and division are correctly rounded on both) and of summation
+// order, i.e. a few ulps per term amplified at most by the condition of the normalisation.
 // Those stay orders of magnitude below 1e-9 relative; a wrong index, a lost simplex or a missing
 // early exit changes the field by far more than that.
 // Positions of extracted vertices: a crossing moves by about (field difference) / |grad F|, and

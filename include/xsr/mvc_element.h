@@ -55,7 +55,7 @@ XSR_CONSTANT double xsr_atan_eighths[9] = {
 
 /* atan2(y, x) in [0, pi/2] for y, x >= 0, not both 0 -- the only case the weights need. Written
  * out rather than taken from the maths library because OpenCL implementations' atan2 is several
- * times slower than glibc's (PoCL: 4x) and because both backends then round identically.
+ * times slower than glibc's (PoCL: 3.5x) and because both backends then round identically.
  * t = min/max in [0, 1]; atan t = atan c + atan r with c = k/8 nearest t and
  * r = (t - c)/(1 + t c), |r| <= 1/16, where the alternating series to r^13 leaves a relative
  * error below r^14/15 = 1e-18. */
