@@ -48,4 +48,5 @@ experiments: build data
 # libFuzzer harnesses (tests/fuzz/): built with clang into build-fuzz/, FUZZ_SECONDS each (150).
 .PHONY: fuzz
 fuzz:
+	@.ci/install-deps clang libclang-rt-14-dev
 	@tests/fuzz/run.sh
