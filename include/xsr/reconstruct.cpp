@@ -83,10 +83,10 @@ void warn_small_contours(const Sections<D>& S, double spacing) {
   for (std::size_t k = 0; k < S.sections.size(); ++k)
     for (std::size_t c = 0; c < S.sections[k].contours.size(); ++c) {
       const Points<D>& P = S.sections[k].contours[c];
+      if (P.rows() == 0) continue;
       const Vec<D> lo = P.colwise().minCoeff().transpose(), hi = P.colwise().maxCoeff().transpose();
-      if (P.rows() && (hi - lo).maxCoeff() < spacing) {
-        if (!small++) first = "section " + std::to_string(k) + ", contour " + std::to_string(c);
-      }
+      if ((hi - lo).maxCoeff() < spacing && !small++)
+        first = "section " + std::to_string(k) + ", contour " + std::to_string(c);
     }
   if (small) {
     std::ostringstream m;
