@@ -7,59 +7,130 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# The library needs Eigen, CGAL, Boost and nlohmann-json; everything else is optional.
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(Boost REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(OpenCL QUIET)
+find_package(CLI11 QUIET)
+find_package(doctest QUIET)
+find_package(benchmark QUIET)
+# The Python module is for the system's Python, where Debian's python3-numpy lives (a python3
+# earlier on PATH, such as a pyenv shim, has neither numpy nor the matching headers).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 QUIET CONFIG)
+
+set(XSR_OPENCL_DEFAULT OFF)
+if(OpenCL_FOUND)
+  set(XSR_OPENCL_DEFAULT ON)
+endif()
+option(XSR_WITH_OPENCL "Build the OpenCL backend (needs an OpenCL ICD loader and headers)" ${XSR_OPENCL_DEFAULT})
+option(XSR_BUILD_TOOLS "Build the xsr command line tool (needs CLI11)" ${CLI11_FOUND})
+option(XSR_BUILD_TESTS "Build the tests (needs doctest and the command line tool)" ${doctest_FOUND})
+option(XSR_BUILD_EXAMPLES "Build the example programs" ON)
+option(XSR_BUILD_PYTHON "Build the Python module into build/python (needs pybind11)" ${pybind11_FOUND})
 option(XSR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(XSR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(XSR_WITH_OPENCL)
+  find_package(OpenCL REQUIRED)
+endif()
 
-find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(CGAL REQUIRED)
-find_package(Boost REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(doctest REQUIRED)
-find_package(OpenCL REQUIRED)
-find_package(Threads REQUIRED)
-find_package(benchmark QUIET)
-
-# The library: libigl style, one algorithm per header, the compiled parts beside it.
-file(GLOB XSR_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/include/xsr/*.cpp)
+# The library: libigl style, one algorithm per header, the compiled parts beside it, the folders
+# in the order of the pipeline (sections, partition, field, interpolate, extract; io, eval).
+file(GLOB_RECURSE XSR_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/include/xsr/*.cpp)
+if(NOT XSR_WITH_OPENCL)
+  list(FILTER XSR_SOURCES EXCLUDE REGEX "evaluate_opencl\\.cpp$")
+endif()
 add_library(xsr STATIC ${XSR_SOURCES})
-target_include_directories(xsr PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(xsr PUBLIC Eigen3::Eigen CGAL::CGAL Boost::boost nlohmann_json::nlohmann_json
-                      Threads::Threads OpenCL::OpenCL)
-target_compile_definitions(xsr PUBLIC CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120)
-include(cmake/embed_kernels.cmake OPTIONAL)
+add_library(xsr::xsr ALIAS xsr)
+set_target_properties(xsr PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME xsr)
+target_include_directories(xsr PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(xsr PUBLIC Eigen3::Eigen Boost::boost Threads::Threads
+                          PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json)
+if(XSR_WITH_OPENCL)
+  target_link_libraries(xsr PRIVATE OpenCL::OpenCL)
+  target_compile_definitions(xsr PRIVATE XSR_WITH_OPENCL CL_HPP_TARGET_OPENCL_VERSION=120
+                                         CL_HPP_MINIMUM_OPENCL_VERSION=120)
+  target_include_directories(xsr PRIVATE ${CMAKE_BINARY_DIR}/generated)
+  include(cmake/embed_kernels.cmake)
+endif()
+
+# Installed: headers, the library and a CMake package (find_package(xsr) + xsr::xsr). The
+# kernels are embedded in the library, so nothing else is needed at run time.
+install(DIRECTORY include/xsr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(TARGETS xsr EXPORT xsrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT xsrTargets NAMESPACE xsr:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/xsr)
+configure_package_config_file(cmake/xsrConfig.cmake.in ${CMAKE_BINARY_DIR}/xsrConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/xsr)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/xsrConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/xsrConfig.cmake ${CMAKE_BINARY_DIR}/xsrConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/xsr)
 
 # The command-line tool: build/bin/xsr
-add_executable(xsr_cli tools/xsr.cpp)
-set_target_properties(xsr_cli PROPERTIES OUTPUT_NAME xsr)
-target_link_libraries(xsr_cli PRIVATE xsr CLI11::CLI11)
+if(XSR_BUILD_TOOLS)
+  find_package(CLI11 REQUIRED)
+  add_executable(xsr_cli tools/xsr.cpp)
+  set_target_properties(xsr_cli PROPERTIES OUTPUT_NAME xsr)
+  target_link_libraries(xsr_cli PRIVATE xsr CLI11::CLI11)
+  install(TARGETS xsr_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
-# Tests mirror the include tree: tests/<stage>.cpp, one ctest entry per file.
-enable_testing()
-file(GLOB XSR_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
-add_executable(xsr_tests ${XSR_TESTS})
-target_link_libraries(xsr_tests PRIVATE xsr doctest::doctest)
-target_compile_definitions(xsr_tests PRIVATE
-  XSR_BINARY="$<TARGET_FILE:xsr_cli>"
-  XSR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  XSR_DATA_DIR="${CMAKE_BINARY_DIR}/data")
-add_dependencies(xsr_tests xsr_cli)
-foreach(t ${XSR_TESTS})
-  get_filename_component(name ${t} NAME_WE)
-  if(NOT name STREQUAL "main")
-    add_test(NAME ${name} COMMAND xsr_tests --source-file=*tests/${name}.cpp)
+# Examples are programs a user can copy.
+if(XSR_BUILD_EXAMPLES)
+  foreach(example examples2d/thesis_2d examples3d/thesis_3d examples2d/reconstruct_lines examples3d/reconstruct_file)
+    get_filename_component(name ${example} NAME)
+    add_executable(${name} ${example}.cpp)
+    target_link_libraries(${name} PRIVATE xsr)
+  endforeach()
+endif()
+
+if(XSR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# Tests mirror the include tree: tests/<stage>/<name>.cpp, one ctest entry per file.
+if(XSR_BUILD_TESTS)
+  find_package(doctest REQUIRED)
+  enable_testing()
+  file(GLOB_RECURSE XSR_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  list(FILTER XSR_TESTS EXCLUDE REGEX "/tests/(fuzz|package|python)/")
+  add_executable(xsr_tests ${XSR_TESTS})
+  target_include_directories(xsr_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(xsr_tests PRIVATE xsr doctest::doctest CGAL::CGAL nlohmann_json::nlohmann_json)
+  target_compile_definitions(xsr_tests PRIVATE
+    XSR_BINARY="$<TARGET_FILE:xsr_cli>"
+    XSR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    XSR_DATA_DIR="${CMAKE_BINARY_DIR}/data"
+    $<$<BOOL:${XSR_WITH_OPENCL}>:XSR_WITH_OPENCL>)
+  add_dependencies(xsr_tests xsr_cli)
+  foreach(t ${XSR_TESTS})
+    file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR}/tests ${t})
+    string(REGEX REPLACE "\\.cpp$" "" name ${rel})
+    if(NOT name STREQUAL "main")
+      add_test(NAME ${name} COMMAND xsr_tests --source-file=*tests/${rel})
+    endif()
+  endforeach()
+  # The installed package: install into the build tree, then configure, build and run a
+  # consumer program against it (tests/package).
+  add_test(NAME package COMMAND ${CMAKE_COMMAND} -DXSR_BUILD=${CMAKE_BINARY_DIR} -DXSR_SOURCE=${CMAKE_SOURCE_DIR}
+                                -P ${CMAKE_SOURCE_DIR}/tests/package/run.cmake)
+  if(XSR_BUILD_PYTHON)
+    add_test(NAME python COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/python/test_xsr.py)
+    set_tests_properties(python PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;XSR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   endif()
-endforeach()
-
-# The thesis's experiments, as programs a user can copy.
-foreach(example examples2d/thesis_2d examples3d/thesis_3d)
-  get_filename_component(name ${example} NAME)
-  add_executable(${name} ${example}.cpp)
-  target_link_libraries(${name} PRIVATE xsr)
-endforeach()
+endif()
 
 if(benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/tools/bench.cpp)
   add_executable(xsr_bench tools/bench.cpp)

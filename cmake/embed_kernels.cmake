@@ -1,5 +1,5 @@
-# Embeds the OpenCL kernels into the binary (DESIGN 2): generates
-# ${CMAKE_BINARY_DIR}/generated/xsr/kernels.h holding include/xsr/mvc_element.h followed by
+# Embeds the OpenCL kernels into the binary (docs/performance.md): generates
+# ${CMAKE_BINARY_DIR}/generated/xsr/kernels.h holding include/xsr/interpolate/mvc_element.h followed by
 # kernels/*.cl as one string, xsr::kernels::source. The per-element mathematics thus comes from
 # the very header the CPU backend includes, so the two cannot drift.
 #
@@ -35,7 +35,7 @@ endif()
 # Configure mode.
 file(GLOB XSR_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
 list(SORT XSR_KERNEL_SOURCES)
-set(XSR_KERNEL_INPUTS ${CMAKE_SOURCE_DIR}/include/xsr/mvc_element.h ${XSR_KERNEL_SOURCES})
+set(XSR_KERNEL_INPUTS ${CMAKE_SOURCE_DIR}/include/xsr/interpolate/mvc_element.h ${XSR_KERNEL_SOURCES})
 set(XSR_KERNELS_HEADER ${CMAKE_BINARY_DIR}/generated/xsr/kernels.h)
 string(REPLACE ";" "|" XSR_KERNEL_INPUTS_ARG "${XSR_KERNEL_INPUTS}")
 add_custom_command(

@@ -14,15 +14,15 @@
 #include <iostream>
 #include <string>
 
-#include "xsr/marching_squares.h"
-#include "xsr/mesh_io.h"
-#include "xsr/metrics.h"
+#include "xsr/extract/marching_squares.h"
+#include "xsr/io/mesh_io.h"
+#include "xsr/eval/metrics.h"
 #include "xsr/reconstruct.h"
-#include "xsr/sections_io.h"
-#include "xsr/shape_wkt.h"
-#include "xsr/shapes_2.h"
-#include "xsr/slice.h"
-#include "xsr/write_svg.h"
+#include "xsr/io/sections_io.h"
+#include "xsr/io/shape_wkt.h"
+#include "xsr/eval/shapes_2.h"
+#include "xsr/eval/slice.h"
+#include "xsr/io/write_svg.h"
 
 using namespace xsr;
 

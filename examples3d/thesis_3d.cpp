@@ -14,12 +14,12 @@
 #include <iostream>
 #include <string>
 
-#include "xsr/marching_cubes.h"
-#include "xsr/mesh_io.h"
-#include "xsr/metrics.h"
+#include "xsr/extract/marching_cubes.h"
+#include "xsr/io/mesh_io.h"
+#include "xsr/eval/metrics.h"
 #include "xsr/reconstruct.h"
-#include "xsr/sections_io.h"
-#include "xsr/slice.h"
+#include "xsr/io/sections_io.h"
+#include "xsr/eval/slice.h"
 
 using namespace xsr;
 

@@ -1,5 +1,5 @@
 /* Hermite mean value interpolation of one cell's boundary data at a batch of points
- * (DESIGN 1.3), the OpenCL twin of hermite_mvc.h: the same loop over boundary simplices, the
+ * (docs/method.md), the OpenCL twin of hermite_mvc.h: the same loop over boundary simplices, the
  * same per-element functions (mvc_element.h, prepended to this file at build time), the same
  * order of summation, so both backends compute the same double-precision formulas.
  *

@@ -2,7 +2,7 @@
 #pragma once
 #include <cmath>
 #include <random>
-#include "xsr/sections.h"
+#include "xsr/sections/sections.h"
 
 namespace xsr::test {
 

@@ -13,13 +13,13 @@
 
 #include "analytic_sections.h"
 #include "mesh_checks.h"
-#include "xsr/error.h"
-#include "xsr/marching_cubes.h"
-#include "xsr/marching_squares.h"
-#include "xsr/metrics.h"
+#include "xsr/core/error.h"
+#include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/marching_squares.h"
+#include "xsr/eval/metrics.h"
 #include "xsr/reconstruct.h"
-#include "xsr/slice.h"
-#include "xsr/validate_sections.h"
+#include "xsr/eval/slice.h"
+#include "xsr/sections/validate_sections.h"
 
 using namespace xsr;
 

@@ -2,7 +2,7 @@
 #pragma once
 #include <map>
 #include <set>
-#include "xsr/types.h"
+#include "xsr/core/types.h"
 
 namespace xsr::test {
 

@@ -3,12 +3,12 @@
 
 #include "analytic_sections.h"
 #include "mesh_checks.h"
-#include "xsr/marching_cubes.h"
-#include "xsr/marching_squares.h"
-#include "xsr/metrics.h"
+#include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/marching_squares.h"
+#include "xsr/eval/metrics.h"
 #include "xsr/reconstruct.h"
-#include "xsr/shapes_2.h"
-#include "xsr/slice.h"
+#include "xsr/eval/shapes_2.h"
+#include "xsr/eval/slice.h"
 
 using namespace xsr;
 

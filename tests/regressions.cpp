@@ -6,11 +6,11 @@
 #include <exception>
 #include <functional>
 #include <string>
-#include "xsr/error.h"
+#include "xsr/core/error.h"
 #include "xsr/reconstruct.h"
-#include "xsr/sections_io.h"
-#include "xsr/shape_wkt.h"
-#include "xsr/validate_sections.h"
+#include "xsr/io/sections_io.h"
+#include "xsr/io/shape_wkt.h"
+#include "xsr/sections/validate_sections.h"
 
 using namespace xsr;
 

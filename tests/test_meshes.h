@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 #include <vector>
-#include "xsr/mean_value_coordinates.h"
+#include "xsr/interpolate/mean_value_coordinates.h"
 
 namespace xsr::test {
 

@@ -16,14 +16,14 @@
 #include <memory>
 #include <string>
 
-#include "xsr/cell_boundaries.h"
-#include "xsr/error.h"
-#include "xsr/evaluate_grid.h"
-#include "xsr/mesh_io.h"
-#include "xsr/opencl_backend.h"
-#include "xsr/partition_domain.h"
+#include "xsr/partition/cell_boundaries.h"
+#include "xsr/core/error.h"
+#include "xsr/interpolate/evaluate_grid.h"
+#include "xsr/io/mesh_io.h"
+#include "xsr/interpolate/opencl_backend.h"
+#include "xsr/partition/partition_domain.h"
 #include "xsr/reconstruct.h"
-#include "xsr/slice.h"
+#include "xsr/eval/slice.h"
 
 using namespace xsr;
 

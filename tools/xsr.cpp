@@ -13,19 +13,19 @@
 #include <iostream>
 #include <sstream>
 
-#include "xsr/error.h"
-#include "xsr/marching_cubes.h"
-#include "xsr/marching_squares.h"
-#include "xsr/mesh_io.h"
-#include "xsr/metrics.h"
-#include "xsr/opencl_backend.h"
+#include "xsr/core/error.h"
+#include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/marching_squares.h"
+#include "xsr/io/mesh_io.h"
+#include "xsr/eval/metrics.h"
+#include "xsr/interpolate/opencl_backend.h"
 #include "xsr/reconstruct.h"
-#include "xsr/sections_io.h"
-#include "xsr/shape_wkt.h"
-#include "xsr/slice.h"
-#include "xsr/validate_sections.h"
-#include "xsr/write_nrrd.h"
-#include "xsr/write_svg.h"
+#include "xsr/io/sections_io.h"
+#include "xsr/io/shape_wkt.h"
+#include "xsr/eval/slice.h"
+#include "xsr/sections/validate_sections.h"
+#include "xsr/io/write_nrrd.h"
+#include "xsr/io/write_svg.h"
 
 using namespace xsr;
 

@@ -4,80 +4,41 @@
 #include <cmath>
 #include <sstream>
 
-#include "xsr/error.h"
+#include "xsr/core/error.h"
+#include "xsr/core/planar.h"
+#include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/marching_squares.h"
+#include "xsr/field/boundary_field.h"
+#include "xsr/interpolate/evaluate_grid.h"
+#include "xsr/partition/cell_boundaries.h"
+#include "xsr/partition/partition_domain.h"
+#include "xsr/sections/validate_sections.h"
 
 namespace xsr {
 namespace {
-// Consecutive contour points closer than validate_sections's tolerance count once (it warns
-// about them): drop the repeats here, so the face meshes never see two coincident vertices.
-template <int D>
-Sections<D> without_repeated_points(const Sections<D>& S, double tol) {
-  Sections<D> out = S;
-  if constexpr (D == 3)
-    for (auto& sec : out.sections)
-      for (auto& c : sec.contours) {
-        std::vector<int> keep;
-        for (int i = 0; i < c.rows(); ++i)
-          if (keep.empty() || (c.row(i) - c.row(keep.back())).norm() > tol) keep.push_back(i);
-        while (keep.size() > 1 && (c.row(keep.back()) - c.row(keep.front())).norm() <= tol) keep.pop_back();
-        Points<D> p(keep.size(), D);
-        for (std::size_t i = 0; i < keep.size(); ++i) p.row(i) = c.row(keep[i]);
-        c = p;
-      }
-  return out;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-}  // namespace
 
-std::string Timings::to_json(const std::string& extra) const {
-  std::ostringstream o;
-  o << "{\"partition\": " << partition << ", \"face_meshes\": " << face_meshes << ", \"field\": " << field
-    << ", \"interpolation\": " << interpolation << ", \"extraction\": " << extraction << ", \"total\": " << total
-    << ", \"cells\": " << cells << ", \"boundary_vertices\": " << boundary_vertices
-    << ", \"boundary_simplices\": " << boundary_simplices << ", \"grid_points\": " << evaluate.points
-    << ", \"pairs\": " << evaluate.pairs << ", \"pairs_per_second\": "
-    << (interpolation > 0 ? double(evaluate.pairs) / interpolation : 0.0) << ", \"threads\": " << evaluate.threads
-    << ", \"device\": \"" << evaluate.device << "\"" << extra << "}";
-  return o.str();
+// Collects every warning into `list` and passes it on to the caller's callback.
+WarningCallback collect(std::vector<std::string>& list, const WarningCallback& user) {
+  return [&list, user](const std::string& m) {
+    list.push_back(m);
+    if (user) user(m);
+  };
 }
 
 template <int D>
-double grid_memory(const Box<D>& domain, int resolution) {
-  const Vec<D> sz = domain.sizes();
-  const double spacing = sz.maxCoeff() / double(resolution - 1);
-  double n = 1.0;
-  for (int a = 0; a < D; ++a) n *= std::floor(sz[a] / spacing + 1e-9) + 1.0;
-  // values (8 bytes) + the cell of each point during batching (4) + its index in a batch (8)
-  return n * 20.0;
-}
-
-namespace {
-
-[[noreturn]] void bad_option(const char* option, const std::string& problem, double got) {
-  std::ostringstream m;
-  m << problem << ", got " << got;
-  throw InputError("", option, m.str());
-}
-
-// Every option a caller can get wrong is refused by name, before any work: none is silently
-// replaced by a default.
-void check_options(const ReconstructOptions& o) {
-  if (o.resolution < 2) bad_option("--resolution", "must be an integer of at least 2", o.resolution);
-  if (!(o.domain_scale >= 1.0) || !std::isfinite(o.domain_scale))
-    bad_option("--domain-scale", "must be a finite number of at least 1", o.domain_scale);
-  if (!(o.max_memory > 0.0)) bad_option("--max-memory", "must be a positive number of MiB", o.max_memory / double(1 << 20));
-  if (o.evaluate.threads < 0 || o.evaluate.threads > 1024)
-    bad_option("--threads", "must be between 0 (every core) and 1024", o.evaluate.threads);
-  const double h = o.face_mesh.spacing;
-  if (!(h >= 0.0) || !std::isfinite(h)) bad_option("--spacing", "must be a finite length, or 0 for automatic", h);
+bool has_contours(const Sections<D>& S) {
+  for (const auto& s : S.sections)
+    if (!s.contours.empty()) return true;
+  return false;
 }
 
 // Contours narrower than the grid spacing fall between samples and may vanish: say so.
 template <int D>
-void warn_small_contours(const Sections<D>& S, double spacing) {
+void warn_small_contours(const Sections<D>& S, double spacing, const WarningCallback& warn) {
   std::size_t small = 0;
   std::string first;
   for (std::size_t k = 0; k < S.sections.size(); ++k)
@@ -91,64 +52,153 @@ void warn_small_contours(const Sections<D>& S, double spacing) {
   if (small) {
     std::ostringstream m;
     m << small << " contour(s) (the first: " << first << ") are narrower than the grid spacing " << spacing
-      << " and may vanish from the result; raise --resolution";
+      << " and may vanish from the result; raise the resolution";
     warn(m.str());
   }
 }
 
+// V (#V by 2) and E (#E by 2) of the polygons' rings, each ring's closing point not repeated.
+void curves_of(Extracted<2>& out) {
+  std::vector<Eigen::Vector2d> V;
+  std::vector<Eigen::Vector2i> E;
+  auto add_ring = [&](const auto& ring) {
+    const int n = int(ring.size()) - 1, first = int(V.size());
+    for (int i = 0; i < n; ++i) {
+      V.emplace_back(ring[i].x(), ring[i].y());
+      E.emplace_back(first + i, first + (i + 1) % n);
+    }
+  };
+  for (const auto& poly : out.polygons) {
+    add_ring(poly.outer());
+    for (const auto& hole : poly.inners()) add_ring(hole);
+  }
+  out.V.resize(V.size(), 2);
+  out.E.resize(E.size(), 2);
+  for (std::size_t i = 0; i < V.size(); ++i) out.V.row(i) = V[i].transpose();
+  for (std::size_t i = 0; i < E.size(); ++i) out.E.row(i) = E[i].transpose();
+}
+
 }  // namespace
 
+std::string Timings::to_json() const {
+  std::ostringstream o;
+  o << "{\"partition\": " << partition << ", \"face_meshes\": " << face_meshes << ", \"field\": " << field
+    << ", \"interpolation\": " << interpolation << ", \"extraction\": " << extraction << ", \"total\": " << total
+    << ", \"cells\": " << cells << ", \"boundary_vertices\": " << boundary_vertices
+    << ", \"boundary_simplices\": " << boundary_simplices << ", \"grid_points\": " << evaluate.points
+    << ", \"pairs\": " << evaluate.pairs << ", \"pairs_per_second\": "
+    << (interpolation > 0 ? double(evaluate.pairs) / interpolation : 0.0) << ", \"threads\": " << evaluate.threads
+    << ", \"device\": \"" << evaluate.device << "\"}";
+  return o.str();
+}
+
 template <int D>
-Reconstruction<D> reconstruct(const Sections<D>& input, const ReconstructOptions& o) {
+double grid_memory(const Box<D>& domain, int resolution) {
+  const Vec<D> sz = domain.sizes();
+  const double spacing = sz.maxCoeff() / double(resolution - 1);
+  double n = 1.0;
+  for (int a = 0; a < D; ++a) n *= std::floor(sz[a] / spacing + 1e-9) + 1.0;
+  // values (8 bytes) + the cell of each point during batching (4) + its index in a batch (8)
+  return n * 20.0;
+}
+
+template <int D>
+Result<D> sample_field(const Sections<D>& input, const Options& o) {
   const auto t_start = std::chrono::steady_clock::now();
-  Reconstruction<D> R;
+  Result<D> R;
+  const WarningCallback warn = collect(R.warnings, o.warning);
   check_options(o);
   R.domain = input.domain ? *input.domain : default_domain(input, o.domain_scale);
   // A finer face mesh has over 1e4 vertices along each side of a face: hours, not a better shape.
   const double diagonal = R.domain.diagonal().norm();
-  if (o.face_mesh.spacing > 0.0 && o.face_mesh.spacing < 1e-4 * diagonal)
-    bad_option("--spacing", "must be at least 1e-4 of the domain's diagonal (" + std::to_string(diagonal) + ")",
-               o.face_mesh.spacing);
-  const Sections<D> S = without_repeated_points(input, 1e-6 * R.domain.diagonal().norm());
+  if (o.spacing > 0.0 && o.spacing < 1e-4 * diagonal) {
+    std::ostringstream m;
+    m << "must be at least 1e-4 of the domain's diagonal (" << diagonal << "), got " << o.spacing;
+    throw InputError("", "spacing", m.str());
+  }
+  // Consecutive contour points closer than the plane tolerance count once (validate_sections
+  // warns about them): the face meshes never see two coincident vertices.
+  Sections<D> S = input;
+  if constexpr (D == 3)
+    for (auto& sec : S.sections)
+      for (auto& c : sec.contours) c = without_repeated_points(c, o.plane_tolerance * diagonal);
   const double bytes = grid_memory(R.domain, o.resolution);
-  if (!(bytes <= o.max_memory)) {
+  if (!(bytes <= o.max_memory_mib * double(1 << 20))) {
     std::ostringstream m;
     m << "a grid of resolution " << o.resolution << " would need about " << bytes / double(1 << 20)
-      << " MiB, over the limit of " << o.max_memory / double(1 << 20) << " MiB (--max-memory)";
-    throw InputError("", "--resolution", m.str());
+      << " MiB, over the limit of " << o.max_memory_mib << " MiB (max_memory_mib)";
+    throw InputError("", "resolution", m.str());
   }
 
   auto t = std::chrono::steady_clock::now();
   std::vector<Hyperplane<D>> cuts;
   for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
-  const Partition<D> P = partition_domain<D>(R.domain, cuts, o.partition);
+  const Partition<D> P = partition_domain<D>(R.domain, cuts, o);
   R.timings.partition = seconds_since(t);
   R.timings.cells = int(P.cells.size());
 
   t = std::chrono::steady_clock::now();
-  const CellBoundaries<D> B = mesh_cell_boundaries<D>(P, S, o.face_mesh);
+  const CellBoundaries<D> B = mesh_cell_boundaries<D>(P, S, o, warn);
   R.timings.face_meshes = seconds_since(t);
   R.timings.boundary_vertices = std::int64_t(B.vertices.size());
   for (const auto& c : B.cells) R.timings.boundary_simplices += std::int64_t(c.size());
 
   t = std::chrono::steady_clock::now();
-  const BoundaryField<D> field = boundary_field<D>(P, B, S, o.field);
+  const BoundaryField<D> field = boundary_field<D>(P, B, S, o, warn);
   const std::vector<CellBoundary<D>> cells = cell_boundaries_with_field<D>(B, field);
   R.timings.field = seconds_since(t);
 
   t = std::chrono::steady_clock::now();
   R.grid = make_grid<D>(R.domain, o.resolution);
-  warn_small_contours<D>(S, R.grid.spacing);
-  const std::vector<CellBatch> batches = batch_grid_points<D>(P, R.grid, o.evaluate.threads);
-  evaluate_grid<D>(cells, batches, R.grid, 1e-12 * R.domain.diagonal().norm(), o.evaluate, &R.timings.evaluate);
+  warn_small_contours<D>(S, R.grid.spacing, warn);
+  const std::vector<CellBatch> batches = batch_grid_points<D>(P, R.grid, o.threads);
+  evaluate_grid<D>(cells, batches, R.grid, 1e-12 * diagonal, o, &R.timings.evaluate);
   R.timings.interpolation = seconds_since(t);
   R.timings.total = seconds_since(t_start);
   return R;
 }
 
+template <int D>
+Result<D> reconstruct(const Sections<D>& input, const Options& o) {
+  check_options(o);
+  std::vector<std::string> early;
+  const WarningCallback warn = collect(early, o.warning);
+  Sections<D> S = input;
+  merge_duplicate_sections<D>(S, S.source, o, warn);
+  validate_sections<D>(S, S.source, o, warn);
+  Result<D> R = sample_field<D>(S, o);
+  R.warnings.insert(R.warnings.begin(), early.begin(), early.end());
+  const WarningCallback later = collect(R.warnings, o.warning);
+
+  const auto t = std::chrono::steady_clock::now();
+  bool empty = false;
+  if constexpr (D == 2) {
+    R.polygons = marching_squares(R.grid, 0.0, later);
+    curves_of(R);
+    empty = R.polygons.empty();
+  } else {
+    const TriangleMesh m = marching_cubes(R.grid);
+    R.V = m.V;
+    R.F = m.F;
+    R.N = m.N;
+    empty = m.F.rows() == 0;
+  }
+  R.timings.extraction = seconds_since(t);
+  R.timings.total += R.timings.extraction;
+  if (empty && has_contours(S)) {
+    std::ostringstream m;
+    m << "the reconstruction is empty although the sections have contours: the grid (spacing " << R.grid.spacing
+      << ") is too coarse for them; raise the resolution";
+    later(m.str());
+  }
+  return R;
+}
+
 template double grid_memory<2>(const Box<2>&, int);
 template double grid_memory<3>(const Box<3>&, int);
-template Reconstruction<2> reconstruct<2>(const Sections<2>&, const ReconstructOptions&);
-template Reconstruction<3> reconstruct<3>(const Sections<3>&, const ReconstructOptions&);
+template Result<2> sample_field<2>(const Sections<2>&, const Options&);
+template Result<3> sample_field<3>(const Sections<3>&, const Options&);
+template Result<2> reconstruct<2>(const Sections<2>&, const Options&);
+template Result<3> reconstruct<3>(const Sections<3>&, const Options&);
 
 }  // namespace xsr

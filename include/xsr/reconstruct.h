@@ -1,49 +1,70 @@
-// The whole method up to the sampled field (DESIGN 1): partition the domain, mesh the cell
-// boundaries, give their vertices values and gradients, interpolate on the grid. The zero level
-// set of the result is the reconstruction (marching_squares / marching_cubes).
+// The whole method in one call: merge sections given twice, validate, partition the domain,
+// mesh the cell faces, give their vertices values and gradients, interpolate on the grid, and
+// extract the zero level set (docs/method.md).
 #pragma once
+#include <cstdint>
 #include <string>
-#include "xsr/boundary_field.h"
-#include "xsr/evaluate_grid.h"
-#include "xsr/grid.h"
+#include <vector>
+#include <Eigen/Core>
+#include "xsr/core/geometry_2.h"
+#include "xsr/core/grid.h"
+#include "xsr/options.h"
+#include "xsr/sections/sections.h"
 
 namespace xsr {
 
-// reconstruct<D> refuses (InputError naming the option) a resolution below 2, a domain_scale
-// below 1, a max_memory that is not positive, threads outside [0, 1024], and a spacing that is
-// negative, not finite or finer than 1e-4 of the domain's diagonal.
-struct ReconstructOptions {
-  int resolution = 128;                  // grid samples along the domain's longest side
-  double domain_scale = 1.1;             // Ω: the contours' box scaled by this about its centre
-  double max_memory = 8.0 * (1ull << 30);  // bytes the grid may take; larger grids are refused
-  FieldOptions field;                    // sdf | chi | local, gradient choice
-  FaceMeshOptions face_mesh;             // face-mesh spacing
-  PartitionOptions partition;            // on-hyperplane tolerance
-  EvaluateOptions evaluate;              // interpolation, backend, threads, progress
+// What the evaluator did.
+struct EvaluateStats {
+  std::int64_t points = 0;   // grid points evaluated
+  std::int64_t pairs = 0;    // (point, boundary simplex) pairs evaluated
+  int threads = 0;           // CPU threads, or the OpenCL device's compute units
+  std::string device;        // what evaluated them
 };
 
+// Seconds per stage, and the sizes that explain them.
 struct Timings {
   double partition = 0, face_meshes = 0, field = 0, interpolation = 0, extraction = 0, total = 0;
   int cells = 0;
   std::int64_t boundary_vertices = 0, boundary_simplices = 0;
   EvaluateStats evaluate;
-  std::string to_json(const std::string& extra = "") const;   // one JSON object
+  std::string to_json() const;   // one JSON object
+};
+
+// The extracted shape: a closed curve (D = 2) or surface (D = 3).
+template <int D> struct Extracted;
+template <> struct Extracted<3> {
+  Eigen::MatrixXd V;   // #V by 3 vertex positions
+  Eigen::MatrixXi F;   // #F by 3 triangles, counter-clockwise seen from outside
+  Eigen::MatrixXd N;   // #V by 3 unit outward vertex normals (central differences of the field)
+};
+template <> struct Extracted<2> {
+  Eigen::MatrixXd V;         // #V by 2 vertex positions
+  Eigen::MatrixXi E;         // #E by 2 boundary edges, the interior on their left
+  MultiPolygon2 polygons;    // the same curves as valid polygons with holes
 };
 
 template <int D>
-struct Reconstruction {
-  Box<D> domain;
-  Grid<D> grid;                          // the sampled field F (f >= 0 inside)
+struct Result : Extracted<D> {
+  Box<D> domain;                      // Ω, the box that was partitioned and sampled
+  Grid<D> grid;                       // the sampled field F (F >= 0 inside), x fastest
   Timings timings;
+  std::vector<std::string> warnings;  // every warning of the run, in order
 };
 
-// Memory the grid for these options would take, in bytes (checked before anything is allocated).
+// Runs the whole method. Throws InputError (naming the section, or the option as in Options)
+// for invalid sections or options; warnings go to options.warning as they arise and all of them
+// to Result::warnings.
+template <int D>
+Result<D> reconstruct(const Sections<D>& sections, const Options& options = {});
+
+// The field only (no merging, validation or extraction), for callers who checked the sections
+// themselves: the result's V, F, E stay empty.
+template <int D>
+Result<D> sample_field(const Sections<D>& sections, const Options& options = {});
+
+// Memory the grid of this resolution over `domain` would take, in bytes (checked against
+// Options::max_memory_mib before anything is allocated).
 template <int D>
 double grid_memory(const Box<D>& domain, int resolution);
-
-// Validates nothing (see validate_sections); throws InputError for a bad resolution or a grid
-// over options.max_memory.
-template <int D>
-Reconstruction<D> reconstruct(const Sections<D>& sections, const ReconstructOptions& options = {});
 
 }  // namespace xsr

@@ -3,7 +3,7 @@
 #pragma once
 #include <cstdio>
 #include <cstdlib>
-#include "xsr/error.h"
+#include "xsr/core/error.h"
 
 namespace xsr_fuzz {
 

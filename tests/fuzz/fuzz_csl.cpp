@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 #include "fuzz_common.h"
-#include "xsr/sections_io.h"
-#include "xsr/validate_sections.h"
+#include "xsr/io/sections_io.h"
+#include "xsr/sections/validate_sections.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   xsr_fuzz::silence_warnings();

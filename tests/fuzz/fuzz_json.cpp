@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string>
 #include "fuzz_common.h"
-#include "xsr/sections_io.h"
-#include "xsr/validate_sections.h"
+#include "xsr/io/sections_io.h"
+#include "xsr/sections/validate_sections.h"
 
 namespace {
 

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 #include "fuzz_common.h"
-#include "xsr/marching_cubes.h"
-#include "xsr/marching_squares.h"
-#include "xsr/opencl_backend.h"
+#include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/marching_squares.h"
+#include "xsr/interpolate/opencl_backend.h"
 #include "xsr/reconstruct.h"
-#include "xsr/sections_io.h"
-#include "xsr/validate_sections.h"
+#include "xsr/io/sections_io.h"
+#include "xsr/sections/validate_sections.h"
 
 namespace xsr {
 // The harness never asks for the OpenCL backend; this stands in for opencl_backend.cpp so the

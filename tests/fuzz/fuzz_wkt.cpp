@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 #include "fuzz_common.h"
-#include "xsr/shape_wkt.h"
+#include "xsr/io/shape_wkt.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   xsr_fuzz::silence_warnings();

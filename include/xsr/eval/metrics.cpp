@@ -1,0 +1,215 @@
+#include "xsr/eval/metrics.h"
+
+#include <CGAL/AABB_segment_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_slicer.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "xsr/core/error.h"
+#include "xsr/eval/surface_mesh.h"
+#include "xsr/eval/slice.h"
+
+namespace xsr {
+namespace {
+
+using K = SurfaceKernel;
+using Mesh = SurfaceMesh;
+namespace PMP = CGAL::Polygon_mesh_processing;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Mesh nonempty_surface_mesh(const TriangleMesh& m, const char* what) {
+  if (m.F.rows() == 0) throw InputError("", what, "empty mesh");
+  return xsr::to_surface_mesh(m, what);
+}
+
+// In-hyperplane distance from p (on the hyperplane with unit normal n) to the boundary of
+// box ∩ hyperplane: the box is an intersection of half-spaces, so it is the smallest slack,
+// each measured along the hyperplane (|e_a projected| = sqrt(1 - n_a²)). 0 outside the box.
+template <int D>
+double depth_in_domain(const Vec<D>& p, const Vec<D>& n, const Box<D>& box) {
+  double d = kInf;
+  for (int a = 0; a < D; ++a) {
+    const double c = std::sqrt(std::max(0.0, 1.0 - n[a] * n[a]));
+    if (c < 1e-12) continue;  // that side is parallel to the hyperplane
+    d = std::min({d, (p[a] - box.min()[a]) / c, (box.max()[a] - p[a]) / c});
+  }
+  return std::max(0.0, d);
+}
+
+void boundary_points(const MultiPolygon2& shape, double step, bg::model::multi_point<Point2>& out) {
+  auto add = [&](const Polygon2::ring_type& r) {
+    Polygon2::ring_type d;
+    bg::densify(r, d, step);
+    out.insert(out.end(), d.begin(), d.end());
+  };
+  for (const auto& p : shape) {
+    add(p.outer());
+    for (const auto& h : p.inners()) add(h);
+  }
+}
+
+using Segments3 = std::vector<K::Segment_3>;
+using SegmentTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, Segments3::const_iterator>>>;
+
+std::vector<K::Point_3> sample(const Segments3& segs, double step) {
+  std::vector<K::Point_3> out;
+  for (const auto& s : segs) {
+    const int n = std::max(1, int(std::ceil(std::sqrt(s.squared_length()) / step)));
+    for (int i = 0; i < n; ++i) out.push_back(s.source() + (s.to_vector() * (double(i) / n)));
+    out.push_back(s.target());
+  }
+  return out;
+}
+
+// max over samples of a of the distance to the segments of b.
+double directed(const std::vector<K::Point_3>& a, const Segments3& b) {
+  SegmentTree tree(b.begin(), b.end());
+  tree.accelerate_distance_queries();
+  double d2 = 0;
+  for (const auto& p : a) d2 = std::max(d2, tree.squared_distance(p));
+  return std::sqrt(d2);
+}
+
+}  // namespace
+
+Metrics2 metrics_2(const MultiPolygon2& reference, const MultiPolygon2& reconstruction) {
+  Metrics2 m;
+  const double area = bg::area(reference);
+  if (!(area > 0)) throw InputError("", "reference", "zero area");
+  MultiPolygon2 sd;
+  bg::sym_difference(reference, reconstruction, sd);
+  m.sym_diff = bg::area(sd) / area;
+
+  bg::model::box<Point2> bb;
+  bg::envelope(reference, bb);
+  const double diag = bg::distance(bb.min_corner(), bb.max_corner());
+  bg::model::multi_point<Point2> a, b;
+  boundary_points(reference, 1e-3 * diag, a);
+  boundary_points(reconstruction, 1e-3 * diag, b);
+  if (b.empty()) {
+    m.hausdorff = kInf;
+  } else {
+    m.hausdorff = std::max(bg::discrete_hausdorff_distance(a, b), bg::discrete_hausdorff_distance(b, a)) / diag;
+  }
+  return m;
+}
+
+double section_error_2(const MultiPolygon2& reconstruction, const Sections<2>& s) {
+  const Box<2> dom = s.domain ? *s.domain : default_domain(s);
+  double err = 0;
+  for (std::size_t li = 0; li < s.sections.size(); ++li) {
+    const Section<2>& sec = s.sections[li];
+    const Vec<2> n = sec.normal.normalized(), t(-n.y(), n.x());
+    // The line's chord through the domain, as parameters along t from the origin.
+    double lo = -kInf, hi = kInf;
+    for (int a = 0; a < 2; ++a) {
+      if (std::abs(t[a]) < 1e-15) {
+        if (sec.origin[a] < dom.min()[a] || sec.origin[a] > dom.max()[a]) lo = kInf;
+        continue;
+      }
+      double u = (dom.min()[a] - sec.origin[a]) / t[a], v = (dom.max()[a] - sec.origin[a]) / t[a];
+      if (u > v) std::swap(u, v);
+      lo = std::max(lo, u);
+      hi = std::min(hi, v);
+    }
+    std::vector<double> er, es;
+    if (lo < hi) {
+      Section<2> line;
+      line.origin = sec.origin;
+      line.normal = n;
+      const Sections<2> cut = slice_polygon(reconstruction, {line});
+      for (const auto& c : cut.sections[0].contours) {
+        const double a = std::max(lo, t.dot(c.row(0).transpose() - sec.origin));
+        const double b = std::min(hi, t.dot(c.row(1).transpose() - sec.origin));
+        if (a < b) er.insert(er.end(), {a, b});
+      }
+    }
+    for (const auto& c : sec.contours)
+      for (int k = 0; k < c.rows(); ++k) es.push_back(t.dot(c.row(k).transpose() - sec.origin));
+    double e = 0;
+    if (er.empty() != es.empty()) {
+      for (double x : er.empty() ? es : er) e = std::max(e, depth_in_domain<2>(sec.origin + x * t, n, dom));
+    } else {
+      auto dir = [](const std::vector<double>& p, const std::vector<double>& q) {
+        double d = 0;
+        for (double x : p) {
+          double m = kInf;
+          for (double y : q) m = std::min(m, std::abs(x - y));
+          d = std::max(d, m);
+        }
+        return d;
+      };
+      e = std::max(dir(er, es), dir(es, er));
+    }
+    err = std::max(err, e);
+  }
+  return err;
+}
+
+Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruction, const WarningCallback& warn) {
+  const Mesh o = nonempty_surface_mesh(reference, "reference");
+  const Mesh r = nonempty_surface_mesh(reconstruction, "reconstruction");
+  Metrics3 m;
+  const double ao = PMP::area(o), ar = PMP::area(r);
+  if (!(ao > 0)) throw InputError("", "reference", "zero surface area");
+  m.area_ratio = ar / ao;
+  if (!CGAL::is_closed(o)) {
+    warn("reference mesh is not closed: no volume ratio");
+  } else if (!CGAL::is_closed(r)) {
+    warn("reconstruction mesh is not closed: no volume ratio");
+  } else {
+    const double vo = PMP::volume(o);
+    if (!(std::abs(vo) > 0)) throw InputError("", "reference", "zero volume");
+    m.volume_ratio = PMP::volume(r) / vo;
+  }
+  const double diag = (reference.V.colwise().maxCoeff() - reference.V.colwise().minCoeff()).norm();
+  const double h = 2e-3 * diag;
+  auto np = [&](double area) {
+    const auto n = std::size_t(std::clamp(area / (h * h), 1000.0, 2e5));
+    return CGAL::parameters::number_of_points_on_faces(n).random_seed(0);
+  };
+  m.hausdorff = PMP::approximate_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(o, r, np(ao), np(ar)) / diag;
+  return m;
+}
+
+double section_error_3(const TriangleMesh& reconstruction, const Sections<3>& s) {
+  const Box<3> dom = s.domain ? *s.domain : default_domain(s);
+  const double step = 1e-3 * dom.diagonal().norm();
+  const Mesh r = nonempty_surface_mesh(reconstruction, "reconstruction");
+  CGAL::Polygon_mesh_slicer<Mesh, K> slicer(r);
+  auto pt = [](const Eigen::RowVector3d& p) { return K::Point_3(p.x(), p.y(), p.z()); };
+  double err = 0;
+  for (std::size_t pi = 0; pi < s.sections.size(); ++pi) {
+    const Section<3>& sec = s.sections[pi];
+    const Eigen::Vector3d n = sec.normal.normalized();
+    std::vector<std::vector<K::Point_3>> polylines;
+    slicer(K::Plane_3(n.x(), n.y(), n.z(), -n.dot(sec.origin)), std::back_inserter(polylines));
+    Segments3 sr, ss;
+    for (const auto& pl : polylines)
+      for (std::size_t i = 0; i + 1 < pl.size(); ++i)
+        if (pl[i] != pl[i + 1]) sr.emplace_back(pl[i], pl[i + 1]);
+    for (const auto& c : sec.contours)
+      for (Eigen::Index i = 0; i < c.rows(); ++i) {
+        const K::Point_3 a = pt(c.row(i)), b = pt(c.row((i + 1) % c.rows()));
+        if (a != b) ss.emplace_back(a, b);
+      }
+    double e = 0;
+    if (sr.empty() != ss.empty()) {
+      for (const auto& p : sample(sr.empty() ? ss : sr, step))
+        e = std::max(e, depth_in_domain<3>(Eigen::Vector3d(p.x(), p.y(), p.z()), n, dom));
+    } else if (!sr.empty()) {
+      e = std::max(directed(sample(sr, step), ss), directed(sample(ss, step), sr));
+    }
+    err = std::max(err, e);
+  }
+  return err;
+}
+
+}  // namespace xsr

@@ -1,0 +1,262 @@
+#include "xsr/eval/slice.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_slicer.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "xsr/core/error.h"
+#include "xsr/eval/surface_mesh.h"
+
+namespace xsr {
+namespace {
+
+using K = SurfaceKernel;
+using Mesh = SurfaceMesh;
+
+
+// Twice the signed area of a contour in the plane's frame (u, v) with u × v = normal.
+double signed_area(const std::vector<Eigen::Vector2d>& q) {
+  double a = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const auto& p = q[i];
+    const auto& r = q[(i + 1) % q.size()];
+    a += p.x() * r.y() - p.y() * r.x();
+  }
+  return a;
+}
+
+bool inside(const std::vector<Eigen::Vector2d>& q, const Eigen::Vector2d& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = q.size() - 1; i < q.size(); j = i++)
+    if ((q[i].y() > p.y()) != (q[j].y() > p.y()) &&
+        p.x() < (q[j].x() - q[i].x()) * (p.y() - q[i].y()) / (q[j].y() - q[i].y()) + q[i].x())
+      in = !in;
+  return in;
+}
+
+template <int D>
+Vec<D> read_vector(const nlohmann::json& j, const char* key, const std::string& path, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) throw InputError(path, where, std::string("missing \"") + key + "\"");
+  const auto& a = j.at(key);
+  if (!a.is_array() || a.size() != std::size_t(D))
+    throw InputError(path, where, std::string("\"") + key + "\" must be an array of " + std::to_string(D) + " numbers");
+  Vec<D> v;
+  for (int i = 0; i < D; ++i) {
+    if (!a[std::size_t(i)].is_number())
+      throw InputError(path, where, std::string("\"") + key + "\" must be an array of " + std::to_string(D) + " numbers");
+    v[i] = a[std::size_t(i)].get<double>();
+  }
+  if (!v.allFinite()) throw InputError(path, where, std::string("\"") + key + "\" is not finite");
+  return v;
+}
+
+// Uniform in (0, 1) and standard normal from raw mt19937 output: the standard distributions are
+// implementation-defined, these transforms are not.
+double uniform01(std::mt19937& g) { return (double(g()) + 0.5) / 4294967296.0; }
+double normal01(std::mt19937& g) {
+  const double u1 = uniform01(g), u2 = uniform01(g);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+}
+
+}  // namespace
+
+template <int D>
+std::vector<Section<D>> read_planes(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("planes") || !j["planes"].is_array())
+    throw InputError(path, "", "expected {\"planes\": [{\"origin\": [...], \"normal\": [...]}, ...]}");
+  std::vector<Section<D>> out;
+  for (std::size_t i = 0; i < j["planes"].size(); ++i) {
+    const std::string where = "plane " + std::to_string(i);
+    const auto& p = j["planes"][i];
+    Section<D> s;
+    s.origin = read_vector<D>(p, "origin", path, where);
+    const Vec<D> n = read_vector<D>(p, "normal", path, where);
+    if (!(s.origin.cwiseAbs().maxCoeff() <= max_coordinate))
+      throw InputError(path, where, "the origin exceeds the supported magnitude of 1e15");
+    const double len = n.stableNorm();   // no overflow for huge components
+    if (!(len > 0)) throw InputError(path, where, "zero normal");
+    s.normal = n / len;
+    out.push_back(s);
+  }
+  return out;
+}
+
+Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Section<3>>& planes) {
+  Sections<3> out;
+  if (closed_mesh.F.rows() == 0) throw InputError("", "mesh", "no triangle to slice");
+  const Mesh sm = to_surface_mesh(closed_mesh);
+  const double diag = (closed_mesh.V.colwise().maxCoeff() - closed_mesh.V.colwise().minCoeff()).norm();
+  const double dup2 = std::pow(1e-12 * diag, 2);
+  CGAL::Polygon_mesh_slicer<Mesh, K> slicer(sm);  // builds the AABB tree once for all planes
+  for (std::size_t pi = 0; pi < planes.size(); ++pi) {
+    Section<3> s;
+    s.normal = planes[pi].normal.normalized();
+    s.origin = planes[pi].origin;
+    const Eigen::Vector3d& n = s.normal;
+    std::vector<std::vector<K::Point_3>> polylines;
+    slicer(K::Plane_3(n.x(), n.y(), n.z(), -n.dot(s.origin)), std::back_inserter(polylines));
+
+    const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+    std::vector<std::vector<Eigen::Vector3d>> rings;
+    for (const auto& pl : polylines) {
+      if (pl.size() <= 1) continue;   // a plane touching the mesh at one vertex: no contour
+      if (pl.front() != pl.back())
+        throw InputError("", "section " + std::to_string(pi), "the cut gives an open polyline: the mesh is not closed");
+      std::vector<Eigen::Vector3d> r;
+      for (std::size_t i = 0; i + 1 < pl.size(); ++i) {
+        const Eigen::Vector3d p(pl[i].x(), pl[i].y(), pl[i].z());
+        if (r.empty() || (p - r.back()).squaredNorm() > dup2) r.push_back(p);
+      }
+      while (r.size() > 1 && (r.front() - r.back()).squaredNorm() <= dup2) r.pop_back();
+      if (r.size() >= 3) rings.push_back(std::move(r));  // a touching point is no contour
+    }
+    // Orient by even-odd nesting depth: outer rings counter-clockwise seen from the normal.
+    std::vector<std::vector<Eigen::Vector2d>> flat(rings.size());
+    for (std::size_t c = 0; c < rings.size(); ++c)
+      for (const auto& p : rings[c]) flat[c].emplace_back((p - s.origin).dot(u), (p - s.origin).dot(v));
+    for (std::size_t c = 0; c < rings.size(); ++c) {
+      int depth = 0;
+      for (std::size_t o = 0; o < rings.size(); ++o)
+        if (o != c && inside(flat[o], flat[c][0])) ++depth;
+      if ((signed_area(flat[c]) > 0) != (depth % 2 == 0)) std::reverse(rings[c].begin(), rings[c].end());
+      Points<3> P(Eigen::Index(rings[c].size()), 3);
+      for (std::size_t i = 0; i < rings[c].size(); ++i) P.row(Eigen::Index(i)) = rings[c][i].transpose();
+      s.contours.push_back(std::move(P));
+    }
+    out.sections.push_back(std::move(s));
+  }
+  return out;
+}
+
+Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<2>>& lines) {
+  Sections<2> out;
+  bg::model::box<Point2> bb;
+  bg::envelope(shape, bb);
+  const double diag = shape.empty() ? 1.0 : bg::distance(bb.min_corner(), bb.max_corner());
+  const double eps = 1e-12 * std::max(diag, 1e-300);
+  for (std::size_t li = 0; li < lines.size(); ++li) {
+    Section<2> s;
+    s.origin = lines[li].origin;
+    s.normal = lines[li].normal.normalized();
+    const Eigen::Vector2d t(-s.normal.y(), s.normal.x());
+    std::vector<double> ts;
+    auto add_ring = [&](const Polygon2::ring_type& ring) {
+      const std::size_t m = ring.size();
+      for (std::size_t i = 0; i < m; ++i) {
+        const Eigen::Vector2d a(ring[i].x(), ring[i].y()), b(ring[(i + 1) % m].x(), ring[(i + 1) % m].y());
+        const double sa = s.normal.dot(a - s.origin), sb = s.normal.dot(b - s.origin);
+        // sign >= 0 counts as positive: a vertex on the line is nudged to one side, which keeps
+        // the number of crossings of every ring even.
+        if ((sa >= 0) == (sb >= 0)) continue;
+        const Eigen::Vector2d x = a + (b - a) * (sa / (sa - sb));
+        ts.push_back(t.dot(x - s.origin));
+      }
+    };
+    for (const auto& poly : shape) {
+      add_ring(poly.outer());
+      for (const auto& h : poly.inners()) add_ring(h);
+    }
+    std::sort(ts.begin(), ts.end());
+    // Even-odd over all rings of a valid multipolygon is the union of its polygons.
+    std::vector<std::pair<double, double>> iv;
+    for (std::size_t i = 0; i + 1 < ts.size(); i += 2) {
+      if (ts[i + 1] - ts[i] <= eps) continue;
+      if (!iv.empty() && ts[i] - iv.back().second <= eps)
+        iv.back().second = ts[i + 1];
+      else
+        iv.emplace_back(ts[i], ts[i + 1]);
+    }
+    for (const auto& [a, b] : iv) {
+      Points<2> P(2, 2);
+      P.row(0) = (s.origin + a * t).transpose();
+      P.row(1) = (s.origin + b * t).transpose();
+      s.contours.push_back(P);
+    }
+    out.sections.push_back(std::move(s));
+  }
+  return out;
+}
+
+template <int D>
+std::vector<Section<D>> random_planes(const Box<D>& box, int k, unsigned seed) {
+  if (k < 0) throw InputError("", "", "the number of random planes must be >= 0");
+  if (box.isEmpty()) throw InputError("", "", "random planes need a non-empty box");
+  std::mt19937 g(seed);
+  std::vector<Section<D>> out;
+  for (int i = 0; i < k; ++i) {
+    Section<D> s;
+    for (int a = 0; a < D; ++a) s.origin[a] = box.min()[a] + box.sizes()[a] * (0.2 + 0.6 * uniform01(g));
+    Vec<D> n;
+    do {
+      for (int a = 0; a < D; ++a) n[a] = normal01(g);
+    } while (n.norm() < 1e-9);
+    s.normal = n.normalized();
+    out.push_back(s);
+  }
+  return out;
+}
+
+template <int D>
+std::vector<Section<D>> spread_planes(const Box<D>& box, int k, unsigned seed) {
+  if (k < 1) throw InputError("", "", "the number of spread planes must be >= 1");
+  if (box.isEmpty()) throw InputError("", "", "spread planes need a non-empty box");
+  std::mt19937 g(seed);
+  int axis = 0;
+  box.sizes().maxCoeff(&axis);
+  const int along = D == 2 ? (k >= 3 ? 1 : 0) : (k >= 4 ? 2 : (k >= 2 ? 1 : 0)), across = k - along;
+  std::vector<Section<D>> out;
+  const double max_tilt = 25.0 * M_PI / 180.0;
+  for (int i = 0; i < across; ++i) {   // across the longest axis, evenly spaced, tilted
+    Section<D> s;
+    s.origin = box.center();
+    s.origin[axis] = box.min()[axis] + box.sizes()[axis] * (0.05 + 0.9 * (i + 0.5) / across);
+    Vec<D> t;
+    do {
+      for (int a = 0; a < D; ++a) t[a] = normal01(g);
+      t[axis] = 0.0;
+    } while (t.norm() < 1e-9);
+    const double tilt = max_tilt * uniform01(g);
+    s.normal = (std::cos(tilt) * Vec<D>::Unit(axis) + std::sin(tilt) * t.normalized()).normalized();
+    out.push_back(s);
+  }
+  for (int i = 0; i < along; ++i) {    // containing the longest axis, through the centre
+    Section<D> s;
+    s.origin = box.center();
+    Vec<D> n;
+    do {
+      for (int a = 0; a < D; ++a) n[a] = normal01(g);
+      n[axis] = 0.0;
+    } while (n.norm() < 1e-9);
+    if constexpr (D == 3) {   // two lengthwise planes about 90 degrees apart
+      if (i == 1) n = Vec<3>::Unit(axis).cross(out.back().normal).normalized();
+    }
+    s.normal = n.normalized();
+    s.origin += 0.05 * (uniform01(g) - 0.5) * box.sizes().minCoeff() * s.normal;
+    out.push_back(s);
+  }
+  return out;
+}
+
+template std::vector<Section<2>> read_planes<2>(const std::string&);
+template std::vector<Section<3>> read_planes<3>(const std::string&);
+template std::vector<Section<2>> random_planes<2>(const Box<2>&, int, unsigned);
+template std::vector<Section<3>> random_planes<3>(const Box<3>&, int, unsigned);
+template std::vector<Section<2>> spread_planes<2>(const Box<2>&, int, unsigned);
+template std::vector<Section<3>> spread_planes<3>(const Box<3>&, int, unsigned);
+
+}  // namespace xsr

@@ -1,0 +1,57 @@
+// The CPU evaluator: slices of at most 256 points of one cell, the costliest cells first, on
+// Options::threads threads.
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+
+#include "xsr/interpolate/evaluate_grid.h"
+
+namespace xsr {
+
+template <int D>
+void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, const std::vector<CellBatch>& batches, Grid<D>& grid,
+                  double eps, const Options& options, EvaluateStats& stats) {
+  struct Task { int batch; std::int64_t begin, end; };
+  std::vector<Task> tasks;
+  std::vector<int> order(batches.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return batches[a].points.size() * cells[batches[a].cell].F.rows() >
+           batches[b].points.size() * cells[batches[b].cell].F.rows();
+  });
+  for (int b : order)
+    for (std::int64_t s = 0; s < std::int64_t(batches[b].points.size()); s += 256)
+      tasks.push_back({b, s, std::min<std::int64_t>(s + 256, batches[b].points.size())});
+
+  const int threads = thread_count(options.threads);
+  std::atomic<std::int64_t> done_pairs{0};
+  std::mutex report;
+  int last_percent = -1;
+  parallel_for(std::int64_t(tasks.size()), threads, [&](std::int64_t t) {
+    const Task& task = tasks[t];
+    const CellBoundary<D>& cell = cells[batches[task.batch].cell];
+    thread_local Eigen::VectorXd lambda;
+    for (std::int64_t i = task.begin; i < task.end; ++i) {
+      const std::int64_t p = batches[task.batch].points[i];
+      grid.values[p] = hermite_mvc<D>(cell, grid.point(p), options.interpolation, eps, lambda);
+    }
+    if (options.progress) {
+      const std::int64_t d = done_pairs += (task.end - task.begin) * cell.F.rows();
+      const int percent = int(100.0 * double(d) / double(std::max<std::int64_t>(1, stats.pairs)));
+      std::lock_guard<std::mutex> lock(report);
+      if (percent > last_percent) {
+        last_percent = percent;
+        options.progress("interpolation", percent / 100.0);
+      }
+    }
+  });
+  stats.threads = threads;
+  stats.device = "cpu (" + std::to_string(threads) + " threads)";
+}
+
+template void evaluate_cpu<2>(const std::vector<CellBoundary<2>>&, const std::vector<CellBatch>&, Grid<2>&, double,
+                              const Options&, EvaluateStats&);
+template void evaluate_cpu<3>(const std::vector<CellBoundary<3>>&, const std::vector<CellBatch>&, Grid<3>&, double,
+                              const Options&, EvaluateStats&);
+
+}  // namespace xsr

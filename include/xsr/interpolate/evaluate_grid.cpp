@@ -1,0 +1,90 @@
+#include "xsr/interpolate/evaluate_grid.h"
+
+#include <algorithm>
+
+#include "xsr/core/error.h"
+
+namespace xsr {
+
+template <int D>
+std::vector<CellBoundary<D>> cell_boundaries_with_field(const CellBoundaries<D>& B, const BoundaryField<D>& field) {
+  std::vector<CellBoundary<D>> out(B.cells.size());
+  std::vector<int> local(B.vertices.size(), -1);
+  for (std::size_t c = 0; c < B.cells.size(); ++c) {
+    std::vector<int> ids;
+    for (const auto& s : B.cells[c])
+      for (int v : s)
+        if (local[v] < 0) { local[v] = int(ids.size()); ids.push_back(v); }
+    auto& cb = out[c];
+    cb.V.resize(ids.size(), D);
+    cb.G.resize(ids.size(), D);
+    cb.f.resize(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      cb.V.row(i) = B.vertices[ids[i]].transpose();
+      cb.G.row(i) = field.g[ids[i]].transpose();
+      cb.f[i] = field.f[ids[i]];
+    }
+    cb.F.resize(B.cells[c].size(), D);
+    for (std::size_t s = 0; s < B.cells[c].size(); ++s)
+      for (int j = 0; j < D; ++j) cb.F(s, j) = local[B.cells[c][s][j]];
+    for (int v : ids) local[v] = -1;
+  }
+  return out;
+}
+
+template <int D>
+std::vector<CellBatch> batch_grid_points(const Partition<D>& P, const Grid<D>& grid, int threads) {
+  const std::int64_t n = grid.count();
+  std::vector<int> cell_of(n);
+  const std::int64_t chunk = 4096;
+  parallel_for((n + chunk - 1) / chunk, thread_count(threads), [&](std::int64_t c) {
+    for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) cell_of[i] = P.locate(grid.point(i));
+  });
+  std::vector<CellBatch> batches(P.cells.size());
+  for (std::size_t c = 0; c < batches.size(); ++c) batches[c].cell = int(c);
+  for (std::int64_t i = 0; i < n; ++i) batches[cell_of[i]].points.push_back(i);
+  batches.erase(std::remove_if(batches.begin(), batches.end(), [](const CellBatch& b) { return b.points.empty(); }),
+                batches.end());
+  return batches;
+}
+
+template <int D>
+void evaluate_grid(const std::vector<CellBoundary<D>>& cells, const std::vector<CellBatch>& batches, Grid<D>& grid,
+                   double eps, const Options& options, EvaluateStats* stats) {
+  grid.values.assign(grid.count(), 0.0);
+  EvaluateStats st;
+  for (const auto& b : batches) {
+    st.points += std::int64_t(b.points.size());
+    st.pairs += std::int64_t(b.points.size()) * cells[b.cell].F.rows();
+  }
+  // The one place where the backend is chosen.
+  const Evaluator<D> evaluate = options.backend == Backend::opencl ? &evaluate_opencl<D> : &evaluate_cpu<D>;
+  evaluate(cells, batches, grid, eps, options, st);
+  if (stats) *stats = st;
+}
+
+#ifndef XSR_WITH_OPENCL
+// Without OpenCL the backend exists as a clear refusal.
+template <int D>
+void evaluate_opencl(const std::vector<CellBoundary<D>>&, const std::vector<CellBatch>&, Grid<D>&, double,
+                     const Options&, EvaluateStats&) {
+  throw InputError("", "backend", "opencl: this build of xsr has no OpenCL (configured with XSR_WITH_OPENCL=OFF)");
+}
+template void evaluate_opencl<2>(const std::vector<CellBoundary<2>>&, const std::vector<CellBatch>&, Grid<2>&, double,
+                                 const Options&, EvaluateStats&);
+template void evaluate_opencl<3>(const std::vector<CellBoundary<3>>&, const std::vector<CellBatch>&, Grid<3>&, double,
+                                 const Options&, EvaluateStats&);
+std::vector<std::string> list_opencl_devices() { return {}; }
+bool built_with_opencl() { return false; }
+#endif
+
+template std::vector<CellBoundary<2>> cell_boundaries_with_field<2>(const CellBoundaries<2>&, const BoundaryField<2>&);
+template std::vector<CellBoundary<3>> cell_boundaries_with_field<3>(const CellBoundaries<3>&, const BoundaryField<3>&);
+template std::vector<CellBatch> batch_grid_points<2>(const Partition<2>&, const Grid<2>&, int);
+template std::vector<CellBatch> batch_grid_points<3>(const Partition<3>&, const Grid<3>&, int);
+template void evaluate_grid<2>(const std::vector<CellBoundary<2>>&, const std::vector<CellBatch>&, Grid<2>&, double,
+                               const Options&, EvaluateStats*);
+template void evaluate_grid<3>(const std::vector<CellBoundary<3>>&, const std::vector<CellBatch>&, Grid<3>&, double,
+                               const Options&, EvaluateStats*);
+
+}  // namespace xsr

@@ -1,0 +1,47 @@
+// Evaluation of the interpolated field on a grid (docs/method.md). The unit of work is one
+// cell's boundary with a batch of points inside that cell, so sparse sampling can feed only some
+// points and a backend can keep a cell's boundary in device memory. The backend is a run-time
+// value (Options::backend); the evaluators are in evaluator.h.
+#pragma once
+#include <vector>
+#include "xsr/field/boundary_field.h"
+#include "xsr/interpolate/evaluator.h"
+#include "xsr/partition/partition_domain.h"
+
+namespace xsr {
+
+// Each cell's boundary with local vertex ids and its field (the evaluator's input).
+template <int D>
+std::vector<CellBoundary<D>> cell_boundaries_with_field(const CellBoundaries<D>& boundaries,
+                                                        const BoundaryField<D>& field);
+
+// Groups every grid point by the cell that contains it.
+template <int D>
+std::vector<CellBatch> batch_grid_points(const Partition<D>& partition, const Grid<D>& grid, int threads);
+
+// Fills grid.values (resized to grid.count(), 0 where no batch has the point) on
+// options.backend; stats, if given, counts points and pairs and names the device.
+template <int D>
+void evaluate_grid(const std::vector<CellBoundary<D>>& cells, const std::vector<CellBatch>& batches,
+                   Grid<D>& grid, double eps, const Options& options, EvaluateStats* stats = nullptr);
+
+// Runs body(i) for i in [0, n) on `threads` threads, dynamically balanced.
+template <class Body>
+void parallel_for(std::int64_t n, int threads, Body body);
+
+}  // namespace xsr
+
+#include <atomic>
+#include <thread>
+
+template <class Body>
+void xsr::parallel_for(std::int64_t n, int threads, Body body) {
+  std::atomic<std::int64_t> next{0};
+  auto work = [&] {
+    for (std::int64_t i; (i = next.fetch_add(1)) < n;) body(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}

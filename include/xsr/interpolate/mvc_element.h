@@ -1,0 +1,133 @@
+/* Per-element mean value mathematics, written once in the common subset of C++ and OpenCL C so
+ * the CPU backend and the OpenCL kernels cannot drift (docs/method.md, docs/performance.md). Included by
+ * mean_value_coordinates.h (C++) and prepended to the kernels in kernels/ at build time.
+ *
+ * An element is one boundary simplex: a segment (2D) or a triangle (3D). s holds the vectors
+ * from the evaluation point x to the element's vertices (s[i*D + a]). The function adds the
+ * element's unnormalised weights to w and returns
+ *   XSR_ACCUMULATE: w holds weights to add to the running sums;
+ *   XSR_ON_ELEMENT: x lies on the element: w holds x's normalised coordinates on it, and they
+ *                   alone define x's coordinates (boundary values are interpolated exactly);
+ *   XSR_SKIP:       x lies on the element's supporting line/plane outside it: no contribution.
+ * eps is an absolute length (a tiny fraction of the domain's size). */
+#ifndef XSR_MVC_ELEMENT_H
+#define XSR_MVC_ELEMENT_H
+
+#ifdef __OPENCL_VERSION__
+#define XSR_FN inline
+#define XSR_PRIVATE __private
+#define XSR_CONSTANT __constant
+#else
+#define XSR_FN inline
+#define XSR_PRIVATE
+#define XSR_CONSTANT static const
+#endif
+
+#define XSR_ACCUMULATE 0
+#define XSR_ON_ELEMENT 1
+#define XSR_SKIP 2
+#define XSR_PI 3.14159265358979323846
+
+/* Floater's mean value weights of a segment (x at the origin, s = (v_a - x, v_b - x)). */
+XSR_FN int xsr_mvc_segment(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, double eps) {
+  const double ra = sqrt(s[0] * s[0] + s[1] * s[1]);
+  const double rb = sqrt(s[2] * s[2] + s[3] * s[3]);
+  if (ra <= eps) { w[0] = 1.0; w[1] = 0.0; return XSR_ON_ELEMENT; }
+  if (rb <= eps) { w[0] = 0.0; w[1] = 1.0; return XSR_ON_ELEMENT; }
+  const double det = s[0] * s[3] - s[1] * s[2]; /* 2 A: signed, > 0 when x is left of a->b */
+  const double dot = s[0] * s[2] + s[1] * s[3];
+  if (fabs(det) <= eps * (ra + rb) * 1e-3) {
+    if (dot < 0.0) { /* on the segment: linear interpolation between its ends */
+      w[0] = rb / (ra + rb); w[1] = ra / (ra + rb); return XSR_ON_ELEMENT;
+    }
+    w[0] = 0.0; w[1] = 0.0; return XSR_SKIP; /* on the line beyond an end: angle 0 */
+  }
+  /* tan(alpha/2) in the form without cancellation */
+  const double t = dot >= 0.0 ? det / (ra * rb + dot) : (ra * rb - dot) / det;
+  w[0] = t / ra; w[1] = t / rb;
+  return XSR_ACCUMULATE;
+}
+
+/* atan(k / 8), k = 0..8 */
+XSR_CONSTANT double xsr_atan_eighths[9] = {
+    0.0, 0.12435499454676143503, 0.24497866312686415417, 0.3587706702705722204, 0.46364760900080611621,
+    0.55859931534356243597, 0.6435011087932843868, 0.71882999962162450542, 0.78539816339744830962};
+
+/* atan2(y, x) in [0, pi/2] for y, x >= 0, not both 0 -- the only case the weights need. Written
+ * out rather than taken from the maths library because OpenCL implementations' atan2 is several
+ * times slower than glibc's (PoCL: 3.5x) and because both backends then round identically.
+ * t = min/max in [0, 1]; atan t = atan c + atan r with c = k/8 nearest t and
+ * r = (t - c)/(1 + t c), |r| <= 1/16, where the alternating series to r^13 leaves a relative
+ * error below r^14/15 = 1e-18. */
+XSR_FN double xsr_atan2_nonneg(double y, double x) {
+  const int swap = y > x;
+  const double t = swap ? x / y : y / x;
+  const int k = t <= 1.0 ? (int)(8.0 * t + 0.5) : 0; /* NaN: k = 0, and NaN comes out */
+  const double c = 0.125 * k;
+  const double r = (t - c) / (1.0 + t * c), r2 = r * r;
+  const double p =
+      1.0 - r2 * (1.0 / 3 - r2 * (1.0 / 5 - r2 * (1.0 / 7 - r2 * (1.0 / 9 - r2 * (1.0 / 11 - r2 * (1.0 / 13))))));
+  const double a = xsr_atan_eighths[k] + r * p;
+  return swap ? 0.5 * XSR_PI - a : a;
+}
+
+/* Ju, Schaefer & Warren's mean value weights of a triangle (robust form). */
+XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, double eps) {
+  double d[3], u[9], theta[3], c[3], sn[3], sth[3];
+  int i;
+  for (i = 0; i < 3; ++i) {
+    d[i] = sqrt(s[3 * i] * s[3 * i] + s[3 * i + 1] * s[3 * i + 1] + s[3 * i + 2] * s[3 * i + 2]);
+    if (d[i] <= eps) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; w[i] = 1.0; return XSR_ON_ELEMENT; }
+    u[3 * i] = s[3 * i] / d[i]; u[3 * i + 1] = s[3 * i + 1] / d[i]; u[3 * i + 2] = s[3 * i + 2] / d[i];
+  }
+  /* theta_i: the angle between u_{i+1} and u_{i-1}. With l = |a - b|, m = |a + b| for unit a, b
+   * (so l^2 + m^2 = 4): theta = 2 phi, phi = atan2(l, m), (cos phi, sin phi) = (m, l) / 2,
+   * sin theta = l m / 2, cos theta = (m^2 - l^2) / 4. h = sum of the phi_i, and
+   * (cos h, sin h) is the product of the (cos phi_i, sin phi_i) -- one arctangent per angle and
+   * no other transcendental function. */
+  double cth[3], h = 0.0, ch = 1.0, sh = 0.0;
+  for (i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    const double dx = u[3 * a] - u[3 * b], dy = u[3 * a + 1] - u[3 * b + 1], dz = u[3 * a + 2] - u[3 * b + 2];
+    const double px = u[3 * a] + u[3 * b], py = u[3 * a + 1] + u[3 * b + 1], pz = u[3 * a + 2] + u[3 * b + 2];
+    const double l = sqrt(dx * dx + dy * dy + dz * dz), m = sqrt(px * px + py * py + pz * pz);
+    const double phi = xsr_atan2_nonneg(l, m), cphi = 0.5 * m, sphi = 0.5 * l, cprev = ch;
+    theta[i] = 2.0 * phi;
+    sth[i] = 0.5 * l * m;
+    cth[i] = 0.25 * (m * m - l * l);
+    h += phi;
+    ch = cprev * cphi - sh * sphi;
+    sh = cprev * sphi + sh * cphi;
+  }
+  if (XSR_PI - h < 1e-9) { /* x inside the triangle: its barycentric coordinates */
+    double sum = 0.0;
+    for (i = 0; i < 3; ++i) { w[i] = sth[i] * d[(i + 2) % 3] * d[(i + 1) % 3]; sum += w[i]; }
+    for (i = 0; i < 3; ++i) w[i] /= sum;
+    return XSR_ON_ELEMENT;
+  }
+  const double det = u[0] * (u[4] * u[8] - u[5] * u[7]) - u[1] * (u[3] * u[8] - u[5] * u[6]) +
+                     u[2] * (u[3] * u[7] - u[4] * u[6]);
+  /* x on the triangle's plane outside it, or a degenerate (zero-area) triangle: no solid angle,
+   * and the formula below would divide one rounding error by another. */
+  if (fabs(det) <= 1e-14) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
+  const double sgn = det < 0.0 ? -1.0 : 1.0;
+  for (i = 0; i < 3; ++i) {
+    const double denom = sth[(i + 1) % 3] * sth[(i + 2) % 3];
+    if (fabs(denom) <= 1e-300) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
+    c[i] = 2.0 * sh * (sh * cth[i] - ch * sth[i]) / denom - 1.0; /* sin(h - theta_i) expanded */
+    if (c[i] > 1.0) c[i] = 1.0;
+    if (c[i] < -1.0) c[i] = -1.0;
+    sn[i] = sgn * sqrt(1.0 - c[i] * c[i]);
+    if (fabs(sn[i]) <= 1e-9) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; return XSR_SKIP; }
+  }
+  for (i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    w[i] = (theta[i] - c[a] * theta[b] - c[b] * theta[a]) / (d[i] * sth[a] * sn[b]);
+  }
+  return XSR_ACCUMULATE;
+}
+
+/* Langer & Seidel's lift G of a coordinate: G(0) = 0, G(1) = 1, G'(0) = G'(1) = 0. */
+XSR_FN double xsr_hermite_lift(double t) { return 0.5 * (1.0 - cos(XSR_PI * t)); }
+
+#endif

@@ -1,0 +1,207 @@
+#include "xsr/io/mesh_io.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/IO/polygon_mesh_io.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "xsr/core/error.h"
+
+namespace xsr {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<K::Point_3>;
+using VI = Mesh::Vertex_index;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+std::string extension_of(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of("/\\");
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string e = path.substr(dot + 1);
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return e;
+}
+
+bool known_format(const std::string& e) { return e == "off" || e == "obj" || e == "ply" || e == "stl"; }
+
+// Triangulates one planar-ish polygon through CGAL (handles non-convex polygons, unlike a fan).
+std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<K::Point_3>& pts,
+                                                    const std::vector<std::size_t>& poly) {
+  Mesh one;
+  std::vector<VI> vs;
+  for (std::size_t i : poly) vs.push_back(one.add_vertex(pts[i]));
+  std::vector<std::array<int, 3>> out;
+  if (one.add_face(vs) == Mesh::null_face()) return out;
+  PMP::triangulate_faces(one);
+  for (auto f : one.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(one.halfedge(f), one)) t[k++] = int(poly[std::size_t(v)]);
+    out.push_back(t);
+  }
+  return out;
+}
+
+// Polygon soup path: keeps the file's vertex and face lists as they are, whatever the topology.
+bool read_as_soup(const std::string& path, TriangleMesh& m) {
+  std::vector<K::Point_3> pts;
+  std::vector<std::vector<std::size_t>> polys;
+  if (!CGAL::IO::read_polygon_soup(path, pts, polys, CGAL::parameters::verbose(false))) return false;
+  m.V.resize(Eigen::Index(pts.size()), 3);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    m.V.row(Eigen::Index(i)) << pts[i].x(), pts[i].y(), pts[i].z();
+  std::vector<std::array<int, 3>> tris;
+  for (std::size_t p = 0; p < polys.size(); ++p) {
+    const auto& poly = polys[p];
+    for (std::size_t i : poly)
+      if (i >= pts.size())
+        throw InputError(path, "face " + std::to_string(p), "vertex index " + std::to_string(i) + " out of range");
+    if (poly.size() < 3) continue;
+    if (poly.size() == 3) {
+      tris.push_back({int(poly[0]), int(poly[1]), int(poly[2])});
+    } else {
+      auto t = triangulate_polygon(pts, poly);
+      if (t.empty())
+        throw InputError(path, "face " + std::to_string(p), "polygon with repeated vertices cannot be triangulated");
+      tris.insert(tris.end(), t.begin(), t.end());
+    }
+  }
+  m.F.resize(Eigen::Index(tris.size()), 3);
+  for (std::size_t i = 0; i < tris.size(); ++i) m.F.row(Eigen::Index(i)) << tris[i][0], tris[i][1], tris[i][2];
+  m.N.resize(0, 3);
+  return true;
+}
+
+template <class NP>
+bool read_format(const std::string& e, const std::string& path, Mesh& sm, const NP& np) {
+  if (e == "off") return CGAL::IO::read_OFF(path, sm, np);
+  if (e == "obj") return CGAL::IO::read_OBJ(path, sm, np);
+  if (e == "ply") return false;  // read through Surface_mesh's reader instead
+  return CGAL::IO::read_STL(path, sm, np);
+}
+
+}  // namespace
+
+TriangleMesh read_mesh(const std::string& path) {
+  const std::string e = extension_of(path);
+  if (!known_format(e)) throw InputError(path, "", "unknown mesh format '." + e + "' (expected .off .obj .ply .stl)");
+  if (!std::ifstream(path).good()) throw InputError(path, "", "cannot open the file");
+
+  TriangleMesh m;
+  Mesh sm;
+  auto vnm = sm.add_property_map<VI, K::Vector_3>("v:normal", K::Vector_3(0, 0, 0)).first;
+  bool ok = false;
+  if (e == "ply") {
+    // Surface_mesh's own PLY reader (stream only) fills its "v:normal" map; the generic
+    // file-name reader would drop the normals.
+    std::ifstream is(path, std::ios::binary);
+    CGAL::IO::set_mode(is, CGAL::IO::BINARY);
+    std::string comments;
+    ok = CGAL::IO::read_PLY(is, sm, comments, false);
+  } else
+    ok = read_format(e, path, sm, CGAL::parameters::vertex_normal_map(vnm).verbose(false));
+  if (ok && !sm.is_empty()) {
+    if (!CGAL::is_triangle_mesh(sm)) PMP::triangulate_faces(sm);
+    // A freshly read mesh has no removed elements, but index through a map all the same.
+    std::map<VI, int> id;
+    m.V.resize(Eigen::Index(sm.number_of_vertices()), 3);
+    m.N.resize(Eigen::Index(sm.number_of_vertices()), 3);
+    vnm = sm.property_map<VI, K::Vector_3>("v:normal").first;
+    bool any_normal = false;
+    for (VI v : sm.vertices()) {
+      const int i = int(id.size());
+      id[v] = i;
+      const auto& p = sm.point(v);
+      m.V.row(i) << p.x(), p.y(), p.z();
+      const K::Vector_3 n = vnm[v];
+      m.N.row(i) << n.x(), n.y(), n.z();
+      any_normal = any_normal || n.squared_length() > 0;
+    }
+    if (!any_normal) m.N.resize(0, 3);
+    m.F.resize(Eigen::Index(sm.number_of_faces()), 3);
+    int r = 0;
+    for (auto f : sm.faces()) {
+      int k = 0;
+      for (VI v : CGAL::vertices_around_face(sm.halfedge(f), sm)) m.F(r, k++) = id[v];
+      ++r;
+    }
+  } else if (!read_as_soup(path, m)) {
+    throw InputError(path, "", "not a readable ." + e + " mesh");
+  }
+
+  if (m.V.rows() == 0 || m.F.rows() == 0) throw InputError(path, "", "the mesh has no triangle");
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (!m.V.row(i).allFinite()) throw InputError(path, "vertex " + std::to_string(i), "non-finite coordinate");
+    else if (!(m.V.row(i).cwiseAbs().maxCoeff() <= max_coordinate))
+      throw InputError(path, "vertex " + std::to_string(i), "a coordinate exceeds the supported magnitude of 1e15");
+  if (m.N.rows() && !m.N.allFinite()) m.N.resize(0, 3);
+  return m;
+}
+
+void write_mesh(const std::string& path, const TriangleMesh& m, const WarningCallback& warn) {
+  const std::string e = extension_of(path);
+  if (!known_format(e)) throw InputError(path, "", "unknown mesh format '." + e + "' (expected .off .obj .ply .stl)");
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (m.F(f, k) < 0 || m.F(f, k) >= m.V.rows())
+        throw InputError(path, "face " + std::to_string(f), "vertex index out of range");
+  const bool with_normals = m.N.rows() == m.V.rows() && m.V.rows() > 0;
+
+  Mesh sm;
+  std::vector<VI> vs;
+  vs.reserve(std::size_t(m.V.rows()));
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) vs.push_back(sm.add_vertex(K::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2))));
+  bool manifold = true;
+  for (Eigen::Index f = 0; f < m.F.rows() && manifold; ++f)
+    manifold = sm.add_face(vs[std::size_t(m.F(f, 0))], vs[std::size_t(m.F(f, 1))], vs[std::size_t(m.F(f, 2))]) != Mesh::null_face();
+
+  const auto np = CGAL::parameters::stream_precision(17).use_binary_mode(false);
+  bool ok = false;
+  if (manifold) {
+    if (with_normals) {
+      // "v:normal" is the name the Surface_mesh PLY writer picks up by itself; OFF and OBJ take
+      // it as vertex_normal_map.
+      auto vnm = sm.add_property_map<VI, K::Vector_3>("v:normal", K::Vector_3(0, 0, 0)).first;
+      for (Eigen::Index i = 0; i < m.V.rows(); ++i) vnm[vs[std::size_t(i)]] = K::Vector_3(m.N(i, 0), m.N(i, 1), m.N(i, 2));
+      if (e == "ply" || e == "stl")
+        ok = CGAL::IO::write_polygon_mesh(path, sm, np);
+      else
+        ok = CGAL::IO::write_polygon_mesh(path, sm, np.vertex_normal_map(vnm));
+    } else {
+      ok = CGAL::IO::write_polygon_mesh(path, sm, np);
+    }
+  } else {
+    // Surface_mesh refuses non-manifold faces: write the lists as a soup (no normals).
+    if (with_normals) warn(path + ": non-manifold mesh written without its vertex normals");
+    std::vector<K::Point_3> pts;
+    for (Eigen::Index i = 0; i < m.V.rows(); ++i) pts.emplace_back(m.V(i, 0), m.V(i, 1), m.V(i, 2));
+    std::vector<std::vector<std::size_t>> polys;
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      polys.push_back({std::size_t(m.F(f, 0)), std::size_t(m.F(f, 1)), std::size_t(m.F(f, 2))});
+    ok = CGAL::IO::write_polygon_soup(path, pts, polys, np);
+  }
+  if (!ok) throw std::runtime_error(path + ": cannot write the mesh");
+}
+
+void write_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& N,
+                const WarningCallback& warn) {
+  if ((V.rows() && V.cols() != 3) || (F.rows() && F.cols() != 3) || (N.rows() && (N.cols() != 3 || N.rows() != V.rows())))
+    throw InputError(path, "", "V and N must be #V by 3 and F #F by 3");
+  TriangleMesh m;
+  m.V = V;
+  m.F = F;
+  m.N = N;
+  write_mesh(path, m, warn);
+}
+
+}  // namespace xsr

@@ -1,0 +1,61 @@
+// Every option of a reconstruction, each with its default written once. The command line binds
+// its flags onto these fields and the Python module takes them as keyword arguments, so a
+// default lives here and nowhere else. docs/options.md lists them with their flags.
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <string>
+
+namespace xsr {
+
+// Values at the face vertices (docs/method.md): the signed distance to all contours, ±1 (Bermano
+// et al.), or the distance to the vertex's own hyperplane's contours (Sharma & Anton).
+enum class Field { sdf, chi, local };
+// Gradient at face vertices away from the contours: 0, or the distance field's gradient.
+enum class Gradient { zero, distance };
+// Inside a cell: Hermite mean-value interpolation (smooth) or plain mean-value (linear).
+enum class Interpolation { hermite, linear };
+// Where the grid is evaluated.
+enum class Backend { cpu, opencl };
+
+// Called with each warning (usable but suspicious data) as it arises.
+using WarningCallback = std::function<void(const std::string& message)>;
+// Called as a long stage advances: its name ("interpolation") and the fraction done, in [0, 1].
+using ProgressCallback = std::function<void(const std::string& stage, double fraction)>;
+
+struct Options {
+  int resolution = 128;                  // grid samples along the domain's longest side (>= 2)
+  Field field = Field::sdf;              // values at the face vertices
+  Gradient gradient = Gradient::distance;  // off-contour gradient; on contours: the inward normal
+  Interpolation interpolation = Interpolation::hermite;
+  Backend backend = Backend::cpu;
+  std::string device;                    // OpenCL "platform:device" (indices); "" = the first device
+  int threads = 0;                       // CPU threads, 0 = every core (at most 1024)
+  double spacing = 0.0;                  // face-mesh spacing in world units, 0 = automatic
+  double domain_scale = 1.1;             // domain: the contours' box scaled by this (>= 1)
+  double max_memory_mib = 8192;          // largest grid, MiB; checked before anything is allocated
+  std::size_t max_cells = 500000;        // most cells the hyperplanes may cut the domain into
+  double plane_tolerance = 1e-6;         // × domain diagonal: contour points this close lie on their plane
+  double partition_tolerance = 1e-9;     // × domain diagonal: arrangement vertices this close lie on a hyperplane
+  double snap = 1e-7;                    // × domain diagonal: contour points this close to an arrangement edge join it
+  ProgressCallback progress;             // none by default
+  WarningCallback warning;               // none by default: warnings are collected in Result::warnings
+};
+
+// Throws InputError naming the field (as in Options) for a value out of range.
+void check_options(const Options& options);
+
+// The names used by the command line and Python ("sdf", "opencl", ...). InputError for others.
+Field parse_field(const std::string& name);
+Gradient parse_gradient(const std::string& name);
+Interpolation parse_interpolation(const std::string& name);
+Backend parse_backend(const std::string& name);
+std::string to_string(Field value);
+std::string to_string(Gradient value);
+std::string to_string(Interpolation value);
+std::string to_string(Backend value);
+
+// The number of threads that Options::threads stands for.
+int thread_count(int requested);
+
+}  // namespace xsr

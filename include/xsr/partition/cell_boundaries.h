@@ -1,0 +1,42 @@
+// The closed boundary mesh of every cell (docs/method.md): D = 2, each cell edge split into
+// segments; D = 3, each cell face triangulated by a constrained Delaunay triangulation that
+// holds the clipped contours. Conforming by construction: an arrangement edge is split once
+// (at the contours' crossings and at a uniform spacing) and that one chain of vertex ids serves
+// every face and cell around it; a face is triangulated once and serves both cells beside it.
+#pragma once
+#include <array>
+#include <vector>
+#include "xsr/core/error.h"
+#include "xsr/partition/partition_domain.h"
+#include "xsr/sections/sections.h"
+
+namespace xsr {
+
+template <int D>
+struct CellBoundaries {
+  // Every boundary vertex (global ids; the first ones are the partition's vertices):
+  std::vector<Vec<D>> vertices;              // #V positions
+  std::vector<std::vector<int>> planes;      // sorted partition hyperplanes through each vertex
+  std::vector<char> on_contour;              // lies on an input contour (2D: an interval end)
+  std::vector<Vec<D>> contour_normal;        // there: the in-plane inward unit normal, else 0
+  // Per cell: its closed, outward oriented boundary as #F by D simplices of global ids.
+  std::vector<std::vector<std::array<int, D>>> cells;
+  double spacing = 0.0;                      // the spacing used
+};
+
+// Uses options.spacing, the target edge length of the face meshes away from the contours (world
+// units; 0: automatic, see default_face_spacing; the contours' own points are always kept, the
+// spacing only sets how coarse the faces are away from them, which is where the evaluation's
+// cost lies), and options.snap (contour points this close to an arrangement vertex or edge,
+// relative to the domain diagonal, are snapped onto it). Warns where two sections' contours
+// cross their common line at different points.
+template <int D>
+CellBoundaries<D> mesh_cell_boundaries(const Partition<D>& partition, const Sections<D>& sections,
+                                       const Options& options = {}, const WarningCallback& warn = print_warning);
+
+// The automatic face-mesh spacing: 3D, four times the median contour segment length, clamped
+// to [diagonal/60, diagonal/15] (diagonal/30 without contours); 2D, diagonal/200.
+template <int D>
+double default_face_spacing(const Sections<D>& sections, const Box<D>& domain);
+
+}  // namespace xsr

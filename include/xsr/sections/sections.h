@@ -1,0 +1,50 @@
+// Cross sections: the input of a reconstruction (docs/formats.md).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+#include "xsr/core/types.h"
+
+namespace xsr {
+
+// One cutting hyperplane and what it cuts.
+//  D = 3: contours are closed polygons (#P by 3, first point not repeated) on the plane; the
+//         section's region is their even-odd fill.
+//  D = 2: each contour is one inside interval of the line (2 by 2: its two ends).
+// A section with no contours is a hyperplane that misses the shape.
+template <int D>
+struct Section {
+  Vec<D> origin = Vec<D>::Zero();      // a point on the hyperplane
+  Vec<D> normal = Vec<D>::UnitX();     // unit normal
+  std::vector<Points<D>> contours;
+  Hyperplane<D> hyperplane() const { return Hyperplane<D>(normal.normalized(), origin); }
+};
+
+template <int D>
+struct Sections {
+  std::vector<Section<D>> sections;
+  std::optional<Box<D>> domain;        // optional user-given domain
+  std::string source;                  // the file read ("" if built in memory): errors name it
+};
+
+// Axis box around every contour point, scaled by `scale` about its centre (the domain Ω, docs/method.md).
+// With no contour points at all, the box of the section origins is used.
+template <int D>
+Box<D> default_domain(const Sections<D>& s, double scale = 1.1) {
+  Box<D> b;
+  for (const auto& sec : s.sections)
+    for (const auto& c : sec.contours)
+      for (int i = 0; i < c.rows(); ++i) b.extend(c.row(i).transpose());
+  if (b.isEmpty())
+    for (const auto& sec : s.sections) b.extend(sec.origin);
+  const Vec<D> c = b.center();
+  Vec<D> half = 0.5 * scale * b.sizes();
+  // Never a flat domain; relative to the contours' size, so that the reconstruction does not
+  // depend on the unit of length. Without contours (only origins) the unit is the coordinates'.
+  const double minimum =
+      half.maxCoeff() > 0.0 ? 1e-3 * half.maxCoeff() : 1e-3 * std::max(1.0, c.cwiseAbs().maxCoeff());
+  half = half.cwiseMax(minimum);
+  return Box<D>(c - half, c + half);
+}
+
+}  // namespace xsr

@@ -1,0 +1,159 @@
+#include "xsr/eval/metrics.h"
+
+#include <doctest/doctest.h>
+
+#include "test_meshes.h"
+
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "xsr/eval/shapes_2.h"
+#include "xsr/eval/slice.h"
+
+namespace {
+using xsr::test::icosphere;
+
+// Largest distance between the ends of an edge: bounds how far the mesh strays from the sphere.
+double max_edge(const xsr::TriangleMesh& m) {
+  double e = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) e = std::max(e, (m.V.row(m.F(f, k)) - m.V.row(m.F(f, (k + 1) % 3))).norm());
+  return e;
+}
+
+// A regular n-gon approximating the disc of radius r centred at (cx, cy).
+xsr::MultiPolygon2 disc(double r, double cx = 0, double cy = 0, int n = 4096) {
+  xsr::Polygon2 p;
+  for (int i = 0; i < n; ++i)
+    xsr::bg::append(p.outer(), xsr::Point2(cx + r * std::cos(2 * M_PI * i / n), cy + r * std::sin(2 * M_PI * i / n)));
+  xsr::bg::append(p.outer(), p.outer().front());
+  return {p};
+}
+
+xsr::Section<2> line(Eigen::Vector2d o, Eigen::Vector2d n) {
+  xsr::Section<2> s;
+  s.origin = o;
+  s.normal = n.normalized();
+  return s;
+}
+
+xsr::TriangleMesh scaled(xsr::TriangleMesh m, double k, Eigen::RowVector3d shift = Eigen::RowVector3d::Zero()) {
+  m.V = (m.V * k).rowwise() + shift;
+  return m;
+}
+
+double diagonal(const xsr::TriangleMesh& m) { return (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm(); }
+
+}  // namespace
+
+TEST_CASE("metrics_2: identical shapes give 0 and 0") {
+  const auto f = xsr::flower_shape();
+  const auto m = xsr::metrics_2(f, f);
+  CHECK(m.sym_diff < 1e-9);
+  CHECK(m.hausdorff < 1e-12);
+  CHECK(std::isnan(m.section_error));
+}
+
+TEST_CASE("metrics_2: a shifted disc gives the lens area and the shift as Hausdorff distance") {
+  const double r = 1, d = 0.2;
+  const auto m = xsr::metrics_2(disc(r), disc(r, d, 0));
+  // Two discs at distance d overlap in a lens of area 2r² acos(d/2r) − (d/2)·sqrt(4r² − d²).
+  const double lens = 2 * r * r * std::acos(d / (2 * r)) - d / 2 * std::sqrt(4 * r * r - d * d);
+  CHECK(m.sym_diff == doctest::Approx(2 * (M_PI * r * r - lens) / (M_PI * r * r)).epsilon(1e-4));
+  CHECK(m.hausdorff == doctest::Approx(d / (2 * std::sqrt(2.0) * r)).epsilon(2e-3));  // diagonal 2√2 r
+
+  const auto big = xsr::metrics_2(disc(r), disc(1.1 * r));
+  CHECK(big.sym_diff == doctest::Approx(0.21).epsilon(1e-4));
+  CHECK(big.hausdorff == doctest::Approx(0.1 * r / (2 * std::sqrt(2.0) * r)).epsilon(2e-3));
+
+  const auto none = xsr::metrics_2(disc(r), xsr::MultiPolygon2{});
+  CHECK(none.sym_diff == doctest::Approx(1.0));
+  CHECK(std::isinf(none.hausdorff));
+}
+
+TEST_CASE("section_error_2: 0 on the shape's own slices, the shift for a shifted copy") {
+  const auto f = xsr::flower_shape();
+  const auto lines = xsr::random_planes<2>(xsr::Box<2>(Eigen::Vector2d(-1.3, -1.3), Eigen::Vector2d(1.3, 1.3)), 12, 3);
+  CHECK(xsr::section_error_2(f, xsr::slice_polygon(f, lines)) < 1e-12);
+
+  // Horizontal lines: every interval end of the shifted disc moves by exactly the shift.
+  const double d = 0.05;
+  const auto s = xsr::slice_polygon(disc(1), {line({0, 0}, {0, 1}), line({0, 0.5}, {0, 1}), line({0, -0.8}, {0, 1})});
+  CHECK(xsr::section_error_2(disc(1, d, 0), s) == doctest::Approx(d).epsilon(1e-9));
+}
+
+TEST_CASE("section_error_2: one side empty is measured to the domain's chord") {
+  xsr::Sections<2> s;
+  s.domain = xsr::Box<2>(Eigen::Vector2d(-2, -2), Eigen::Vector2d(2, 2));
+  s.sections = xsr::slice_polygon(disc(1, 0, 0, 64), {line({0, 0}, {0, 1})}).sections;
+  // R misses the line: the input ends ±1 are 1 from the chord's ends ±2.
+  CHECK(xsr::section_error_2(xsr::MultiPolygon2{}, s) == doctest::Approx(1.0));
+  // The input line is empty but R crosses it: a diagonal line, chord ends at ±2√2 along it.
+  s.sections = {line({0, 0}, {1, 1})};
+  CHECK(xsr::section_error_2(disc(1, 0, 0, 64), s) == doctest::Approx(2 * std::sqrt(2.0) - 1).epsilon(1e-9));
+  // Both empty: nothing to compare.
+  CHECK(xsr::section_error_2(xsr::MultiPolygon2{}, s) == 0.0);
+}
+
+TEST_CASE("metrics_3: identical meshes give 1, 1, 0; a scaled copy the cube, square and offset") {
+  const xsr::TriangleMesh o = icosphere(3);
+  const auto same = xsr::metrics_3(o, o);
+  CHECK(same.volume_ratio == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(same.area_ratio == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(same.hausdorff < 1e-12);
+  CHECK(std::isnan(same.section_error));
+
+  // Scaling about the centre by k: V and A scale by k³ and k²; every vertex moves by (k − 1)·R
+  // and no point of either mesh is farther than that from the other.
+  const auto big = xsr::metrics_3(o, scaled(o, 1.1));
+  CHECK(big.volume_ratio == doctest::Approx(1.331).epsilon(1e-9));
+  CHECK(big.area_ratio == doctest::Approx(1.21).epsilon(1e-9));
+  CHECK(big.hausdorff * diagonal(o) == doctest::Approx(0.1).epsilon(1e-3));
+
+  // A shift by 0.15 along x: the Hausdorff distance is the shift (the two poles on x).
+  const auto moved = xsr::metrics_3(o, scaled(o, 1.0, Eigen::RowVector3d(0.15, 0, 0)));
+  CHECK(moved.volume_ratio == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK(moved.hausdorff * diagonal(o) == doctest::Approx(0.15).epsilon(1e-2));
+}
+
+TEST_CASE("section_error_3: 0 on the mesh's own slices, about the offset for a scaled copy") {
+  const xsr::TriangleMesh o = icosphere(3);
+  const auto planes = xsr::random_planes<3>(xsr::Box<3>(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1)), 6, 11);
+  const auto s = xsr::slice_mesh(o, planes);
+  CHECK(xsr::section_error_3(o, s) < 1e-9);
+
+  // Planes through the centre: R ∩ Π is the input contour scaled by 1.1, so every point moves
+  // by 0.1 times its radius, which lies between the inscribed and circumscribed radii.
+  std::vector<xsr::Section<3>> central = planes;
+  for (auto& p : central) p.origin.setZero();
+  const auto c = xsr::slice_mesh(o, central);
+  double rmin = 1, rmax = 0;
+  for (const auto& sec : c.sections)
+    for (const auto& ring : sec.contours) {
+      rmin = std::min(rmin, ring.rowwise().norm().minCoeff());
+      rmax = std::max(rmax, ring.rowwise().norm().maxCoeff());
+    }
+  const double L = max_edge(o), sag = 1 - std::sqrt(1 - L * L / 4);
+  const double e = xsr::section_error_3(scaled(o, 1.1), c);
+  CHECK(e <= 0.1 * rmax + 1e-9);
+  CHECK(e >= 0.1 * (rmin - sag) - 1e-9);
+}
+
+TEST_CASE("section_error_3: one side empty is measured to the boundary of the domain's cut") {
+  const xsr::TriangleMesh o = icosphere(3);
+  xsr::Section<3> z;
+  z.origin.setZero();
+  z.normal = Eigen::Vector3d::UnitZ();
+  xsr::Sections<3> s = xsr::slice_mesh(o, {z});
+  s.domain = xsr::Box<3>(Eigen::Vector3d(-2, -2, -2), Eigen::Vector3d(2, 2, 2));
+  // R moved off the plane: a contour point (x, y) is min(2 − |x|, 2 − |y|) from the square's
+  // sides; on a circle of radius r that peaks at 45°, at 2 − r/√2, with 1 − sag <= r <= 1.
+  const double L = max_edge(o), sag = 1 - std::sqrt(1 - L * L / 4);
+  const double e = xsr::section_error_3(scaled(o, 1.0, Eigen::RowVector3d(0, 0, 10)), s);
+  CHECK(e <= 2 - (1 - sag) / std::sqrt(2.0) + 1e-9);
+  CHECK(e >= 2 - 1 / std::sqrt(2.0) - 0.01);  // the sample nearest 45° is a step away at most
+  // Nothing on either side: 0.
+  s.sections[0].contours.clear();
+  CHECK(xsr::section_error_3(scaled(o, 1.0, Eigen::RowVector3d(0, 0, 10)), s) == 0.0);
+}

@@ -1,0 +1,316 @@
+// The OpenCL backend against the CPU oracle (DESIGN 2): same fields at every grid point, same
+// extracted curves and meshes.
+//
+// Tolerance: |opencl - cpu| <= 1e-9 * (1 + max|f_cpu|) at every grid point. Both backends run
+// the same double-precision formulas (mvc_element.h, compiled once as C++ and once as OpenCL C,
+// with FP contraction off on the device) in the same order over the boundary simplices; what
+// remains are last-bit differences of the device's cos (in the lift; the arctangent is
+// mvc_element.h's own, sqrt and division are correctly rounded on both) and of summation
+// order, i.e. a few ulps per term amplified at most by the condition of the normalisation.
+// Those stay orders of magnitude below 1e-9 relative; a wrong index, a lost simplex or a missing
+// early exit changes the field by far more than that.
+// Positions of extracted vertices: a crossing moves by about (field difference) / |grad F|, and
+// F is a signed-distance interpolant (|grad F| near 1 at its zero set), so they are compared
+// within 100 times the field tolerance (covers gradients down to 0.01).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <set>
+#include <string>
+
+#include "analytic_sections.h"
+#include "test_meshes.h"
+#include "xsr/core/error.h"
+#include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/marching_squares.h"
+#include "xsr/io/mesh_io.h"
+#include "xsr/interpolate/opencl_backend.h"
+#include "xsr/reconstruct.h"
+#include "xsr/eval/shapes_2.h"
+#include "xsr/eval/slice.h"
+
+using namespace xsr;
+
+namespace {
+
+constexpr double relative_tolerance = 1e-9;
+
+template <int D>
+double max_abs(const Grid<D>& g) {
+  double m = 0.0;
+  for (double v : g.values)
+    if (std::isfinite(v)) m = std::max(m, std::abs(v));
+  return m;
+}
+
+// Checks the fields agree point by point; returns the absolute tolerance used.
+template <int D>
+double check_same_field(const Grid<D>& cpu, const Grid<D>& cl) {
+  REQUIRE(cpu.values.size() == std::size_t(cpu.count()));
+  REQUIRE(cl.values.size() == cpu.values.size());
+  const double tol = relative_tolerance * (1.0 + max_abs(cpu));
+  std::int64_t bad = 0, nan_mismatch = 0, inside = 0, sign_mismatch = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < cpu.values.size(); ++i) {
+    const double a = cpu.values[i], b = cl.values[i];
+    if (std::isnan(a) || std::isnan(b)) {
+      nan_mismatch += std::isnan(a) != std::isnan(b);
+      continue;
+    }
+    worst = std::max(worst, std::abs(a - b));
+    bad += !(std::abs(a - b) <= tol);
+    inside += a >= 0.0;
+    sign_mismatch += (a >= 0.0) != (b >= 0.0);
+  }
+  MESSAGE("max |opencl - cpu| = " << worst << " (tolerance " << tol << ", " << cpu.values.size() << " points)");
+  CHECK(nan_mismatch == 0);
+  CHECK(bad == 0);
+  // The comparison of extracted shapes below needs both an inside and an outside.
+  CHECK(inside > 0);
+  CHECK(inside < std::int64_t(cpu.values.size()));
+  // Equal classification makes the extractions comparable element by element.
+  CHECK(sign_mismatch == 0);
+  return tol;
+}
+
+void check_same_ring(const Polygon2::ring_type& a, const Polygon2::ring_type& b, double tol) {
+  REQUIRE(a.size() == b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max({worst, std::abs(a[i].x() - b[i].x()), std::abs(a[i].y() - b[i].y())});
+  CHECK(worst <= tol);
+}
+
+void check_same_curves(const Grid<2>& cpu, const Grid<2>& cl, double field_tol) {
+  const MultiPolygon2 a = marching_squares(cpu), b = marching_squares(cl);
+  CHECK(!a.empty());
+  REQUIRE(a.size() == b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    REQUIRE(a[k].inners().size() == b[k].inners().size());
+    check_same_ring(a[k].outer(), b[k].outer(), 100 * field_tol);
+    for (std::size_t h = 0; h < a[k].inners().size(); ++h)
+      check_same_ring(a[k].inners()[h], b[k].inners()[h], 100 * field_tol);
+  }
+}
+
+int euler_characteristic(const TriangleMesh& m) {
+  std::set<std::pair<int, int>> edges;
+  for (int f = 0; f < m.F.rows(); ++f)
+    for (int j = 0; j < 3; ++j) {
+      const int u = m.F(f, j), v = m.F(f, (j + 1) % 3);
+      edges.insert({std::min(u, v), std::max(u, v)});
+    }
+  return int(m.V.rows()) - int(edges.size()) + int(m.F.rows());
+}
+
+void check_same_mesh(const Grid<3>& cpu, const Grid<3>& cl, double field_tol) {
+  const TriangleMesh a = marching_cubes(cpu), b = marching_cubes(cl);
+  CHECK(a.F.rows() > 0);
+  REQUIRE(a.V.rows() == b.V.rows());
+  REQUIRE(a.F.rows() == b.F.rows());
+  CHECK(euler_characteristic(a) == euler_characteristic(b));
+  CHECK((a.F.array() == b.F.array()).all());   // welded by grid edge: same classification, same connectivity
+  CHECK((a.V - b.V).cwiseAbs().maxCoeff() <= 100 * field_tol);
+}
+
+template <int D>
+ReconstructOptions options_for(Backend backend, int resolution, Interpolation how) {
+  ReconstructOptions o;
+  o.resolution = resolution;
+  o.evaluate.backend = backend;
+  o.evaluate.interpolation = how;
+  return o;
+}
+
+// Reconstructs with both backends and compares the fields; returns the field tolerance.
+template <int D>
+double compare_backends(const Sections<D>& S, int resolution, Interpolation how, Grid<D>& cpu, Grid<D>& cl) {
+  const Reconstruction<D> a = reconstruct<D>(S, options_for<D>(Backend::cpu, resolution, how));
+  const Reconstruction<D> b = reconstruct<D>(S, options_for<D>(Backend::opencl, resolution, how));
+  CHECK(b.timings.evaluate.device.rfind("opencl", 0) == 0);   // really evaluated by OpenCL
+  CHECK(a.timings.evaluate.device.rfind("cpu", 0) == 0);
+  MESSAGE("cpu " << a.timings.to_json());
+  MESSAGE("opencl " << b.timings.to_json());
+  cpu = a.grid;
+  cl = b.grid;
+  return check_same_field<D>(cpu, cl);
+}
+
+Sections<2> disc_sections() {
+  Sections<2> S;
+  const Vec<2> c(0.1, -0.2);
+  for (const auto& h : test::random_hyperplanes<2>(5, 11, 0.6))
+    S.sections.push_back(test::disc_section(c, 1.0, Vec<2>(-h.offset() * h.normal()), h.normal()));
+  return S;
+}
+
+Sections<3> sphere_sections() {
+  Sections<3> S;
+  const Vec<3> c(0.05, -0.1, 0.02);
+  for (const auto& h : test::random_hyperplanes<3>(4, 7, 0.5))
+    S.sections.push_back(test::sphere_section(c, 1.0, Vec<3>(-h.offset() * h.normal()), h.normal(), 40));
+  return S;
+}
+
+// Restores an environment variable when the test ends.
+struct EnvGuard {
+  std::string name, old;
+  bool had;
+  explicit EnvGuard(const char* n) : name(n) {
+    const char* v = std::getenv(n);
+    had = v != nullptr;
+    if (had) old = v;
+  }
+  ~EnvGuard() {
+    if (had) setenv(name.c_str(), old.c_str(), 1);
+    else unsetenv(name.c_str());
+  }
+};
+
+}  // namespace
+
+TEST_CASE("an OpenCL device with double precision is listed") {
+  const auto devices = list_opencl_devices();
+  for (const auto& d : devices) MESSAGE(d);
+  REQUIRE_MESSAGE(!devices.empty(), "no OpenCL device: install an ICD such as pocl-opencl-icd");
+  bool fp64 = false;
+  for (const auto& d : devices) fp64 = fp64 || d.find("(double: yes)") != std::string::npos;
+  CHECK(fp64);
+}
+
+TEST_CASE("OpenCL and CPU agree on single cells, points on vertices, edges and faces included") {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (Interpolation how : {Interpolation::hermite, Interpolation::linear}) {
+    CAPTURE(int(how));
+    // 3D: the unit cube; a grid of spacing 1/4 over it hits its corners, edges and faces.
+    CellBoundary<3> c3;
+    test::cube(c3.V, c3.F);
+    c3.f.resize(8);
+    c3.G.resize(8, 3);
+    for (int i = 0; i < 8; ++i) {
+      c3.f[i] = u(rng);
+      c3.G.row(i) << u(rng), u(rng), u(rng);
+    }
+    Grid<3> g3 = make_grid<3>(Box<3>(Vec<3>::Zero(), Vec<3>::Ones()), 5);
+    CellBatch b3;
+    b3.cell = 0;
+    for (std::int64_t i = 0; i < g3.count(); ++i) b3.points.push_back(i);
+    EvaluateOptions o;
+    o.interpolation = how;
+    Grid<3> cl3 = g3;
+    evaluate_grid<3>({c3}, {b3}, g3, 1e-12, o);
+    o.backend = Backend::opencl;
+    EvaluateStats st;
+    evaluate_grid<3>({c3}, {b3}, cl3, 1e-12, o, &st);
+    CHECK(st.device.rfind("opencl", 0) == 0);
+    CHECK(st.points == g3.count());
+    const double tol3 = relative_tolerance * (1.0 + max_abs(g3));
+    for (std::int64_t i = 0; i < g3.count(); ++i) CHECK(std::abs(g3.values[i] - cl3.values[i]) <= tol3);
+    // At the corners both return the vertex value exactly (the XSR_ON_ELEMENT path).
+    for (int m = 0; m < 8; ++m) {
+      const Eigen::Vector3i ijk(4 * (m & 1), 4 * ((m >> 1) & 1), 4 * ((m >> 2) & 1));
+      CHECK(cl3(ijk) == doctest::Approx(c3.f[m]).epsilon(1e-12));
+    }
+
+    // 2D: the unit square with its side midpoints as vertices, counter-clockwise.
+    CellBoundary<2> c2;
+    c2.V.resize(8, 2);
+    c2.V << 0, 0, 0.5, 0, 1, 0, 1, 0.5, 1, 1, 0.5, 1, 0, 1, 0, 0.5;
+    c2.F.resize(8, 2);
+    for (int i = 0; i < 8; ++i) c2.F.row(i) << i, (i + 1) % 8;
+    c2.f.resize(8);
+    c2.G.resize(8, 2);
+    for (int i = 0; i < 8; ++i) {
+      c2.f[i] = u(rng);
+      c2.G.row(i) << u(rng), u(rng);
+    }
+    Grid<2> g2 = make_grid<2>(Box<2>(Vec<2>::Zero(), Vec<2>::Ones()), 9);
+    CellBatch b2;
+    b2.cell = 0;
+    for (std::int64_t i = 0; i < g2.count(); ++i) b2.points.push_back(i);
+    Grid<2> cl2 = g2;
+    o.backend = Backend::cpu;
+    evaluate_grid<2>({c2}, {b2}, g2, 1e-12, o);
+    o.backend = Backend::opencl;
+    evaluate_grid<2>({c2}, {b2}, cl2, 1e-12, o);
+    const double tol2 = relative_tolerance * (1.0 + max_abs(g2));
+    for (std::int64_t i = 0; i < g2.count(); ++i) CHECK(std::abs(g2.values[i] - cl2.values[i]) <= tol2);
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector2i ij(int(std::lround(8 * c2.V(i, 0))), int(std::lround(8 * c2.V(i, 1))));
+      CHECK(cl2(ij) == doctest::Approx(c2.f[i]).epsilon(1e-12));
+    }
+  }
+}
+
+TEST_CASE("OpenCL and CPU agree in 2D: disc and flower sections, Hermite and linear") {
+  Grid<2> cpu, cl;
+  SUBCASE("disc, hermite") {
+    const double tol = compare_backends<2>(disc_sections(), 160, Interpolation::hermite, cpu, cl);
+    check_same_curves(cpu, cl, tol);
+  }
+  SUBCASE("disc, linear") {
+    const double tol = compare_backends<2>(disc_sections(), 120, Interpolation::linear, cpu, cl);
+    check_same_curves(cpu, cl, tol);
+  }
+  SUBCASE("flower, hermite") {
+    const MultiPolygon2 flower = flower_shape(5, 360);
+    const Sections<2> S = slice_polygon(flower, random_planes<2>(Box<2>(Vec<2>(-1.4, -1.4), Vec<2>(1.4, 1.4)), 9, 4));
+    const double tol = compare_backends<2>(S, 160, Interpolation::hermite, cpu, cl);
+    check_same_curves(cpu, cl, tol);
+  }
+}
+
+TEST_CASE("OpenCL and CPU agree in 3D: sphere sections") {
+  Grid<3> cpu, cl;
+  SUBCASE("hermite") {
+    const double tol = compare_backends<3>(sphere_sections(), 36, Interpolation::hermite, cpu, cl);
+    check_same_mesh(cpu, cl, tol);
+  }
+  SUBCASE("linear") {
+    const double tol = compare_backends<3>(sphere_sections(), 24, Interpolation::linear, cpu, cl);
+    check_same_mesh(cpu, cl, tol);
+  }
+}
+
+// Seed 5: with seeds 1-4 and 6-8 mesh_cell_boundaries currently refuses the femur's sections
+// ("face mesh: vertices ... coincide"), which is not what this file tests.
+TEST_CASE("OpenCL and CPU agree in 3D: femur.off cut by 7 random planes") {
+  const std::string path = std::string(XSR_DATA_DIR) + "/meshes/femur.off";
+  REQUIRE_MESSAGE(std::ifstream(path).good(), path << " is missing (make data unpacks it)");
+  const TriangleMesh femur = read_mesh(path);
+  Box<3> box;
+  for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
+  const Sections<3> S = slice_mesh(femur, random_planes<3>(box, 7, 5));
+  Grid<3> cpu, cl;
+  const double tol = compare_backends<3>(S, 32, Interpolation::hermite, cpu, cl);
+  check_same_mesh(cpu, cl, tol);
+}
+
+TEST_CASE("an invalid OpenCL device is an InputError") {
+  EnvGuard guard("XSR_OPENCL_DEVICE");
+  const Sections<2> S = disc_sections();
+  ReconstructOptions o = options_for<2>(Backend::opencl, 16, Interpolation::hermite);
+  unsetenv("XSR_OPENCL_DEVICE");
+  for (const char* bad : {"99:0", "0:99", "zero", "1", ":0", "0:-1"}) {
+    CAPTURE(bad);
+    o.evaluate.opencl_device = bad;
+    CHECK_THROWS_AS(reconstruct<2>(S, o), InputError);
+  }
+  o.evaluate.opencl_device.clear();
+  for (const char* bad : {"42:0", "x:y"}) {
+    CAPTURE(bad);
+    setenv("XSR_OPENCL_DEVICE", bad, 1);
+    CHECK_THROWS_AS(reconstruct<2>(S, o), InputError);
+  }
+  // A valid one from the environment works (the first listed device, when it has doubles).
+  const auto devices = list_opencl_devices();
+  REQUIRE(!devices.empty());
+  if (devices[0].find("(double: yes)") != std::string::npos) {
+    setenv("XSR_OPENCL_DEVICE", devices[0].substr(0, devices[0].find(' ')).c_str(), 1);
+    CHECK_NOTHROW(reconstruct<2>(S, o));
+  }
+}

@@ -1,0 +1,331 @@
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+#include "xsr/core/error.h"
+#include "xsr/io/sections_io.h"
+
+using namespace xsr;
+
+namespace {
+
+// The message of the InputError that f throws ("" if it throws none).
+std::string input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+Points<3> ring(std::vector<Vec<3>> pts) {
+  Points<3> P(Eigen::Index(pts.size()), 3);
+  for (std::size_t i = 0; i < pts.size(); ++i) P.row(Eigen::Index(i)) = pts[i].transpose();
+  return P;
+}
+
+// An axis square of half side r around (cx, cy) at height z, counter-clockwise seen from +z.
+Points<3> square(double cx, double cy, double r, double z) {
+  return ring({{cx - r, cy - r, z}, {cx + r, cy - r, z}, {cx + r, cy + r, z}, {cx - r, cy + r, z}});
+}
+
+Points<3> reversed(const Points<3>& P) { return P.colwise().reverse(); }
+
+// Twice the area vector (Newell): its direction is the side from which P runs counter-clockwise.
+Vec<3> area_vector(const Points<3>& P) {
+  Vec<3> a = Vec<3>::Zero();
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    const Vec<3> p = P.row(i).transpose(), q = P.row((i + 1) % P.rows()).transpose();
+    a += p.cross(q);
+  }
+  return a;
+}
+
+// The same closed polygon, in either direction and from any starting point, within tol.
+bool same_ring(const Points<3>& A, const Points<3>& B, double tol) {
+  if (A.rows() != B.rows()) return false;
+  const Eigen::Index n = A.rows();
+  for (int dir : {1, -1})
+    for (Eigen::Index s = 0; s < n; ++s) {
+      bool ok = true;
+      for (Eigen::Index i = 0; i < n && ok; ++i)
+        ok = (A.row(i) - B.row(((s + dir * i) % n + n) % n)).norm() <= tol;
+      if (ok) return true;
+    }
+  return false;
+}
+
+std::string temp_path(const std::string& file) {
+  const auto dir = std::filesystem::temp_directory_path() / "xsr_tests_sections_io";
+  std::filesystem::create_directories(dir);
+  return (dir / file).string();
+}
+
+Sections<3> sample_3d() {
+  Sections<3> s;
+  Section<3> a;
+  a.origin = Vec<3>(0.1, -0.2, 0.3);
+  a.normal = Vec<3>(0, 0, 1);
+  a.contours.push_back(square(0.1, 0.2, 1.0 / 3.0, 0.3));
+  a.contours.push_back(reversed(square(0.1, 0.2, 0.1, 0.3)));
+  s.sections.push_back(a);
+  Section<3> b;   // tilted plane through (0.2, 0, 0) that misses the shape: no contours
+  b.origin = Vec<3>(0.2, 0, 0);
+  b.normal = Vec<3>(1, 2, -2).normalized();
+  s.sections.push_back(b);
+  s.domain = Box<3>(Vec<3>(-1, -1, -1), Vec<3>(1, 1.5, 2));
+  return s;
+}
+
+std::string json3(const std::string& sections) { return "{\"dimension\": 3, \"sections\": [" + sections + "]}"; }
+const std::string kGood3 = "{\"origin\": [0, 0, 0], \"normal\": [0, 0, 1], \"contours\": [[[0,0,0],[1,0,0],[0,1,0]]]}";
+
+}  // namespace
+
+TEST_CASE("sections_io: a 3D JSON round trip gives bit-identical sections") {
+  const Sections<3> s = sample_3d();
+  const AnySections r = parse_sections_json(to_json(s), "mem.json");
+  REQUIRE(r.dimension == 3);
+  REQUIRE(r.s3.sections.size() == s.sections.size());
+  for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    CHECK(r.s3.sections[k].origin == s.sections[k].origin);
+    CHECK(r.s3.sections[k].normal.isApprox(s.sections[k].normal, 1e-15));
+    REQUIRE(r.s3.sections[k].contours.size() == s.sections[k].contours.size());
+    for (std::size_t c = 0; c < s.sections[k].contours.size(); ++c)
+      CHECK(r.s3.sections[k].contours[c] == s.sections[k].contours[c]);
+  }
+  REQUIRE(r.s3.domain.has_value());
+  CHECK(r.s3.domain->min() == s.domain->min());
+  CHECK(r.s3.domain->max() == s.domain->max());
+}
+
+TEST_CASE("sections_io: a 2D JSON file round trips through the file system") {
+  Sections<2> s;
+  Section<2> a;
+  a.origin = Vec<2>(0.5, 0.1);
+  a.normal = Vec<2>(0.6, 0.8);
+  Points<2> iv(2, 2);
+  iv << 0.5 - 0.8 * 0.3, 0.1 + 0.6 * 0.3, 0.5 + 0.8 * 0.7, 0.1 - 0.6 * 0.7;
+  a.contours.push_back(iv);
+  s.sections.push_back(a);
+  s.sections.push_back(Section<2>());   // a line that misses the shape
+  const std::string path = temp_path("two.json");
+  write_sections(s, path);
+  const AnySections r = read_sections(path);
+  REQUIRE(r.dimension == 2);
+  REQUIRE(r.s2.sections.size() == 2);
+  CHECK(r.s2.sections[0].origin == a.origin);
+  CHECK(r.s2.sections[0].contours.at(0) == iv);
+  CHECK(r.s2.sections[1].contours.empty());
+  CHECK(!r.s2.domain.has_value());
+  CHECK(read_sections_2(path).sections.size() == 2);
+  CHECK(has(input_error([&] { read_sections_3(path); }), "2D"));
+}
+
+TEST_CASE("sections_io: normals are normalised on read") {
+  const AnySections r = parse_sections_json(
+      json3("{\"origin\": [0, 0, 1], \"normal\": [0, 3, 4], \"contours\": []}"), "n.json");
+  CHECK(r.s3.sections.at(0).normal.isApprox(Vec<3>(0, 0.6, 0.8), 1e-15));
+}
+
+TEST_CASE("sections_io: JSON errors name the file, the section and the problem") {
+  auto err = [](const std::string& text) { return input_error([&] { parse_sections_json(text, "in.json"); }); };
+  std::string m;
+
+  m = err("{\"dimension\": 3, \"sections\": [");
+  CHECK(has(m, "in.json"));
+  CHECK(has(m, "malformed JSON"));
+  CHECK(has(m, "line 1"));
+
+  m = err(json3(kGood3 + ", {\"origin\": [0, 0, 1], \"contours\": []}"));
+  CHECK(has(m, "in.json: section 1"));
+  CHECK(has(m, "missing field \"normal\""));
+
+  m = err(json3("{\"origin\": \"here\", \"normal\": [0, 0, 1], \"contours\": []}"));
+  CHECK(has(m, "section 0"));
+  CHECK(has(m, "origin must be an array"));
+
+  m = err("{\"dimension\": 4, \"sections\": []}");
+  CHECK(has(m, "in.json"));
+  CHECK(has(m, "dimension"));
+
+  m = err(json3(kGood3 + ", {\"origin\": [0, 0], \"normal\": [0, 0, 1], \"contours\": []}"));
+  CHECK(has(m, "section 1"));
+  CHECK(has(m, "origin has 2 numbers; expected 3"));
+
+  m = err(json3(kGood3 + ", " + kGood3 + ", {\"origin\": [0, 0, 0], \"normal\": [0, 0, 1], " +
+                "\"contours\": [[[0, 0, 0], [1e999, 0, 0], [0, 1, 0]]]}"));
+  CHECK(has(m, "section 2, contour 0"));
+  CHECK(has(m, "point 1[0] is not a finite number (1e999)"));
+
+  m = err(json3("{\"origin\": [0, 0, 0], \"normal\": [0, -1e400, 0], \"contours\": []}"));
+  CHECK(has(m, "section 0"));
+  CHECK(has(m, "not a finite number"));
+
+  m = err(json3(kGood3 + ", {\"origin\": [0, 0, 1], \"normal\": [0, 0, 0], \"contours\": []}"));
+  CHECK(has(m, "section 1"));
+  CHECK(has(m, "normal is zero"));
+
+  m = err("{\"dimension\": 2, \"sections\": [{\"origin\": [0, 0], \"normal\": [0, 1], "
+          "\"contours\": [[[0, 0], [1, 0]], [[2, 0], [3, 0], [4, 0]]]}]}");
+  CHECK(has(m, "section 0, contour 1"));
+  CHECK(has(m, "exactly 2 points"));
+
+  m = err("{\"dimension\": 3, \"sections\": [], \"domain\": {\"min\": [0, 0, 0], \"max\": [1, -1, 1]}}");
+  CHECK(has(m, "domain"));
+  CHECK(has(m, "min exceeds max"));
+
+  // A string that happens to look like an overflowing number is not touched.
+  m = err("{\"note\": \"1e999\", \"dimension\": 3, \"sections\": [{\"origin\": [0, 0, 1e999], "
+          "\"normal\": [0, 0, 1], \"contours\": []}]}");
+  CHECK(has(m, "section 0"));
+  CHECK(has(m, "origin[2] is not a finite number"));
+}
+
+TEST_CASE("sections_io: file-level errors") {
+  CHECK(has(input_error([] { read_sections("/nonexistent/dir/x.json"); }), "/nonexistent/dir/x.json: cannot read"));
+  CHECK(has(input_error([] { read_sections("sections.txt"); }), "expected .json or .csl"));
+  Sections<2> s2;
+  CHECK(has(input_error([&] { write_sections(s2, temp_path("a.csl")); }), "3D sections only"));
+}
+
+TEST_CASE("sections_io: reading CSL") {
+  const std::string csl =
+      "CSLC\n2 2\n\n"
+      "1 8 2 0 0 2 -1\n\n"   // z = 0.5, written with a non-unit normal
+      "0 0 0.5\n2 0 0.5\n2 2 0.5\n0 2 0.5\n"
+      "0.5 0.5 0.5\n0.5 1.5 0.5\n1.5 1.5 0.5\n1.5 0.5 0.5\n\n"
+      "4 1 0 1 2 3\n4h0 1 4 5 6 7\n\n"
+      "2 0 0 1 0 0 -3\n";   // x = 3, misses the shape
+  const Sections<3> s = parse_csl(csl, "m.csl");
+  REQUIRE(s.sections.size() == 2);
+  CHECK(s.sections[0].normal.isApprox(Vec<3>(0, 0, 1), 1e-15));
+  CHECK(s.sections[0].origin.isApprox(Vec<3>(1, 1, 0.5), 1e-15));   // centroid of the 8 vertices
+  REQUIRE(s.sections[0].contours.size() == 2);
+  CHECK(s.sections[0].contours[0] == square(1, 1, 1, 0.5));
+  CHECK(s.sections[0].contours[1](1, 1) == 1.5);
+  CHECK(s.sections[1].contours.empty());
+  CHECK(s.sections[1].origin.isApprox(Vec<3>(3, 0, 0), 1e-15));   // closest to 0: no vertices
+}
+
+TEST_CASE("sections_io: off-plane CSL vertices are projected, with a warning") {
+  static std::vector<std::string> warnings;
+  warnings.clear();
+  const WarningSink old = set_warning_sink([](const std::string& m) { warnings.push_back(m); });
+  const Sections<3> s = parse_csl("CSLC\n1 2\n1 3 1 0 0 1 -0.86\n0 0 0.8636\n1 0 0.8636\n0 1 0.8636\n3 1 0 1 2\n", "p.csl");
+  set_warning_sink(old);
+  REQUIRE(s.sections.size() == 1);
+  for (Eigen::Index i = 0; i < 3; ++i) CHECK(s.sections[0].contours[0](i, 2) == doctest::Approx(0.86).epsilon(1e-14));
+  REQUIRE(warnings.size() == 1);
+  CHECK(has(warnings[0], "p.csl"));
+  CHECK(has(warnings[0], "projected"));
+}
+
+TEST_CASE("sections_io: writing CSL orients rings and names hole parents by nesting") {
+  // A (outer) > B (hole) > C (island) > E (hole), and D, a separate outer ring; all written in
+  // the wrong direction or with mixed directions.
+  Section<3> sec;
+  sec.normal = Vec<3>(0, 0, -1);   // seen from below: counter-clockwise there is clockwise from +z
+  sec.origin = Vec<3>(0, 0, 2);
+  const Points<3> A = square(0, 0, 10, 2), B = square(0, 0, 8, 2), C = square(0, 0, 6, 2),
+                  D = square(30, 0, 3, 2), E = reversed(square(1, 1, 2, 2));
+  sec.contours = {E, C, A, D, B};
+  Sections<3> s;
+  s.sections.push_back(sec);
+  const std::string text = to_csl(s);
+  // Component lines, in the order of the contours: E is a hole of C (index 1), B of A (index 2).
+  CHECK(has(text, "\n4h1 1 0 1 2 3\n4 1 4 5 6 7\n4 1 8 9 10 11\n4 1 12 13 14 15\n4h2 1 16 17 18 19\n"));
+  const Sections<3> r = parse_csl(text, "w.csl");
+  REQUIRE(r.sections.size() == 1);
+  REQUIRE(r.sections[0].contours.size() == 5);
+  const bool outer[5] = {false, true, true, true, false};
+  for (std::size_t c = 0; c < 5; ++c) {
+    const double side = area_vector(r.sections[0].contours[c]).dot(sec.normal);
+    CHECK_MESSAGE((outer[c] ? side > 0 : side < 0), "contour " << c);
+    CHECK(same_ring(r.sections[0].contours[c], sec.contours[c], 1e-12));
+  }
+}
+
+TEST_CASE("sections_io: CSL write then read gives the same sections") {
+  Sections<3> s = sample_3d();
+  // A tilted plane with a triangle on it, in both directions.
+  Section<3> t;
+  t.normal = Vec<3>(1, 2, -2).normalized();
+  t.origin = Vec<3>(0.2, 0, 0) + 0.25 * t.normal;
+  const Vec<3> u = Vec<3>(2, -1, 0).normalized(), v = t.normal.cross(u);
+  t.contours.push_back(ring({t.origin, t.origin + 0.5 * u, t.origin + 0.5 * v}));
+  t.contours.push_back(ring({t.origin - 0.1 * u, t.origin - 0.5 * v, t.origin - 0.5 * u}));
+  s.sections.push_back(t);
+  const std::string path = temp_path("round.csl");
+  write_sections(s, path);
+  const Sections<3> r = read_sections_3(path);
+  REQUIRE(r.sections.size() == s.sections.size());
+  for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    const Section<3>& a = s.sections[k];
+    const Section<3>& b = r.sections[k];
+    CHECK(b.normal.isApprox(a.normal, 1e-15));
+    CHECK(std::abs(a.normal.dot(b.origin - a.origin)) < 1e-14);   // the same plane
+    REQUIRE(b.contours.size() == a.contours.size());
+    for (std::size_t c = 0; c < a.contours.size(); ++c) {
+      CHECK(same_ring(b.contours[c], a.contours[c], 1e-14));
+      // Section 0's contour 1 is its hole (clockwise); every other contour is an outer ring.
+      const double side = area_vector(b.contours[c]).dot(b.normal);
+      CHECK((k == 0 && c == 1 ? side < 0 : side > 0));
+    }
+  }
+  CHECK(!r.domain.has_value());
+}
+
+TEST_CASE("sections_io: CSL errors name the file, the section and the problem") {
+  auto err = [](const std::string& text) { return input_error([&] { parse_csl(text, "bad.csl"); }); };
+  const std::string plane0 = "1 3 1 0 0 1 0\n0 0 0\n1 0 0\n0 1 0\n3 1 0 1 2\n";
+  std::string m;
+
+  m = err("CSL\n1 2\n" + plane0);
+  CHECK(has(m, "bad.csl"));
+  CHECK(has(m, "CSLC"));
+
+  m = err("CSLC\n2 2\n" + plane0 + "2 3 1 0 0 1 -1\n0 0 1\n1 0 1\n");
+  CHECK(has(m, "bad.csl: section 1 (plane 2)"));
+  CHECK(has(m, "ends early"));
+
+  m = err("CSLC\n1 2\n1 3 1 0 0 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 1 0 1 2\n");
+  CHECK(has(m, "section 0 (plane 1)"));
+  CHECK(has(m, "line 5"));
+  CHECK(has(m, "'zero'"));
+
+  m = err("CSLC\n2 2\n" + plane0 + "2 3 1 0 0 1 -1\n0 0 1\n1 0 1\n0 1 1\n3 1 0 1 3\n");
+  CHECK(has(m, "section 1 (plane 2), contour 0"));
+  CHECK(has(m, "vertex index 3 is out of range"));
+
+  m = err("CSLC\n1 2\n1 0 0 0 0 0 1\n");
+  CHECK(has(m, "section 0 (plane 1)"));
+  CHECK(has(m, "normal (A, B, C) is zero"));
+
+  m = err("CSLC\n1 3\n" + plane0);
+  CHECK(has(m, "bad.csl"));
+  CHECK(has(m, "materials"));
+  CHECK(has(m, "not supported"));
+
+  m = err("CSLC\n1 2\n1 3 1 0 0 1 0\n0 0 0\n1 0 0\n0 1 0\n3h4 1 0 1 2\n");
+  CHECK(has(m, "section 0 (plane 1), contour 0"));
+  CHECK(has(m, "hole parent 4"));
+
+  m = err("CSLC\n1 2\n" + plane0 + "2 0 0 1 0 0 -3\n");
+  CHECK(has(m, "bad.csl"));
+  CHECK(has(m, "header says 1 planes"));
+
+  m = err("CSLC\n1 2\n1 999999999999 1 0 0 1 0\n0 0 0\n");   // no allocation for absurd counts
+  CHECK(has(m, "section 0 (plane 1)"));
+  CHECK(has(m, "too short for 999999999999 vertices"));
+
+  m = err("CSLC\n1 2\n1 3 1 0 0 1 1e999\n");
+  CHECK(has(m, "section 0 (plane 1)"));
+  CHECK(has(m, "not a finite number"));
+}

@@ -1,0 +1,348 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+#include "xsr/core/error.h"
+#include "xsr/sections/validate_sections.h"
+
+using namespace xsr;
+
+namespace {
+
+template <int D>
+std::string problem(const Sections<D>& s, const ValidationOptions& o = {}) {
+  try {
+    validate_sections(s, "input.json", o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+Points<3> ring(const std::vector<Vec<3>>& pts) {
+  Points<3> P(Eigen::Index(pts.size()), 3);
+  for (std::size_t i = 0; i < pts.size(); ++i) P.row(Eigen::Index(i)) = pts[i].transpose();
+  return P;
+}
+
+Points<3> square(double cx, double cy, double r, double z) {
+  return ring({{cx - r, cy - r, z}, {cx + r, cy - r, z}, {cx + r, cy + r, z}, {cx - r, cy + r, z}});
+}
+
+Section<3> plane_z(double z, std::vector<Points<3>> contours = {}) {
+  Section<3> s;
+  s.origin = Vec<3>(0, 0, z);
+  s.normal = Vec<3>(0, 0, 1);
+  s.contours = std::move(contours);
+  return s;
+}
+
+// A valid 3D input: a square with a hole and an island, an empty plane, a tilted plane.
+Sections<3> good_3d() {
+  Sections<3> s;
+  s.sections.push_back(plane_z(0, {square(0, 0, 1, 0), square(0, 0, 0.6, 0), square(0.1, 0, 0.2, 0)}));
+  s.sections.push_back(plane_z(5));
+  Section<3> t;
+  t.normal = Vec<3>(1, 1, 1).normalized();
+  t.origin = Vec<3>(0.1, 0.1, 0.1);
+  const Vec<3> u = Vec<3>(1, -1, 0).normalized(), v = t.normal.cross(u);
+  t.contours.push_back(ring({t.origin, t.origin + 0.5 * u, t.origin + 0.5 * v}));
+  s.sections.push_back(t);
+  return s;
+}
+
+Points<2> interval(const Vec<2>& a, const Vec<2>& b) {
+  Points<2> P(2, 2);
+  P.row(0) = a.transpose();
+  P.row(1) = b.transpose();
+  return P;
+}
+
+// Lines y = c with intervals [x0, x1] on them.
+Section<2> line_y(double c, std::vector<std::pair<double, double>> iv = {}) {
+  Section<2> s;
+  s.origin = Vec<2>(0, c);
+  s.normal = Vec<2>(0, 1);
+  for (auto [a, b] : iv) s.contours.push_back(interval(Vec<2>(a, c), Vec<2>(b, c)));
+  return s;
+}
+
+Sections<2> good_2d() {
+  Sections<2> s;
+  s.sections.push_back(line_y(0, {{-1, -0.5}, {0.5, 1}}));
+  s.sections.push_back(line_y(0.5, {{-0.5, 0.5}}));
+  Section<2> d;   // a diagonal through the origin, interval from (-0.3,-0.3) to (0.3,0.3)
+  d.normal = Vec<2>(1, -1).normalized();
+  d.contours.push_back(interval(Vec<2>(-0.3, -0.3), Vec<2>(0.3, 0.3)));
+  s.sections.push_back(d);
+  s.sections.push_back(line_y(3));   // misses the shape
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("validate_sections: valid inputs pass, including sections with no contours") {
+  CHECK(problem(good_3d()) == "");
+  CHECK(problem(good_2d()) == "");
+  Sections<3> only_empty;
+  only_empty.sections.push_back(plane_z(1));
+  CHECK(problem(only_empty) == "");
+  // Near-parallel distinct planes and a point off its plane well inside the tolerance.
+  Sections<3> s = good_3d();
+  s.sections.push_back(plane_z(0.01));
+  s.sections[0].contours[0](2, 2) = 1e-9;
+  CHECK(problem(s) == "");
+}
+
+TEST_CASE("validate_sections: no sections") {
+  const std::string m = problem(Sections<3>());
+  CHECK(has(m, "input.json"));
+  CHECK(has(m, "no sections"));
+  CHECK(has(problem(Sections<2>()), "no sections"));
+}
+
+TEST_CASE("validate_sections: zero or non-finite normal, origin or coordinates") {
+  Sections<3> s = good_3d();
+  s.sections[1].normal = Vec<3>::Zero();
+  std::string m = problem(s);
+  CHECK(has(m, "input.json: section 1"));
+  CHECK(has(m, "normal is zero"));
+
+  s = good_3d();
+  s.sections[2].normal[1] = std::numeric_limits<double>::quiet_NaN();
+  m = problem(s);
+  CHECK(has(m, "section 2"));
+  CHECK(has(m, "normal is not finite"));
+
+  Sections<2> t = good_2d();
+  t.sections[1].origin[0] = std::numeric_limits<double>::infinity();
+  m = problem(t);
+  CHECK(has(m, "section 1"));
+  CHECK(has(m, "origin is not finite"));
+
+  s = good_3d();
+  s.sections[0].contours[1](2, 0) = std::numeric_limits<double>::quiet_NaN();
+  m = problem(s);
+  CHECK(has(m, "section 0, contour 1"));
+  CHECK(has(m, "point 2 is not finite"));
+}
+
+TEST_CASE("validate_sections: coordinates beyond 1e15 and contours too small for their position") {
+  Sections<3> s = good_3d();
+  s.sections[2].origin[0] = 2e15;
+  std::string m = problem(s);
+  CHECK(has(m, "section 2"));
+  CHECK(has(m, "origin exceeds the supported magnitude of 1e15"));
+
+  s = good_3d();
+  s.sections[0].contours[2](1, 1) = -1e300;
+  m = problem(s);
+  CHECK(has(m, "section 0, contour 2"));
+  CHECK(has(m, "point 1 exceeds the supported magnitude"));
+
+  Sections<2> t = good_2d();
+  t.domain = Box<2>(Vec<2>(-1e16, -5), Vec<2>(5, 5));
+  CHECK(has(problem(t), "domain: a corner exceeds the supported magnitude"));
+
+  // 1e-3 wide at 1e12 from the origin: below the coordinates' rounding (1e-12 relative).
+  Sections<2> far;
+  far.sections.push_back(line_y(1e12, {{1e12, 1e12 + 1e-3}}));
+  m = problem(far);
+  CHECK(has(m, "the contours span only"));
+  CHECK(has(m, "rescale or recentre"));
+  // The same interval near the origin, and a shape 1e-50 wide, are fine: tolerances are
+  // relative to the contours' size.
+  Sections<2> near;
+  near.sections.push_back(line_y(0.0, {{0.0, 1e-3}}));
+  CHECK(problem(near) == "");
+  Sections<3> tiny;
+  tiny.sections.push_back(plane_z(0.0, {square(0, 0, 1e-50, 0)}));
+  CHECK(problem(tiny) == "");
+  // Squared lengths would underflow below 1e-100.
+  Sections<3> minute;
+  minute.sections.push_back(plane_z(0.0, {square(0, 0, 1e-200, 0)}));
+  CHECK(has(problem(minute), "the contours span only"));
+}
+
+TEST_CASE("validate_sections: 2D interval end off its line") {
+  Sections<2> s = good_2d();
+  s.sections[1].contours[0](1, 1) = 0.51;
+  const std::string m = problem(s);
+  CHECK(has(m, "input.json: section 1, contour 0"));
+  CHECK(has(m, "end 1 is off the line"));
+}
+
+TEST_CASE("validate_sections: 2D interval of zero length") {
+  Sections<2> s = good_2d();
+  s.sections[0].contours[1] = interval(Vec<2>(0.7, 0), Vec<2>(0.7, 0));
+  const std::string m = problem(s);
+  CHECK(has(m, "section 0, contour 1"));
+  CHECK(has(m, "zero length"));
+}
+
+TEST_CASE("validate_sections: 2D contour that is not one interval") {
+  Sections<2> s = good_2d();
+  Points<2> three(3, 2);
+  three << 0, 0.5, 0.1, 0.5, 0.2, 0.5;
+  s.sections[1].contours.push_back(three);
+  const std::string m = problem(s);
+  CHECK(has(m, "section 1, contour 1"));
+  CHECK(has(m, "exactly 2 points"));
+}
+
+TEST_CASE("validate_sections: overlapping intervals on one line") {
+  Sections<2> s = good_2d();
+  s.sections[0].contours.push_back(interval(Vec<2>(-0.2, 0), Vec<2>(-0.8, 0)));   // overlaps contour 0
+  std::string m = problem(s);
+  CHECK(has(m, "input.json: section 0"));
+  CHECK(has(m, "contours 0 and 2 overlap"));
+  // One interval containing another (sorted by start, the overlap is with an earlier one).
+  s = good_2d();
+  s.sections[1].contours = {interval(Vec<2>(-2, 0.5), Vec<2>(2, 0.5)), interval(Vec<2>(3, 0.5), Vec<2>(4, 0.5)),
+                            interval(Vec<2>(-1, 0.5), Vec<2>(1, 0.5))};
+  m = problem(s);
+  CHECK(has(m, "section 1"));
+  CHECK(has(m, "contours 0 and 2 overlap"));
+}
+
+TEST_CASE("validate_sections: 3D contour point off its plane") {
+  Sections<3> s = good_3d();
+  s.sections[2].contours[0](1, 0) += 0.01;
+  const std::string m = problem(s);
+  CHECK(has(m, "input.json: section 2, contour 0"));
+  CHECK(has(m, "point 1 is off the plane"));
+}
+
+TEST_CASE("validate_sections: 3D contour with fewer than 3 distinct points") {
+  Sections<3> s = good_3d();
+  s.sections[0].contours.push_back(ring({{0.5, 0.8, 0}, {0.7, 0.8, 0}, {0.5, 0.8, 0}}));
+  const std::string m = problem(s);
+  CHECK(has(m, "section 0, contour 3"));
+  CHECK(has(m, "fewer than 3 distinct points"));
+}
+
+TEST_CASE("validate_sections: self-intersecting 3D contour") {
+  Sections<3> s = good_3d();
+  s.sections[1].contours.push_back(ring({{0, 0, 5}, {1, 1, 5}, {1, 0, 5}, {0, 1, 5}}));   // a bow tie
+  std::string m = problem(s);
+  CHECK(has(m, "section 1, contour 0"));
+  CHECK(has(m, "intersects itself"));
+  // Folding back along a line: adjacent edges that overlap.
+  s = good_3d();
+  s.sections[1].contours.push_back(ring({{0, 0, 5}, {2, 0, 5}, {1, 0, 5}, {1, 1, 5}}));
+  m = problem(s);
+  CHECK(has(m, "section 1, contour 0"));
+  CHECK(has(m, "intersects itself"));
+  // A long contour crossing itself once, far from the start (the candidate grid must find it).
+  s = good_3d();
+  std::vector<Vec<3>> pts;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    pts.push_back(Vec<3>(std::cos(a), std::sin(a), 5));
+  }
+  s.sections[1].contours.push_back(ring(pts));
+  CHECK(problem(s) == "");
+  std::swap(pts[700], pts[1300]);
+  s.sections[1].contours[0] = ring(pts);
+  m = problem(s);
+  CHECK(has(m, "section 1, contour 0"));
+  CHECK(has(m, "intersects itself"));
+}
+
+TEST_CASE("validate_sections: two contours of one section cross or touch") {
+  Sections<3> s = good_3d();
+  s.sections[0].contours.push_back(square(1, 1, 0.3, 0));   // crosses the outer square's corner
+  std::string m = problem(s);
+  CHECK(has(m, "input.json: section 0"));
+  CHECK(has(m, "contours 0 and 3 cross"));
+  s = good_3d();
+  s.sections[0].contours.push_back(ring({{1, 0, 0}, {1.5, -0.5, 0}, {1.5, 0.5, 0}}));   // touches at a point
+  m = problem(s);
+  CHECK(has(m, "contours 0 and 3 cross or touch"));
+}
+
+TEST_CASE("validate_sections: duplicate hyperplanes") {
+  Sections<3> s = good_3d();
+  Section<3> again = plane_z(5);
+  again.normal = -again.normal;              // the same plane with the other normal sign
+  again.origin = Vec<3>(0.3, -0.2, 5);
+  s.sections.push_back(again);
+  std::string m = problem(s);
+  CHECK(has(m, "input.json: sections 1 and 3"));
+  CHECK(has(m, "same plane"));
+
+  Sections<2> t = good_2d();
+  t.sections.push_back(line_y(0.5 + 1e-9));
+  m = problem(t);
+  CHECK(has(m, "sections 1 and 4"));
+  CHECK(has(m, "same line"));
+}
+
+TEST_CASE("validate_sections: repeated consecutive points pass with a warning") {
+  static std::vector<std::string> warnings;
+  warnings.clear();
+  const WarningSink old = set_warning_sink([](const std::string& m) { warnings.push_back(m); });
+  Sections<3> s = good_3d();
+  Points<3> closed = ring({{-1, -1, 0}, {1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, {-1, -1, 0}});
+  s.sections[0].contours[0] = closed;   // a repeat and the first point repeated at the end
+  const std::string m = problem(s);
+  set_warning_sink(old);
+  CHECK(m == "");
+  REQUIRE(warnings.size() == 1);
+  CHECK(has(warnings[0], "section 0, contour 0"));
+}
+
+TEST_CASE("validate_sections: the tolerance scales with the domain") {
+  Sections<2> s = good_2d();
+  s.sections[1].contours[0](1, 1) = 0.5 + 1e-4;   // 1e-4 off a line, in a domain of diagonal ~3
+  CHECK(has(problem(s), "off the line"));
+  ValidationOptions loose;
+  loose.tolerance = 1e-3;
+  CHECK(problem(s, loose) == "");
+  s.domain = Box<2>(Vec<2>(-1000, -1000), Vec<2>(1000, 1000));   // a huge user domain
+  CHECK(problem(s) == "");
+}
+
+TEST_CASE("merge_duplicate_sections: planes 1e-9 rad apart with equal contours merge, different contours fail") {
+  using namespace xsr;
+  auto square = [](double z) {
+    Points<3> P(4, 3);
+    P << -1, -1, z, 1, -1, z, 1, 1, z, -1, 1, z;
+    return P;
+  };
+  Sections<3> S;
+  Section<3> a;
+  a.origin = Vec<3>::Zero();
+  a.normal = Vec<3>::UnitZ();
+  a.contours = {square(0)};
+  Section<3> b = a;
+  b.normal = Vec<3>(1e-9, 0, 1).normalized();       // 1e-9 rad from a
+  b.contours[0] = b.contours[0].colwise().reverse().eval();   // other direction and start
+  Section<3> c;
+  c.origin = Vec<3>(0, 0, 0.5);
+  c.normal = Vec<3>::UnitX();
+  S.sections = {a, c, b};
+  CHECK(merge_duplicate_sections<3>(S, "f.json") == 1);
+  CHECK(S.sections.size() == 2);
+  CHECK_NOTHROW(validate_sections<3>(S, "f.json"));
+
+  Sections<3> T;
+  Section<3> d = b;
+  d.contours[0] *= 0.5;
+  T.sections = {a, d};
+  try {
+    merge_duplicate_sections<3>(T, "g.json");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    CHECK(m.find("g.json") != std::string::npos);
+    CHECK(m.find("sections 0 and 1") != std::string::npos);
+    CHECK(m.find("contours differ") != std::string::npos);
+  }
+}
