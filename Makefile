@@ -1,6 +1,9 @@
 # Two commands: `make demo` and `make test`. Both install what is missing, then build.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
+# ccache (installed with the other packages) makes rebuilds after a change cheap; CCACHE_DISABLE=1
+# measures a cold build.
+CMAKE_FLAGS = $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 .PHONY: all deps build data demo test bench clean experiments
 all: build
@@ -9,7 +12,7 @@ deps:
 	@.ci/install-deps
 
 build: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > /dev/null
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > /dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # Meshes of Debian's libcgal-demo, unpacked into the build tree (nothing fetched is committed).
@@ -19,13 +22,16 @@ data: deps
 demo: build data
 	@examples3d/demo.sh $(BUILD)
 
-# Every test on the Release build, then a fast subset again under AddressSanitizer and
-# UndefinedBehaviorSanitizer (the stages where memory errors would hide, and the command line).
+# Every test on the Release build (with OpenCL on PoCL, the installed-package test and the Python
+# test), then a fast subset again under AddressSanitizer and UndefinedBehaviorSanitizer (the
+# stages where memory errors would hide, and the command line) in a build without OpenCL, which
+# also shows that the library builds and refuses --backend opencl clearly without it.
 SAN      = build-sanitize
-SAN_SET  = partition_domain|cell_boundaries|mean_value_coordinates|hermite_mvc|marching_squares|marching_cubes|sections_io|validate_sections|shape_wkt|cli
+SAN_SET  = partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/hermite_mvc|interpolate/evaluate_opencl|extract/marching_squares|extract/marching_cubes|io/sections_io|sections/validate_sections|io/shape_wkt|cli|xsr|core/planar
 test: build data
 	@cd $(BUILD) && ctest --output-on-failure
-	@cmake -S . -B $(SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" > /dev/null
+	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \
+	  -DXSR_BUILD_PYTHON=OFF -DXSR_BUILD_EXAMPLES=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" > /dev/null
 	@cmake --build $(SAN) -j $(JOBS) --target xsr_tests xsr_cli
 	@mkdir -p $(SAN)/data && rm -rf $(SAN)/data/meshes && ln -s $(CURDIR)/$(BUILD)/data/meshes $(SAN)/data/meshes
 	@cd $(SAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -R '^($(SAN_SET))$$'

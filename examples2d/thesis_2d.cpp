@@ -14,7 +14,6 @@
 #include <iostream>
 #include <string>
 
-#include "xsr/extract/marching_squares.h"
 #include "xsr/io/mesh_io.h"
 #include "xsr/eval/metrics.h"
 #include "xsr/reconstruct.h"
@@ -30,15 +29,15 @@ namespace {
 
 struct Method {
   const char* name;
-  FieldKind field;
+  Field field;
   Interpolation interpolation;
-  GradientKind gradient = GradientKind::distance;
+  Gradient gradient = Gradient::distance;
 };
-const Method methods[] = {{"sdf+hermite", FieldKind::sdf, Interpolation::hermite},
-                          {"sdf+linear", FieldKind::sdf, Interpolation::linear},
-                          {"chi", FieldKind::chi, Interpolation::hermite},
-                          {"local", FieldKind::local, Interpolation::hermite},
-                          {"sdf+hermite-g0", FieldKind::sdf, Interpolation::hermite, GradientKind::zero}};
+const Method methods[] = {{"sdf+hermite", Field::sdf, Interpolation::hermite},
+                          {"sdf+linear", Field::sdf, Interpolation::linear},
+                          {"chi", Field::chi, Interpolation::hermite},
+                          {"local", Field::local, Interpolation::hermite},
+                          {"sdf+hermite-g0", Field::sdf, Interpolation::hermite, Gradient::zero}};
 
 Box<2> box_of(const MultiPolygon2& m) {
   bg::model::box<Point2> b;
@@ -92,16 +91,17 @@ int main(int argc, char** argv) {
   table << "| shape | lines | method | ΔÂ (%) | d̂_H (%) | grid | seconds |\n|---|---:|---|---:|---:|---|---:|\n";
   for (const auto& c : cases) {
     const Sections<2> S = slice_polygon(c.shape, c.lines);
-    write_wkt(c.shape, out + "/" + c.name + ".wkt");
-    write_sections<2>(S, out + "/" + c.name + "_sections.json");
+    write_wkt(out + "/" + c.name + ".wkt", c.shape);
+    write_sections<2>(out + "/" + c.name + "_sections.json", S);
     for (const auto& m : methods) {
-      ReconstructOptions o;
+      Options o;
       o.resolution = resolution;
-      o.field.field = m.field;
-      o.field.gradient = m.gradient;
-      o.evaluate.interpolation = m.interpolation;
-      const Reconstruction<2> R = reconstruct<2>(S, o);
-      const MultiPolygon2 shape = marching_squares(R.grid);
+      o.field = m.field;
+      o.gradient = m.gradient;
+      o.interpolation = m.interpolation;
+      o.warning = print_warning;
+      const Result<2> R = reconstruct<2>(S, o);
+      const MultiPolygon2& shape = R.polygons;
       const Metrics2 e = metrics_2(c.shape, shape);
       SvgOptions svg;
       svg.reference = &c.shape;

@@ -1,7 +1,7 @@
 // The thesis's 3D experiments (Section 6.2, Tables 6.7-6.8) and more shapes of Debian's
 // libcgal-demo: each closed mesh is cut by planes spread over it (slice.h spread_planes, fixed
 // seeds), reconstructed with
-// sdf+hermite, sdf+linear, chi and local, and compared with the original (DESIGN 3.4).
+// sdf+hermite, sdf+linear, chi and local, and compared with the original (docs/metrics.md).
 //
 //   thesis_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]
 //
@@ -14,7 +14,6 @@
 #include <iostream>
 #include <string>
 
-#include "xsr/extract/marching_cubes.h"
 #include "xsr/io/mesh_io.h"
 #include "xsr/eval/metrics.h"
 #include "xsr/reconstruct.h"
@@ -53,15 +52,15 @@ int main(int argc, char** argv) {
   }
   struct Method {
     const char* name;
-    FieldKind field;
+    Field field;
     Interpolation interpolation;
-    GradientKind gradient = GradientKind::distance;
+    Gradient gradient = Gradient::distance;
   };
-  const Method methods[] = {{"sdf+hermite", FieldKind::sdf, Interpolation::hermite},
-                            {"sdf+linear", FieldKind::sdf, Interpolation::linear},
-                            {"chi", FieldKind::chi, Interpolation::hermite},
-                            {"local", FieldKind::local, Interpolation::hermite},
-                            {"sdf+hermite-g0", FieldKind::sdf, Interpolation::hermite, GradientKind::zero}};
+  const Method methods[] = {{"sdf+hermite", Field::sdf, Interpolation::hermite},
+                            {"sdf+linear", Field::sdf, Interpolation::linear},
+                            {"chi", Field::chi, Interpolation::hermite},
+                            {"local", Field::local, Interpolation::hermite},
+                            {"sdf+hermite-g0", Field::sdf, Interpolation::hermite, Gradient::zero}};
 
   std::ofstream table(out + "/results_3d.md");
   table << "| mesh | planes | method | V̂ | Â | d̂_H | section error / h | χ (original) | grid | seconds |\n"
@@ -71,16 +70,20 @@ int main(int argc, char** argv) {
     Box<3> box;
     for (int i = 0; i < original.V.rows(); ++i) box.extend(original.V.row(i).transpose());
     const Sections<3> S = slice_mesh(original, spread_planes<3>(box, c.planes, c.seed));
-    write_sections<3>(S, out + "/" + c.mesh + "_sections.json");
+    write_sections<3>(out + "/" + c.mesh + "_sections.json", S);
     for (const auto& m : methods) {
-      ReconstructOptions o;
+      Options o;
       o.resolution = resolution;
-      o.field.field = m.field;
-      o.field.gradient = m.gradient;
-      o.evaluate.interpolation = m.interpolation;
-      Reconstruction<3> R = reconstruct<3>(S, o);
-      const TriangleMesh mesh = marching_cubes(R.grid);
-      write_mesh(mesh, out + "/" + c.mesh + "_" + m.name + ".off");
+      o.field = m.field;
+      o.gradient = m.gradient;
+      o.interpolation = m.interpolation;
+      o.warning = print_warning;
+      const Result<3> R = reconstruct<3>(S, o);
+      TriangleMesh mesh;
+      mesh.V = R.V;
+      mesh.F = R.F;
+      mesh.N = R.N;
+      write_mesh(out + "/" + c.mesh + "_" + m.name + ".off", mesh);
       const Metrics3 e = metrics_3(original, mesh);
       const double section = section_error_3(mesh, S);
       char row[320];

@@ -1,5 +1,6 @@
 // The command line: every bad input exits with status 2 and a message naming the file, the
-// section and the problem (DESIGN 3.3); valid edge cases succeed.
+// section and the problem (docs/cli.md); valid edge cases succeed. Library errors name the option
+// as in Options; the command line shows the flag instead.
 #include <doctest/doctest.h>
 
 #include <sys/wait.h>
@@ -32,9 +33,10 @@ std::string write(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-Run xsr(const std::string& args) {
+// env: variable assignments put before the command ("XSR_BACKEND=opencl").
+Run xsr(const std::string& args, const std::string& env = "") {
   const std::string err = (scratch() / "stderr.txt").string();
-  const std::string cmd = std::string(XSR_BINARY) + " " + args + " > /dev/null 2> " + err;
+  const std::string cmd = env + " " + std::string(XSR_BINARY) + " " + args + " > /dev/null 2> " + err;
   const int raw = std::system(cmd.c_str());
   std::ifstream in(err);
   std::stringstream s;
@@ -43,9 +45,9 @@ Run xsr(const std::string& args) {
 }
 
 // Exit status 2 and a message holding each of the given pieces.
-void bad(const std::string& args, std::initializer_list<std::string> pieces) {
-  const Run r = xsr(args);
-  INFO("xsr ", args, "\nstderr: ", r.err);
+void bad(const std::string& args, std::initializer_list<std::string> pieces, const std::string& env = "") {
+  const Run r = xsr(args, env);
+  INFO(env, " xsr ", args, "\nstderr: ", r.err);
   CHECK(r.status == 2);
   for (const auto& p : pieces) CHECK(r.err.find(p) != std::string::npos);
 }
@@ -97,7 +99,7 @@ TEST_CASE("contours narrower than the grid spacing and an empty result are repor
   r = xsr("reconstruct " + huge + " -o " + out + " --resolution 16 --quiet");
   CHECK(r.status == 0);
   CHECK(r.err.find("the reconstruction is empty") != std::string::npos);
-  CHECK(r.err.find("raise --resolution") != std::string::npos);
+  CHECK(r.err.find("raise the resolution") != std::string::npos);
 }
 
 TEST_CASE("a section given twice with the same contours is merged with a warning") {
@@ -182,4 +184,21 @@ TEST_CASE("3D bad input: exit 2 with file, section and problem") {
   bad("eval " + flat + " " + flat, {"flat.off: reference", "zero volume"});
   bad("eval " + write("far.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e300 0\n3 0 1 2\n") + " " + flat,
       {"far.off", "vertex 2", "supported magnitude"});
+}
+
+TEST_CASE("the backend and the OpenCL device come from flags or the environment; errors name the flag") {
+  const std::string good = write("env.json", good_2d), out = (scratch() / "env.wkt").string();
+  const std::string rec = "reconstruct " + good + " -o " + out + " --resolution 16 --quiet";
+#ifdef XSR_WITH_OPENCL
+  CHECK(xsr(rec + " --backend opencl").status == 0);
+  bad(rec + " --backend opencl --device 99:0", {"--device", "no OpenCL device 99:0"});
+  bad(rec + " --backend opencl", {"--device", "platform:device"}, "XSR_OPENCL_DEVICE=zero");
+  // the environment picks the backend when no flag does: a bad device then matters
+  bad(rec, {"--device", "42:0"}, "XSR_BACKEND=opencl XSR_OPENCL_DEVICE=42:0");
+  CHECK(xsr(rec, "XSR_OPENCL_DEVICE=42:0").status == 0);   // cpu: the device is not used
+#else
+  // without OpenCL the backend is a clear refusal, not a crash or a silent CPU run
+  bad(rec + " --backend opencl", {"--backend", "no OpenCL"});
+#endif
+  bad(rec, {"--backend", "'gpu'", "cpu or opencl"}, "XSR_BACKEND=gpu");
 }

@@ -1,9 +1,9 @@
 // Degenerate arrangements (issue 5): sections as scanners and hand tracing give them — nearly
 // parallel or repeated planes, many planes through one line, contours touching each other or the
 // domain, sliver cells, many planes, data that disagree. Every case runs the whole pipeline
-// (merge_duplicate_sections, validate_sections, reconstruct, extraction) and checks the result:
-// 3D closed, oriented and edge-manifold; 2D valid polygons; and in both R meets every input
-// contour within one grid spacing (section_error_3 / section_error_2).
+// (xsr::reconstruct: merge_duplicate_sections, validate_sections, field, extraction) and checks
+// the result: 3D closed, oriented and edge-manifold; 2D valid polygons; and in both R meets every
+// input contour within one grid spacing (section_error_3 / section_error_2).
 #include <doctest/doctest.h>
 
 #include <chrono>
@@ -14,8 +14,6 @@
 #include "analytic_sections.h"
 #include "mesh_checks.h"
 #include "xsr/core/error.h"
-#include "xsr/extract/marching_cubes.h"
-#include "xsr/extract/marching_squares.h"
 #include "xsr/eval/metrics.h"
 #include "xsr/reconstruct.h"
 #include "xsr/eval/slice.h"
@@ -24,20 +22,6 @@
 using namespace xsr;
 
 namespace {
-
-// Warnings of the code under test, captured for the duration of one scope.
-std::vector<std::string> g_warnings;
-void capture_warning(const std::string& m) { g_warnings.push_back(m); }
-struct CaptureWarnings {
-  WarningSink old;
-  CaptureWarnings() { g_warnings.clear(); old = set_warning_sink(&capture_warning); }
-  ~CaptureWarnings() { set_warning_sink(old); }
-  int count(const std::string& word) const {
-    int n = 0;
-    for (const auto& w : g_warnings) n += w.find(word) != std::string::npos;
-    return n;
-  }
-};
 
 // cos and sin with the values that are exactly 0, ±1 in exact arithmetic made exact, so that
 // contour vertices can lie exactly on axis planes.
@@ -70,23 +54,29 @@ Section<3> sphere_cut(const Vec<3>& o, const Vec<3>& u, const Vec<3>& v, int m, 
   return s;
 }
 
+// One reconstruction (xsr::reconstruct runs merge_duplicate_sections, validate_sections, the
+// field and the extraction) with the mesh, its section error and the warnings of the run.
+// `merged` is what merge_duplicate_sections alone says of the same input.
 struct Result3 {
   TriangleMesh mesh;
   double section_error = 0, spacing = 0;
   int merged = 0;
   Timings timings;
+  std::vector<std::string> warnings;
+  int count(const std::string& word) const { return test::count_containing(warnings, word); }
 };
-Result3 run_3d(Sections<3> S, int resolution) {
+Result3 run_3d(const Sections<3>& input, int resolution) {
   Result3 r;
-  r.merged = merge_duplicate_sections<3>(S, "test");
-  validate_sections<3>(S, "test");
-  ReconstructOptions o;
+  Sections<3> S = input;
+  r.merged = merge_duplicate_sections<3>(S, "test", {}, [](const std::string&) {});
+  Options o;
   o.resolution = resolution;
-  const Reconstruction<3> R = reconstruct<3>(S, o);
-  r.mesh = marching_cubes(R.grid);
+  const Result<3> R = reconstruct<3>(input, o);
+  r.mesh = test::mesh_of(R);
   r.section_error = section_error_3(r.mesh, S);
   r.spacing = R.grid.spacing;
   r.timings = R.timings;
+  r.warnings = R.warnings;
   return r;
 }
 void check_3d(const Result3& r) {
@@ -99,17 +89,20 @@ struct Result2 {
   MultiPolygon2 shape;
   double section_error = 0, spacing = 0;
   int merged = 0;
+  std::vector<std::string> warnings;
+  int count(const std::string& word) const { return test::count_containing(warnings, word); }
 };
-Result2 run_2d(Sections<2> S, int resolution) {
+Result2 run_2d(const Sections<2>& input, int resolution) {
   Result2 r;
-  r.merged = merge_duplicate_sections<2>(S, "test");
-  validate_sections<2>(S, "test");
-  ReconstructOptions o;
+  Sections<2> S = input;
+  r.merged = merge_duplicate_sections<2>(S, "test", {}, [](const std::string&) {});
+  Options o;
   o.resolution = resolution;
-  const Reconstruction<2> R = reconstruct<2>(S, o);
-  r.shape = marching_squares(R.grid);
+  const Result<2> R = reconstruct<2>(input, o);
+  r.shape = R.polygons;
   r.section_error = section_error_2(r.shape, S);
   r.spacing = R.grid.spacing;
+  r.warnings = R.warnings;
   return r;
 }
 void check_2d(const Result2& r) {
@@ -129,9 +122,9 @@ const Vec<3> X = Vec<3>::UnitX(), Y = Vec<3>::UnitY(), Z = Vec<3>::UnitZ(), O = 
 Vec<3> rotate(const Vec<3>& v, const Vec<3>& axis, double a) { return Eigen::AngleAxisd(a, axis) * v; }
 
 // The "disagree" warning of mesh_cell_boundaries: (places, largest gap), (0, 0) when absent.
-std::pair<int, double> disagreement_report() {
+std::pair<int, double> disagreement_report(const std::vector<std::string>& warnings) {
   const std::regex re("([0-9]+) places?[^0-9]*largest gap ([0-9.eE+-]+)");
-  for (const auto& w : g_warnings) {
+  for (const auto& w : warnings) {
     std::smatch m;
     if (std::regex_search(w, m, re)) return {std::stoi(m[1]), std::stod(m[2])};
   }
@@ -153,10 +146,9 @@ TEST_CASE("degenerate 3D: planes 1e-9 rad apart and a plane given twice are merg
   twice.normal = -twice.normal;
   twice.contours[0] = twice.contours[0].colwise().reverse().eval();
   S.sections.push_back(twice);
-  CaptureWarnings w;
   const Result3 r = run_3d(S, 32);
   CHECK(r.merged == 2);
-  CHECK(w.count("the same") == 2);   // one warning per merged section
+  CHECK(r.count("the same") == 2);   // reconstruct merged them too: one warning per merged section
   check_3d(r);
 }
 
@@ -167,10 +159,9 @@ TEST_CASE("degenerate 2D: lines 1e-9 rad apart and a line given twice are merged
   tilted.normal = Eigen::Rotation2Dd(1e-9) * tilted.normal;
   S.sections.push_back(tilted);
   S.sections.push_back(S.sections[1]);
-  CaptureWarnings w;
   const Result2 r = run_2d(S, 40);
   CHECK(r.merged == 2);
-  CHECK(w.count("the same") == 2);
+  CHECK(r.count("the same") == 2);
   check_2d(r);
 }
 
@@ -188,10 +179,9 @@ TEST_CASE("degenerate 3D: three and four planes through one line, contours cross
     // the equator, with vertices at every ±d (angles multiple of 2 pi / 48), so that it meets
     // each meridian's contour at a shared point as well; all planes pass through the origin
     S.sections.push_back(sphere_cut(O, X, Y, 48));
-    CaptureWarnings w;
     const Result3 r = run_3d(S, 32);
     check_3d(r);
-    CHECK(disagreement_report().first == 0);   // consistent contours: nothing to report
+    CHECK(disagreement_report(r.warnings).first == 0);   // consistent contours: nothing to report
   }
 }
 
@@ -343,10 +333,9 @@ TEST_CASE("degenerate 3D: contours of two planes that disagree along their commo
     Section<3> meridian = sphere_cut(O, Y, Z, 32);           // x = 0, vertices at (0, ±1, 0)
     meridian.contours[0] *= scale;
     S.sections.push_back(meridian);
-    CaptureWarnings w;
     const Result3 r = run_3d(S, 32);
     check_3d(r);
-    const auto [places, gap] = disagreement_report();
+    const auto [places, gap] = disagreement_report(r.warnings);
     if (scale == 1.0) {
       CHECK(places == 0);
     } else {
@@ -366,9 +355,8 @@ TEST_CASE("degenerate 2D: two lines that disagree at their crossing") {
   S.sections.push_back(v);
   S.sections.push_back(disc_line({0, 0.5}, 0.1));
   S.sections.push_back(disc_line({0, -0.5}, -0.1));
-  CaptureWarnings w;
   const Result2 r = run_2d(S, 40);
-  CHECK(w.count("disagree") >= 1);
+  CHECK(r.count("disagree") >= 1);
   check_2d(r);
 }
 
@@ -417,7 +405,7 @@ TEST_CASE("degenerate 3D: 100 random planes") {
   for (const auto& h : test::random_hyperplanes<3>(100, 7, 0.6))
     S.sections.push_back(test::sphere_section(O, 1.0, -h.offset() * h.normal(), h.normal(), 16));
   const auto t0 = std::chrono::steady_clock::now();
-  CaptureWarnings w;   // polygon chords of one circle cross another plane's chords apart: reported
+  // polygon chords of one circle cross another plane's chords apart: reported in r.warnings
   const Result3 r = run_3d(S, 24);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   MESSAGE("100 random planes, resolution 24, 16-point contours: " << seconds << " s; stages " << r.timings.to_json());

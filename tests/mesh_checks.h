@@ -2,9 +2,28 @@
 #pragma once
 #include <map>
 #include <set>
+#include <string>
+#include <vector>
 #include "xsr/core/types.h"
 
 namespace xsr::test {
+
+// The mesh of a reconstruction (xsr::Result<3>, or anything with V, F and N) as a TriangleMesh.
+template <class R>
+TriangleMesh mesh_of(const R& r) {
+  TriangleMesh m;
+  m.V = r.V;
+  m.F = r.F;
+  m.N = r.N;
+  return m;
+}
+
+// How many of the messages contain `word`.
+inline int count_containing(const std::vector<std::string>& messages, const std::string& word) {
+  int n = 0;
+  for (const auto& m : messages) n += m.find(word) != std::string::npos;
+  return n;
+}
 
 // Closed and consistently oriented: every directed edge appears once and its reverse once.
 inline bool closed_oriented_manifold(const TriangleMesh& m) {

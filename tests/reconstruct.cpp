@@ -1,10 +1,8 @@
-// End to end: sections of known shapes -> reconstruct -> extract -> DESIGN 3.4 metrics.
+// End to end: sections of known shapes -> reconstruct (validation, field, extraction) -> the metrics of docs/metrics.md.
 #include <doctest/doctest.h>
 
 #include "analytic_sections.h"
 #include "mesh_checks.h"
-#include "xsr/extract/marching_cubes.h"
-#include "xsr/extract/marching_squares.h"
 #include "xsr/eval/metrics.h"
 #include "xsr/reconstruct.h"
 #include "xsr/eval/shapes_2.h"
@@ -22,13 +20,13 @@ Section<2> line(const Vec<2>& origin, double angle) {
 
 struct Result2 { Metrics2 m; double section_error, spacing; bool valid; };
 Result2 run_2d(const MultiPolygon2& shape, const std::vector<Section<2>>& lines, int resolution,
-               FieldKind field = FieldKind::sdf) {
+               Field field = Field::sdf) {
   const Sections<2> S = slice_polygon(shape, lines);
-  ReconstructOptions o;
+  Options o;
   o.resolution = resolution;
-  o.field.field = field;
-  const Reconstruction<2> R = reconstruct<2>(S, o);
-  const MultiPolygon2 rec = marching_squares(R.grid);
+  o.field = field;
+  const Result<2> R = reconstruct<2>(S, o);
+  const MultiPolygon2& rec = R.polygons;
   return {metrics_2(shape, rec), section_error_2(rec, S), R.grid.spacing, bg::is_valid(rec)};
 }
 }  // namespace
@@ -46,7 +44,7 @@ TEST_CASE("2D end to end: the flower from eight radial lines") {
   CHECK(r.section_error <= r.spacing);   // R ∩ line = the intervals within one grid spacing
   CHECK(r.m.sym_diff < 0.22);            // measured 0.186
   CHECK(r.m.hausdorff < 0.045);          // measured 0.0365
-  const Result2 chi = run_2d(flower_shape(6), lines, 256, FieldKind::chi);
+  const Result2 chi = run_2d(flower_shape(6), lines, 256, Field::chi);
   CHECK(r.m.sym_diff < chi.m.sym_diff);
   CHECK(r.m.hausdorff < chi.m.hausdorff);
 }
@@ -65,11 +63,11 @@ namespace {
 struct Result3 { TriangleMesh mesh; Metrics3 m; double section_error, spacing; };
 Result3 run_3d(const TriangleMesh& shape, const std::vector<Section<3>>& planes, int resolution) {
   const Sections<3> S = slice_mesh(shape, planes);
-  ReconstructOptions o;
+  Options o;
   o.resolution = resolution;
-  const Reconstruction<3> R = reconstruct<3>(S, o);
+  const Result<3> R = reconstruct<3>(S, o);
   Result3 r;
-  r.mesh = marching_cubes(R.grid);
+  r.mesh = test::mesh_of(R);
   r.m = metrics_3(shape, r.mesh);
   r.section_error = section_error_3(r.mesh, S);
   r.spacing = R.grid.spacing;
@@ -173,7 +171,7 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
     CHECK(nan_mismatch == 0);
     CHECK(worst <= 1e-12 * R1.domain.diagonal().norm());
   };
-  ReconstructOptions o;
+  Options o;
   o.resolution = 24;
   Sections<3> S3;
   for (const auto& [p, n] : std::vector<std::pair<Vec<3>, Vec<3>>>{
@@ -184,8 +182,8 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
     const Vec<2> n(std::cos(angle), std::sin(angle));
     S2.sections.push_back(test::disc_section(Vec<2>(0, 0), 1.0, 0.2 * n, n));
   }
-  const Reconstruction<3> R3 = reconstruct<3>(S3, o);
-  const Reconstruction<2> R2 = reconstruct<2>(S2, o);
+  const Result<3> R3 = reconstruct<3>(S3, o);
+  const Result<2> R2 = reconstruct<2>(S2, o);
   for (double a : {std::ldexp(1.0, -70), std::ldexp(1.0, 40)}) {
     CAPTURE(a);
     compare(R3, reconstruct<3>(scaled(S3, a), o), a);

@@ -6,6 +6,7 @@
 #include <exception>
 #include <functional>
 #include <string>
+#include <vector>
 #include "xsr/core/error.h"
 #include "xsr/reconstruct.h"
 #include "xsr/io/sections_io.h"
@@ -73,12 +74,12 @@ TEST_CASE("fuzz reconstruct: a contour with a repeated consecutive point reconst
       R"( "contours": [[[0, 0, 0], [1, 0, 0], [1, 0, 0], [0, 1, 0]]]}]})";
   AnySections a = parse_sections_json(text, "repeat.json");
   REQUIRE(a.dimension == 3);
-  const WarningSink old = set_warning_sink([](const std::string&) {});
-  validate_sections(a.s3, "repeat.json");   // accepted, with a warning
-  set_warning_sink(old);
-  ReconstructOptions o;
+  std::vector<std::string> warnings;
+  validate_sections(a.s3, "repeat.json", {}, [&](const std::string& m) { warnings.push_back(m); });
+  CHECK(warnings.size() == 1);   // accepted, with a warning
+  Options o;
   o.resolution = 10;
-  o.evaluate.threads = 1;
+  o.threads = 1;
   const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
   CHECK(r == "");   // accepted input must reconstruct
 }
@@ -107,13 +108,11 @@ TEST_CASE("fuzz reconstruct: contours along the domain's boundary reconstruct") 
  "domain": {"min": [-0, -1, -2], "max": [5, 5, 2]}})";
   AnySections a = parse_sections_json(text, "side.json");
   REQUIRE(a.dimension == 3);
-  const WarningSink old = set_warning_sink([](const std::string&) {});
-  validate_sections(a.s3, "side.json");
-  ReconstructOptions o;
+  validate_sections(a.s3, "side.json", {}, [](const std::string&) {});
+  Options o;
   o.resolution = 12;
-  o.evaluate.threads = 1;
+  o.threads = 1;
   const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
-  set_warning_sink(old);
   CHECK(r == "");
 }
 

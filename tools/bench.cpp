@@ -1,6 +1,7 @@
 // xsr_bench (Google Benchmark): the interpolation throughput of both backends on one input, in
-// (grid point x boundary simplex) pairs per second, and the whole reconstruction time of the
-// thesis's femur (7 random planes, seed 1) at resolutions 64, 128 and 250 (docs/performance.md).
+// (grid point x boundary simplex) pairs per second, and the whole reconstruction time
+// (xsr::reconstruct: validation, field, interpolation, extraction) of the thesis's femur
+// (7 random planes, seed 1) at resolutions 64, 128 and 250 (docs/performance.md).
 //
 //   xsr_bench [FEMUR.off] [--seed=S] [--threads=N] [--benchmark_filter=...]
 // --threads: the CPU backend's threads (default: every core); PoCL's are set by its own
@@ -20,7 +21,7 @@
 #include "xsr/core/error.h"
 #include "xsr/interpolate/evaluate_grid.h"
 #include "xsr/io/mesh_io.h"
-#include "xsr/interpolate/opencl_backend.h"
+#include "xsr/interpolate/evaluator.h"
 #include "xsr/partition/partition_domain.h"
 #include "xsr/reconstruct.h"
 #include "xsr/eval/slice.h"
@@ -32,7 +33,7 @@ namespace {
 int cpu_threads = 0;   // --threads
 
 // The femur's sections and, for the throughput benchmark, the evaluator's input at one
-// resolution (everything reconstruct<3> does before interpolation).
+// resolution (everything sample_field<3> does before interpolation).
 struct Input {
   Sections<3> sections;
   std::vector<CellBoundary<3>> cells;
@@ -49,17 +50,17 @@ std::unique_ptr<Input> load(const std::string& path, int resolution, unsigned se
   for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
   in->sections = slice_mesh(femur, random_planes<3>(box, 7, seed));
 
-  const ReconstructOptions o;
+  const Options o;
   const Box<3> domain = default_domain(in->sections, o.domain_scale);
   std::vector<Hyperplane<3>> cuts;
   for (const auto& s : in->sections.sections) cuts.push_back(s.hyperplane());
-  const Partition<3> P = partition_domain<3>(domain, cuts, o.partition);
-  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, in->sections, o.face_mesh);
-  const BoundaryField<3> field = boundary_field<3>(P, B, in->sections, o.field);
+  const Partition<3> P = partition_domain<3>(domain, cuts, o);
+  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, in->sections, o);
+  const BoundaryField<3> field = boundary_field<3>(P, B, in->sections, o);
   in->cells = cell_boundaries_with_field<3>(B, field);
   in->grid = make_grid<3>(domain, resolution);
   in->batches = batch_grid_points<3>(P, in->grid, 0);
-  in->eps = 1e-12 * domain.diagonal().norm();   // as reconstruct<3>
+  in->eps = 1e-12 * domain.diagonal().norm();   // as sample_field<3>
   for (const auto& b : in->batches) {
     in->points += std::int64_t(b.points.size());
     in->pairs += std::int64_t(b.points.size()) * in->cells[b.cell].F.rows();
@@ -71,7 +72,7 @@ std::unique_ptr<Input> load(const std::string& path, int resolution, unsigned se
 bool opencl_ready(std::string& why) {
   try {
     Grid<3> g = make_grid<3>(Box<3>(Vec<3>::Zero(), Vec<3>::Ones()), 2);
-    EvaluateOptions o;
+    Options o;
     o.backend = Backend::opencl;
     evaluate_grid<3>({}, {}, g, 1e-12, o);
     return true;
@@ -87,7 +88,7 @@ void interpolation(benchmark::State& state, const Input* in, Backend backend) {
     state.SkipWithError(why.c_str());
     return;
   }
-  EvaluateOptions o;
+  Options o;
   o.backend = backend;
   o.threads = cpu_threads;
   Grid<3> grid = in->grid;
@@ -110,17 +111,18 @@ void reconstruction(benchmark::State& state, const Input* in, Backend backend, i
     state.SkipWithError(why.c_str());
     return;
   }
-  ReconstructOptions o;
+  Options o;
   o.resolution = resolution;
-  o.evaluate.backend = backend;
-  o.evaluate.threads = cpu_threads;
+  o.backend = backend;
+  o.threads = cpu_threads;
   Timings t;
   for (auto _ : state) {
-    const Reconstruction<3> r = reconstruct<3>(in->sections, o);
-    benchmark::DoNotOptimize(r.grid.values.data());
+    const Result<3> r = reconstruct<3>(in->sections, o);
+    benchmark::DoNotOptimize(r.F.data());
     t = r.timings;
   }
   state.counters["interpolation_s"] = t.interpolation;
+  state.counters["extraction_s"] = t.extraction;
   state.counters["pairs/s"] = t.interpolation > 0 ? double(t.evaluate.pairs) / t.interpolation : 0.0;
   state.counters["points"] = double(t.evaluate.points);
   state.counters["cells"] = t.cells;

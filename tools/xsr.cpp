@@ -1,74 +1,74 @@
-// xsr: reconstruct shapes from cross sections (DESIGN 3.3).
+// xsr: reconstruct shapes from cross sections (docs/cli.md).
 //   xsr reconstruct INPUT -o OUTPUT [options]
 //   xsr slice SHAPE -o OUT (--random K | --spread K | --planes PLANES.json) [--seed S]
 //   xsr eval REFERENCE RECONSTRUCTION [--sections INPUT]
 //   xsr info --devices
 // Exit status: 0 success, 2 bad usage or invalid input, 1 any other failure.
+// The reconstruct flags are bound straight onto xsr::Options, so their defaults are the
+// library's; this file is the only place that reads the environment (XSR_BACKEND,
+// XSR_OPENCL_DEVICE).
 #include <CLI/CLI.hpp>
 
-#include <chrono>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <utility>
 
-#include "xsr/core/error.h"
-#include "xsr/extract/marching_cubes.h"
-#include "xsr/extract/marching_squares.h"
-#include "xsr/io/mesh_io.h"
 #include "xsr/eval/metrics.h"
-#include "xsr/interpolate/opencl_backend.h"
-#include "xsr/reconstruct.h"
-#include "xsr/io/sections_io.h"
-#include "xsr/io/shape_wkt.h"
 #include "xsr/eval/slice.h"
-#include "xsr/sections/validate_sections.h"
+#include "xsr/interpolate/evaluator.h"
+#include "xsr/io/shape_wkt.h"
+#include "xsr/io/text_io.h"
 #include "xsr/io/write_nrrd.h"
 #include "xsr/io/write_svg.h"
+#include "xsr/xsr.h"
 
 using namespace xsr;
 
 namespace {
 
-std::string extension(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  const auto slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string e = path.substr(dot);
-  for (auto& c : e) c = char(std::tolower(c));
-  return e;
+// Options fields and their flags: library errors name the field, the user sees the flag.
+const std::pair<const char*, const char*> option_flags[] = {
+    {"resolution", "--resolution"},       {"field", "--field"},
+    {"gradient", "--gradient"},           {"interpolation", "--interpolation"},
+    {"backend", "--backend"},             {"device", "--device"},
+    {"threads", "--threads"},             {"spacing", "--spacing"},
+    {"domain_scale", "--domain-scale"},   {"max_memory_mib", "--max-memory"},
+    {"max_cells", "--max-cells"},         {"plane_tolerance", "--plane-tolerance"},
+    {"partition_tolerance", "--partition-tolerance"}, {"snap", "--snap"}};
+
+InputError with_flags(const InputError& e) {
+  std::string where = e.where, problem = e.problem;
+  for (const auto& [name, flag] : option_flags) {
+    if (where == name) where = flag;
+    const std::string paren = std::string("(") + name + ")";
+    for (std::size_t at; (at = problem.find(paren)) != std::string::npos;)
+      problem.replace(at, paren.size(), std::string("(") + flag + ")");
+  }
+  if (e.where.empty() && e.file.empty()) return InputError(problem);
+  return InputError(e.file, where, problem);
 }
+
+using detail::extension;   // lower case, with its dot
 bool is_mesh(const std::string& e) { return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl"; }
 
 struct ReconstructArgs {
-  std::string input, output, save_field, reference, backend, field = "sdf", interpolation = "hermite",
-      gradient = "distance";
-  int resolution = 128, threads = 0;
-  double domain_scale = 1.1, spacing = 0.0, max_memory_mib = 8192, max_cells = 500000;
+  std::string input, output, save_field, reference;
   bool quiet = false, timings = false;
 };
 
-double seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// An enum option given by name, parsed by the library (its error names the option).
+template <class E>
+CLI::Option* add_enum(CLI::App* app, const char* flag, E& value, E (*parse)(const std::string&), const char* help) {
+  return app->add_option_function<std::string>(flag, [&value, parse](const std::string& s) { value = parse(s); }, help)
+      ->default_str(to_string(value));
 }
 
 template <int D>
-bool has_contours(const Sections<D>& S) {
-  for (const auto& s : S.sections)
-    if (!s.contours.empty()) return true;
-  return false;
-}
-
-void warn_empty(double spacing) {
-  std::ostringstream m;
-  m << "the reconstruction is empty although the sections have contours: the grid (spacing " << spacing
-    << ") is too coarse for them; raise --resolution";
-  warn(m.str());
-}
-
-template <int D>
-int run_reconstruct(Sections<D> S, const ReconstructArgs& a, const ReconstructOptions& o) {
+int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Options& o) {
   const std::string ext = extension(a.output);
   if (D == 2 && ext != ".wkt" && ext != ".svg")
     throw InputError(a.output, "", "a 2D reconstruction is written as .wkt or .svg, not '" + ext + "'");
@@ -79,55 +79,37 @@ int run_reconstruct(Sections<D> S, const ReconstructArgs& a, const ReconstructOp
     if (D != 2) throw InputError(a.reference, "", "--reference is for 2D figures");
     reference = read_wkt(a.reference);
   }
-  merge_duplicate_sections<D>(S, a.input);
-  validate_sections<D>(S, a.input);
-  Reconstruction<D> R = reconstruct<D>(S, o);
-  const auto t = std::chrono::steady_clock::now();
+  const Result<D> R = reconstruct<D>(S, o);
   if constexpr (D == 2) {
-    const MultiPolygon2 shape = marching_squares(R.grid);
-    R.timings.extraction = seconds(t);
-    if (shape.empty() && has_contours(S)) warn_empty(R.grid.spacing);
-    if (ext == ".wkt") write_wkt(shape, a.output);
-    else {
+    if (ext == ".wkt") {
+      write_wkt(a.output, R.polygons);
+    } else {
       SvgOptions svg;
       if (!a.reference.empty()) svg.reference = &reference;
-      write_svg(a.output, shape, S, R.domain, svg);
+      write_svg(a.output, R.polygons, S, R.domain, svg);
     }
   } else {
-    const TriangleMesh mesh = marching_cubes(R.grid);
-    R.timings.extraction = seconds(t);
-    if (mesh.F.rows() == 0 && has_contours(S)) warn_empty(R.grid.spacing);
-    write_mesh(mesh, a.output);
+    write_mesh(a.output, R.V, R.F, R.N, o.warning);
   }
-  R.timings.total += R.timings.extraction;
-  if (!a.save_field.empty()) write_nrrd<D>(R.grid, a.save_field);
-  if (a.timings) std::cerr << R.timings.to_json(", \"backend\": \"" + to_string(o.evaluate.backend) + "\"") << "\n";
+  if (!a.save_field.empty()) write_nrrd<D>(a.save_field, R.grid);
+  if (a.timings) {
+    std::string json = R.timings.to_json();
+    json.insert(json.size() - 1, ", \"backend\": \"" + to_string(o.backend) + "\"");
+    std::cerr << json << "\n";
+  }
   if (!a.quiet)
     std::cerr << "wrote " << a.output << " (" << R.grid.size.transpose() << " grid, " << R.timings.cells
               << " cells, " << R.timings.total << " s)\n";
   return 0;
 }
 
-int reconstruct_command(const ReconstructArgs& a) {
-  ReconstructOptions o;
-  o.resolution = a.resolution;
-  o.domain_scale = a.domain_scale;
-  o.max_memory = a.max_memory_mib * double(1 << 20);
-  o.field.field = parse_field_kind(a.field);
-  o.field.gradient = parse_gradient_kind(a.gradient);
-  o.face_mesh.spacing = a.spacing;
-  if (!(a.max_cells >= 1.0 && a.max_cells <= 1e9))
-    throw InputError("", "--max-cells", "must be between 1 and 1e9, got " + std::to_string(a.max_cells));
-  o.partition.max_cells = std::size_t(a.max_cells);
-  if (a.interpolation == "hermite") o.evaluate.interpolation = Interpolation::hermite;
-  else if (a.interpolation == "linear") o.evaluate.interpolation = Interpolation::linear;
-  else throw InputError("", "--interpolation", "unknown interpolation '" + a.interpolation + "' (expected hermite or linear)");
-  std::string backend = a.backend;
-  if (backend.empty() && std::getenv("XSR_BACKEND")) backend = std::getenv("XSR_BACKEND");
-  o.evaluate.backend = parse_backend(backend.empty() ? "cpu" : backend);
-  o.evaluate.threads = a.threads;
-  o.evaluate.progress = !a.quiet;
-  const AnySections s = read_sections(a.input);
+int reconstruct_command(const ReconstructArgs& a, Options o) {
+  o.warning = [](const std::string& m) { std::cerr << "warning: " << m << "\n"; };
+  if (!a.quiet && isatty(fileno(stderr)))
+    o.progress = [](const std::string& stage, double fraction) {
+      std::fprintf(stderr, "\r%s %3d%%%s", stage.c_str(), int(std::lround(100 * fraction)), fraction >= 1 ? "\n" : "");
+    };
+  const AnySections s = read_any_sections(a.input, o.warning);
   return s.dimension == 2 ? run_reconstruct<2>(s.s2, a, o) : run_reconstruct<3>(s.s3, a, o);
 }
 
@@ -145,25 +127,27 @@ int slice_command(const SliceArgs& a) {
   if (extension(a.shape) == ".wkt") {
     const MultiPolygon2 shape = read_wkt(a.shape);
     std::vector<Section<2>> lines;
-    if (!a.planes.empty()) lines = read_planes<2>(a.planes);
-    else {
+    if (!a.planes.empty()) {
+      lines = read_planes<2>(a.planes);
+    } else {
       bg::model::box<Point2> b;
       bg::envelope(shape, b);
       const Box<2> box(Vec<2>(b.min_corner().x(), b.min_corner().y()), Vec<2>(b.max_corner().x(), b.max_corner().y()));
       lines = a.random > 0 ? random_planes<2>(box, a.random, a.seed) : spread_planes<2>(box, a.spread, a.seed);
     }
-    write_sections<2>(slice_polygon(shape, lines), a.output);
+    write_sections<2>(a.output, slice_polygon(shape, lines));
     return 0;
   }
   const TriangleMesh mesh = read_mesh(a.shape);
   std::vector<Section<3>> planes;
-  if (!a.planes.empty()) planes = read_planes<3>(a.planes);
-  else {
+  if (!a.planes.empty()) {
+    planes = read_planes<3>(a.planes);
+  } else {
     Box<3> b;
     for (int i = 0; i < mesh.V.rows(); ++i) b.extend(mesh.V.row(i).transpose());
     planes = a.random > 0 ? random_planes<3>(b, a.random, a.seed) : spread_planes<3>(b, a.spread, a.seed);
   }
-  write_sections<3>(slice_mesh(mesh, planes), a.output);
+  write_sections<3>(a.output, slice_mesh(mesh, planes));
   return 0;
 }
 
@@ -190,7 +174,7 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
     const MultiPolygon2 A = read_wkt(ref), R = read_wkt(rec);
     const Metrics2 m = named(ref, [&] { return metrics_2(A, R); });
     std::cout << "{\"sym_diff\": " << number(m.sym_diff) << ", \"hausdorff\": " << number(m.hausdorff);
-    if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_2(R, read_sections_2(sections)));
+    if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_2(R, read_sections<2>(sections)));
     std::cout << "}\n";
     return 0;
   }
@@ -198,7 +182,7 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
   const Metrics3 m = named(ref, [&] { return metrics_3(A, R); });
   std::cout << "{\"volume_ratio\": " << number(m.volume_ratio) << ", \"area_ratio\": " << number(m.area_ratio)
             << ", \"hausdorff\": " << number(m.hausdorff);
-  if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_3(R, read_sections_3(sections)));
+  if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_3(R, read_sections<3>(sections)));
   std::cout << "}\n";
   return 0;
 }
@@ -210,21 +194,30 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   ReconstructArgs r;
+  Options o;
   auto* rec = app.add_subcommand("reconstruct", "reconstruct a curve (2D) or surface (3D) from sections");
   rec->add_option("input", r.input, "sections file (.json or .csl)")->required();
   rec->add_option("-o,--output", r.output, "2D: .wkt or .svg; 3D: .off .obj .ply .stl")->required();
-  rec->add_option("--resolution", r.resolution, "grid samples along the domain's longest side")->capture_default_str();
-  rec->add_option("--backend", r.backend, "cpu or opencl (default: $XSR_BACKEND or cpu)");
-  rec->add_option("--field", r.field, "sdf, chi or local")->capture_default_str();
-  rec->add_option("--interpolation", r.interpolation, "hermite or linear")->capture_default_str();
-  rec->add_option("--gradient", r.gradient, "off-contour gradient: zero or distance")->capture_default_str();
+  rec->add_option("--resolution", o.resolution, "grid samples along the domain's longest side")->capture_default_str();
+  add_enum(rec, "--backend", o.backend, &parse_backend, "cpu or opencl")->envname("XSR_BACKEND");
+  rec->add_option("--device", o.device, "OpenCL device platform:device (default: the first with doubles)")
+      ->envname("XSR_OPENCL_DEVICE");
+  add_enum(rec, "--field", o.field, &parse_field, "sdf, chi or local");
+  add_enum(rec, "--interpolation", o.interpolation, &parse_interpolation, "hermite or linear");
+  add_enum(rec, "--gradient", o.gradient, &parse_gradient, "off-contour gradient: zero or distance");
+  rec->add_option("--threads", o.threads, "CPU threads (0: every core)")->capture_default_str();
+  rec->add_option("--spacing", o.spacing, "face-mesh spacing in world units (0: automatic)")->capture_default_str();
+  rec->add_option("--domain-scale", o.domain_scale, "domain: the contours' box scaled by this")->capture_default_str();
+  rec->add_option("--max-memory", o.max_memory_mib, "largest grid in MiB")->capture_default_str();
+  rec->add_option("--max-cells", o.max_cells, "most cells the planes may cut the domain into")->capture_default_str();
+  rec->add_option("--plane-tolerance", o.plane_tolerance, "on-plane tolerance, relative to the domain's diagonal")
+      ->capture_default_str();
+  rec->add_option("--partition-tolerance", o.partition_tolerance, "arrangement tolerance, relative to the diagonal")
+      ->capture_default_str();
+  rec->add_option("--snap", o.snap, "contour-to-arrangement snapping distance, relative to the diagonal")
+      ->capture_default_str();
   rec->add_option("--save-field", r.save_field, "write the sampled field as NRRD");
   rec->add_option("--reference", r.reference, "2D: the original shape (.wkt), drawn dashed in the SVG");
-  rec->add_option("--threads", r.threads, "CPU threads (0: every core)")->capture_default_str();
-  rec->add_option("--domain-scale", r.domain_scale, "domain: the contours' box scaled by this")->capture_default_str();
-  rec->add_option("--spacing", r.spacing, "face-mesh spacing in world units (0: automatic)")->capture_default_str();
-  rec->add_option("--max-memory", r.max_memory_mib, "largest grid in MiB")->capture_default_str();
-  rec->add_option("--max-cells", r.max_cells, "most cells the planes may cut the domain into")->capture_default_str();
   rec->add_flag("--timings", r.timings, "print seconds per stage as JSON on stderr");
   rec->add_flag("--quiet", r.quiet, "no progress or summary");
 
@@ -238,7 +231,7 @@ int main(int argc, char** argv) {
   sl->add_option("--planes", s.planes, "planes file {\"planes\": [{\"origin\": .., \"normal\": ..}]}");
 
   std::string ref, recon, sections;
-  auto* ev = app.add_subcommand("eval", "compare a reconstruction with the original (DESIGN 3.4)");
+  auto* ev = app.add_subcommand("eval", "compare a reconstruction with the original (docs/metrics.md)");
   ev->add_option("reference", ref, "original shape (.wkt or mesh)")->required();
   ev->add_option("reconstruction", recon, "reconstruction (.wkt or mesh)")->required();
   ev->add_option("--sections", sections, "the input sections: also report section_error");
@@ -248,27 +241,28 @@ int main(int argc, char** argv) {
   info->add_flag("--devices", devices, "list the OpenCL platforms and devices");
 
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
-  try {
-    if (*rec) return reconstruct_command(r);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+      app.exit(e);
+      return 2;
+    }
+    if (*rec) return reconstruct_command(r, o);
     if (*sl) return slice_command(s);
     if (*ev) return eval_command(ref, recon, sections);
     if (*info) {
+      if (!built_with_opencl()) std::cout << "this build has no OpenCL (XSR_WITH_OPENCL=OFF)\n";
       const auto list = list_opencl_devices();
-      if (list.empty()) std::cout << "no OpenCL platform\n";
+      if (built_with_opencl() && list.empty()) std::cout << "no OpenCL platform\n";
       for (const auto& l : list) std::cout << l << "\n";
       return 0;
     }
   } catch (const InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << with_flags(e).what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -8,11 +8,10 @@
 #include "xsr/sections/validate_sections.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  xsr_fuzz::silence_warnings();
   const std::string text(reinterpret_cast<const char*>(data), size);
   xsr::Sections<3> s;
   try {
-    s = xsr::parse_csl(text, "fuzz.csl");
+    s = xsr::parse_csl(text, "fuzz.csl", xsr_fuzz::quiet);
   } catch (const xsr::InputError&) {
     return 0;
   }
@@ -23,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& c : sec.contours) XSR_FUZZ_CHECK(c.allFinite());
   }
   // What the writer makes, the reader takes back: same planes, same contour sizes.
-  const xsr::Sections<3> back = xsr::parse_csl(xsr::to_csl(s), "round trip");
+  const xsr::Sections<3> back = xsr::parse_csl(xsr::to_csl(s), "round trip", xsr_fuzz::quiet);
   XSR_FUZZ_CHECK(back.sections.size() == s.sections.size());
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
     XSR_FUZZ_CHECK(back.sections[k].contours.size() == s.sections[k].contours.size());
@@ -31,8 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       XSR_FUZZ_CHECK(back.sections[k].contours[c].rows() == s.sections[k].contours[c].rows());
   }
   try {
-    xsr::merge_duplicate_sections(s, "fuzz.csl");
-    xsr::validate_sections(s, "fuzz.csl");
+    xsr::merge_duplicate_sections(s, "fuzz.csl", {}, xsr_fuzz::quiet);
+    xsr::validate_sections(s, "fuzz.csl", {}, xsr_fuzz::quiet);
   } catch (const xsr::InputError&) {
   }
   return 0;

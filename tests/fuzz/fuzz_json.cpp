@@ -35,8 +35,8 @@ template <int D>
 void check(xsr::Sections<D>& s) {
   check_round_trip(s);
   try {
-    xsr::merge_duplicate_sections(s, "fuzz.json");
-    xsr::validate_sections(s, "fuzz.json");
+    xsr::merge_duplicate_sections(s, "fuzz.json", {}, xsr_fuzz::quiet);
+    xsr::validate_sections(s, "fuzz.json", {}, xsr_fuzz::quiet);
   } catch (const xsr::InputError&) {
   }
 }
@@ -44,7 +44,6 @@ void check(xsr::Sections<D>& s) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  xsr_fuzz::silence_warnings();
   const std::string text(reinterpret_cast<const char*>(data), size);
   xsr::AnySections a;
   try {

@@ -1,33 +1,17 @@
 // libFuzzer harness: a whole reconstruction of a tiny input. The fuzz input is a JSON sections
-// text; it is parsed, merged, validated, reconstructed on a coarse grid (8 to 12 samples along
-// the longest side, 64 MiB, 1 thread) and its zero level set extracted. Only InputError may
-// escape the library. Inputs beyond a few sections and short contours are skipped (return 0)
-// so that each run stays far below the fuzzer's timeout.
+// text; it is parsed, then xsr::reconstruct merges, validates, samples the field on a coarse grid
+// (8 to 12 samples along the longest side, 64 MiB, 1 thread, the CPU backend) and extracts its
+// zero level set. Only InputError may escape the library. Warnings are collected in
+// Result::warnings (Options::warning is left empty), so nothing is printed. Inputs beyond a few
+// sections and short contours are skipped (return 0) so that each run stays far below the
+// fuzzer's timeout.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 #include "fuzz_common.h"
-#include "xsr/extract/marching_cubes.h"
-#include "xsr/extract/marching_squares.h"
-#include "xsr/interpolate/opencl_backend.h"
-#include "xsr/reconstruct.h"
 #include "xsr/io/sections_io.h"
-#include "xsr/sections/validate_sections.h"
-
-namespace xsr {
-// The harness never asks for the OpenCL backend; this stands in for opencl_backend.cpp so the
-// fuzz build needs neither the OpenCL headers nor the generated kernel header.
-template <int D>
-void evaluate_grid_opencl(const std::vector<CellBoundary<D>>&, const std::vector<CellBatch>&, Grid<D>&, double,
-                          const EvaluateOptions&, EvaluateStats&) {
-  throw InputError("", "--backend opencl", "not built into the fuzz harness");
-}
-template void evaluate_grid_opencl<2>(const std::vector<CellBoundary<2>>&, const std::vector<CellBatch>&, Grid<2>&,
-                                      double, const EvaluateOptions&, EvaluateStats&);
-template void evaluate_grid_opencl<3>(const std::vector<CellBoundary<3>>&, const std::vector<CellBatch>&, Grid<3>&,
-                                      double, const EvaluateOptions&, EvaluateStats&);
-}  // namespace xsr
+#include "xsr/reconstruct.h"
 
 namespace {
 
@@ -48,25 +32,24 @@ bool small_enough(const xsr::Sections<D>& s) {
 }
 
 template <int D>
-void run(xsr::Sections<D>& s, int resolution) {
+void run(const xsr::Sections<D>& s, int resolution) {
   if (!small_enough(s)) return;
   try {
-    xsr::merge_duplicate_sections(s, "fuzz.json");
-    xsr::validate_sections(s, "fuzz.json");
-    xsr::ReconstructOptions o;
+    xsr::Options o;
     o.resolution = resolution;
-    o.max_memory = 64.0 * (1 << 20);
-    o.evaluate.threads = 1;
-    const xsr::Reconstruction<D> r = xsr::reconstruct<D>(s, o);
+    o.max_memory_mib = 64;
+    o.threads = 1;
+    const xsr::Result<D> r = xsr::reconstruct<D>(s, o);
     XSR_FUZZ_CHECK(std::int64_t(r.grid.values.size()) == r.grid.count());
     if constexpr (D == 2) {
-      const xsr::MultiPolygon2 m = xsr::marching_squares(r.grid);
-      XSR_FUZZ_CHECK(xsr::bg::is_valid(m));
+      XSR_FUZZ_CHECK(xsr::bg::is_valid(r.polygons));
+      XSR_FUZZ_CHECK(r.V.cols() == 2 && r.E.cols() == 2);
+      for (Eigen::Index i = 0; i < r.E.rows(); ++i)
+        for (int j = 0; j < 2; ++j) XSR_FUZZ_CHECK(r.E(i, j) >= 0 && r.E(i, j) < r.V.rows());
     } else {
-      const xsr::TriangleMesh m = xsr::marching_cubes(r.grid);
-      XSR_FUZZ_CHECK(m.N.rows() == m.V.rows());
-      for (Eigen::Index i = 0; i < m.F.rows(); ++i)
-        for (int j = 0; j < 3; ++j) XSR_FUZZ_CHECK(m.F(i, j) >= 0 && m.F(i, j) < m.V.rows());
+      XSR_FUZZ_CHECK(r.N.rows() == r.V.rows());
+      for (Eigen::Index i = 0; i < r.F.rows(); ++i)
+        for (int j = 0; j < 3; ++j) XSR_FUZZ_CHECK(r.F(i, j) >= 0 && r.F(i, j) < r.V.rows());
     }
   } catch (const xsr::InputError&) {
   }
@@ -75,7 +58,6 @@ void run(xsr::Sections<D>& s, int resolution) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  xsr_fuzz::silence_warnings();
   if (size > kMaxBytes) return 0;
   const std::string text(reinterpret_cast<const char*>(data), size);
   xsr::AnySections a;

@@ -7,7 +7,6 @@
 #include "xsr/io/shape_wkt.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  xsr_fuzz::silence_warnings();
   const std::string text(reinterpret_cast<const char*>(data), size);
   xsr::MultiPolygon2 m;
   try {

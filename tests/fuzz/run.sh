@@ -2,9 +2,10 @@
 # Builds the libFuzzer harnesses of tests/fuzz/ into build-fuzz/ and runs each one for
 # FUZZ_SECONDS (default 150) seconds. New corpus entries are kept in build-fuzz/corpus/<name>/,
 # crashes, leaks and timeouts in build-fuzz/crashes/<name>/, each run's log in build-fuzz/logs/.
-# The library sources a harness needs are compiled into build-fuzz/obj/ (not part of the CMake
-# targets) and recompiled only when a source or a header is newer than its object (after a change
-# of flags here, remove build-fuzz/obj).
+# The library's sources (every include/xsr/**/*.cpp but the OpenCL evaluator) are compiled into
+# build-fuzz/obj/lib/ (not part of the CMake targets) and archived; a source is recompiled only
+# when it or a header is newer than its object (after a change of flags here, remove
+# build-fuzz/obj).
 #
 # Environment: FUZZ_SECONDS (per harness), FUZZ_HARNESSES (default "json csl wkt reconstruct"),
 # CXX (default clang++), FUZZ_BUILD (default build-fuzz), FUZZ_BUILD_ONLY=1 to only build,
@@ -29,17 +30,15 @@ FLAGS=(-std=c++17 -O1 -g -Iinclude -I/usr/include/eigen3 -DCGAL_DISABLE_ROUNDING
        -Wno-unused-command-line-argument)
 LIBS=(-lgmp -lmpfr -lpthread)
 
-# Library sources (include/xsr/<name>.cpp) each harness links.
-declare -A NEEDS=(
-  [json]="error sections_io validate_sections"
-  [csl]="error sections_io validate_sections"
-  [wkt]="error shape_wkt"
-  [reconstruct]="error sections_io validate_sections reconstruct partition_domain cell_boundaries
-                 boundary_field evaluate_grid marching_squares marching_cubes"
-)
+# The library: every source under include/xsr/ (the folders by stage) but the OpenCL evaluator;
+# XSR_WITH_OPENCL stays undefined, so the library's own stub refuses the opencl backend and no
+# OpenCL header or generated kernel header is needed. The objects go into one static archive and
+# each harness links only the members it needs.
+mapfile -t LIB_SOURCES < <(find include/xsr -name '*.cpp' ! -name 'evaluate_opencl.cpp' | sort)
+(( ${#LIB_SOURCES[@]} > 0 )) || { echo "no library sources under include/xsr" >&2; exit 2; }
 
 mkdir -p "$OUT/obj" "$OUT/logs"
-newest_header="$(ls -t include/xsr/*.h tests/fuzz/*.h | head -n 1)"
+newest_header="$(ls -t $(find include/xsr tests/fuzz -name '*.h') | head -n 1)"
 
 # Compiles src into obj unless obj is newer than src and every header.
 compile() {
@@ -49,24 +48,45 @@ compile() {
     return 0
   fi
   echo "compiling $src"
+  mkdir -p "$(dirname "$obj")"
   "${LOCK[@]}" "$CXX" "${FLAGS[@]}" "${SAN[@]}" "$@" -c "$src" -o "$obj"
 }
 
 for h in $HARNESSES; do
-  [[ -n "${NEEDS[$h]:-}" ]] || { echo "unknown harness '$h'" >&2; exit 2; }
-  objs=()
-  for name in ${NEEDS[$h]}; do
-    compile "include/xsr/$name.cpp" "$OUT/obj/$name.o" -fsanitize=fuzzer-no-link
-    objs+=("$OUT/obj/$name.o")
-  done
+  [[ -f "tests/fuzz/fuzz_$h.cpp" ]] || { echo "unknown harness '$h'" >&2; exit 2; }
+done
+
+# include/xsr/io/mesh_io.cpp -> $OUT/obj/lib/io/mesh_io.o; the archive is rebuilt when an object
+# is newer, or when the list of sources changed (a source added, removed or renamed).
+objs=()
+for src in "${LIB_SOURCES[@]}"; do
+  obj="$OUT/obj/lib/${src#include/xsr/}"
+  obj="${obj%.cpp}.o"
+  compile "$src" "$obj" -fsanitize=fuzzer-no-link
+  objs+=("$obj")
+done
+lib="$OUT/obj/libxsr_fuzz.a"
+list="$OUT/obj/lib_sources.txt"
+rearchive=0
+[[ -f "$lib" ]] || rearchive=1
+[[ -f "$list" && "$(cat "$list")" == "$(printf '%s\n' "${LIB_SOURCES[@]}")" ]] || rearchive=1
+for o in "${objs[@]}"; do [[ "$o" -nt "$lib" ]] && rearchive=1; done
+if (( rearchive )); then
+  echo "archiving $lib"
+  rm -f "$lib"
+  ar qcs "$lib" "${objs[@]}"   # q: two sources of one name in different folders both stay
+  printf '%s\n' "${LIB_SOURCES[@]}" > "$list"
+fi
+
+for h in $HARNESSES; do
   compile "tests/fuzz/fuzz_$h.cpp" "$OUT/obj/fuzz_$h.o" -fsanitize=fuzzer-no-link
   bin="$OUT/fuzz_$h"
   relink=0
   [[ -f "$bin" ]] || relink=1
-  for o in "${objs[@]}" "$OUT/obj/fuzz_$h.o"; do [[ "$o" -nt "$bin" ]] && relink=1; done
+  for o in "$lib" "$OUT/obj/fuzz_$h.o"; do [[ "$o" -nt "$bin" ]] && relink=1; done
   if (( relink )); then
     echo "linking $bin"
-    "${LOCK[@]}" "$CXX" "${SAN[@]}" -fsanitize=fuzzer "$OUT/obj/fuzz_$h.o" "${objs[@]}" "${LIBS[@]}" -o "$bin"
+    "${LOCK[@]}" "$CXX" "${SAN[@]}" -fsanitize=fuzzer "$OUT/obj/fuzz_$h.o" "$lib" "${LIBS[@]}" -o "$bin"
   fi
 done
 [[ "${FUZZ_BUILD_ONLY:-0}" == 1 ]] && exit 0

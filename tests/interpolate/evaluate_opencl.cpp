@@ -1,4 +1,4 @@
-// The OpenCL backend against the CPU oracle (DESIGN 2): same fields at every grid point, same
+// The OpenCL backend against the CPU oracle (docs/performance.md): same fields at every grid point, same
 // extracted curves and meshes.
 //
 // Tolerance: |opencl - cpu| <= 1e-9 * (1 + max|f_cpu|) at every grid point. Both backends run
@@ -12,10 +12,12 @@
 // Positions of extracted vertices: a crossing moves by about (field difference) / |grad F|, and
 // F is a signed-distance interpolant (|grad F| near 1 at its zero set), so they are compared
 // within 100 times the field tolerance (covers gradients down to 0.01).
+//
+// A build without OpenCL (XSR_WITH_OPENCL off) checks instead that the backend is refused as an
+// InputError naming the option "backend".
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <set>
@@ -27,12 +29,58 @@
 #include "xsr/extract/marching_cubes.h"
 #include "xsr/extract/marching_squares.h"
 #include "xsr/io/mesh_io.h"
-#include "xsr/interpolate/opencl_backend.h"
+#include "xsr/interpolate/evaluate_grid.h"
+#include "xsr/interpolate/evaluator.h"
 #include "xsr/reconstruct.h"
 #include "xsr/eval/shapes_2.h"
 #include "xsr/eval/slice.h"
 
 using namespace xsr;
+
+namespace {
+
+Sections<2> disc_sections() {
+  Sections<2> S;
+  const Vec<2> c(0.1, -0.2);
+  for (const auto& h : test::random_hyperplanes<2>(5, 11, 0.6))
+    S.sections.push_back(test::disc_section(c, 1.0, Vec<2>(-h.offset() * h.normal()), h.normal()));
+  return S;
+}
+
+// The option an InputError names ("" for another exception or none).
+template <class F>
+std::string refused_option(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.where;
+  } catch (...) {
+    return "(not an InputError)";
+  }
+  return "";
+}
+
+}  // namespace
+
+#ifndef XSR_WITH_OPENCL
+
+TEST_CASE("without OpenCL the opencl backend is an InputError naming the backend") {
+  CHECK(!built_with_opencl());
+  CHECK(list_opencl_devices().empty());
+  Options o;
+  o.resolution = 16;
+  o.backend = Backend::opencl;
+  const Sections<2> S = disc_sections();
+  CHECK(refused_option([&] { reconstruct<2>(S, o); }) == "backend");
+  CHECK(refused_option([&] { sample_field<2>(S, o); }) == "backend");
+  Grid<3> g = make_grid<3>(Box<3>(Vec<3>::Zero(), Vec<3>::Ones()), 2);
+  CHECK(refused_option([&] { evaluate_grid<3>({}, {}, g, 1e-12, o); }) == "backend");
+  // the CPU backend of the same build works
+  o.backend = Backend::cpu;
+  CHECK(refused_option([&] { reconstruct<2>(S, o); }) == "");
+}
+
+#else
 
 namespace {
 
@@ -117,19 +165,19 @@ void check_same_mesh(const Grid<3>& cpu, const Grid<3>& cl, double field_tol) {
 }
 
 template <int D>
-ReconstructOptions options_for(Backend backend, int resolution, Interpolation how) {
-  ReconstructOptions o;
+Options options_for(Backend backend, int resolution, Interpolation how) {
+  Options o;
   o.resolution = resolution;
-  o.evaluate.backend = backend;
-  o.evaluate.interpolation = how;
+  o.backend = backend;
+  o.interpolation = how;
   return o;
 }
 
 // Reconstructs with both backends and compares the fields; returns the field tolerance.
 template <int D>
 double compare_backends(const Sections<D>& S, int resolution, Interpolation how, Grid<D>& cpu, Grid<D>& cl) {
-  const Reconstruction<D> a = reconstruct<D>(S, options_for<D>(Backend::cpu, resolution, how));
-  const Reconstruction<D> b = reconstruct<D>(S, options_for<D>(Backend::opencl, resolution, how));
+  const Result<D> a = reconstruct<D>(S, options_for<D>(Backend::cpu, resolution, how));
+  const Result<D> b = reconstruct<D>(S, options_for<D>(Backend::opencl, resolution, how));
   CHECK(b.timings.evaluate.device.rfind("opencl", 0) == 0);   // really evaluated by OpenCL
   CHECK(a.timings.evaluate.device.rfind("cpu", 0) == 0);
   MESSAGE("cpu " << a.timings.to_json());
@@ -137,14 +185,6 @@ double compare_backends(const Sections<D>& S, int resolution, Interpolation how,
   cpu = a.grid;
   cl = b.grid;
   return check_same_field<D>(cpu, cl);
-}
-
-Sections<2> disc_sections() {
-  Sections<2> S;
-  const Vec<2> c(0.1, -0.2);
-  for (const auto& h : test::random_hyperplanes<2>(5, 11, 0.6))
-    S.sections.push_back(test::disc_section(c, 1.0, Vec<2>(-h.offset() * h.normal()), h.normal()));
-  return S;
 }
 
 Sections<3> sphere_sections() {
@@ -155,24 +195,10 @@ Sections<3> sphere_sections() {
   return S;
 }
 
-// Restores an environment variable when the test ends.
-struct EnvGuard {
-  std::string name, old;
-  bool had;
-  explicit EnvGuard(const char* n) : name(n) {
-    const char* v = std::getenv(n);
-    had = v != nullptr;
-    if (had) old = v;
-  }
-  ~EnvGuard() {
-    if (had) setenv(name.c_str(), old.c_str(), 1);
-    else unsetenv(name.c_str());
-  }
-};
-
 }  // namespace
 
 TEST_CASE("an OpenCL device with double precision is listed") {
+  CHECK(built_with_opencl());
   const auto devices = list_opencl_devices();
   for (const auto& d : devices) MESSAGE(d);
   REQUIRE_MESSAGE(!devices.empty(), "no OpenCL device: install an ICD such as pocl-opencl-icd");
@@ -199,7 +225,7 @@ TEST_CASE("OpenCL and CPU agree on single cells, points on vertices, edges and f
     CellBatch b3;
     b3.cell = 0;
     for (std::int64_t i = 0; i < g3.count(); ++i) b3.points.push_back(i);
-    EvaluateOptions o;
+    Options o;
     o.interpolation = how;
     Grid<3> cl3 = g3;
     evaluate_grid<3>({c3}, {b3}, g3, 1e-12, o);
@@ -290,27 +316,23 @@ TEST_CASE("OpenCL and CPU agree in 3D: femur.off cut by 7 random planes") {
   check_same_mesh(cpu, cl, tol);
 }
 
+// The library reads no environment variable (XSR_OPENCL_DEVICE is the command line's): the
+// device is Options::device only.
 TEST_CASE("an invalid OpenCL device is an InputError") {
-  EnvGuard guard("XSR_OPENCL_DEVICE");
   const Sections<2> S = disc_sections();
-  ReconstructOptions o = options_for<2>(Backend::opencl, 16, Interpolation::hermite);
-  unsetenv("XSR_OPENCL_DEVICE");
-  for (const char* bad : {"99:0", "0:99", "zero", "1", ":0", "0:-1"}) {
+  Options o = options_for<2>(Backend::opencl, 16, Interpolation::hermite);
+  for (const char* bad : {"99:0", "0:99", "zero", "1", ":0", "0:-1", "42:0", "x:y"}) {
     CAPTURE(bad);
-    o.evaluate.opencl_device = bad;
-    CHECK_THROWS_AS(reconstruct<2>(S, o), InputError);
+    o.device = bad;
+    CHECK(refused_option([&] { reconstruct<2>(S, o); }) == "device");
   }
-  o.evaluate.opencl_device.clear();
-  for (const char* bad : {"42:0", "x:y"}) {
-    CAPTURE(bad);
-    setenv("XSR_OPENCL_DEVICE", bad, 1);
-    CHECK_THROWS_AS(reconstruct<2>(S, o), InputError);
-  }
-  // A valid one from the environment works (the first listed device, when it has doubles).
+  // A valid one works (the first listed device, when it has doubles).
   const auto devices = list_opencl_devices();
   REQUIRE(!devices.empty());
   if (devices[0].find("(double: yes)") != std::string::npos) {
-    setenv("XSR_OPENCL_DEVICE", devices[0].substr(0, devices[0].find(' ')).c_str(), 1);
+    o.device = devices[0].substr(0, devices[0].find(' '));
     CHECK_NOTHROW(reconstruct<2>(S, o));
   }
 }
+
+#endif  // XSR_WITH_OPENCL

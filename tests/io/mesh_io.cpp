@@ -57,7 +57,7 @@ TEST_CASE("mesh_io: write then read gives the same mesh in every format") {
   for (const std::string ext : {"off", "obj", "ply", "stl"}) {
     CAPTURE(ext);
     const std::string p = temp_path("round." + ext);
-    xsr::write_mesh(m, p);
+    xsr::write_mesh(p, m);
     const xsr::TriangleMesh r = xsr::read_mesh(p);
     REQUIRE(r.V.rows() == m.V.rows());
     REQUIRE(r.F.rows() == m.F.rows());
@@ -85,11 +85,28 @@ TEST_CASE("mesh_io: .obj carries the normals as vn lines") {
   xsr::TriangleMesh m = icosphere(0);
   m.N = m.V.rowwise().normalized();
   const std::string p = temp_path("normals.obj");
-  xsr::write_mesh(m, p);
+  xsr::write_mesh(p, m);
   std::ifstream in(p);
   int vn = 0;
   for (std::string line; std::getline(in, line);) vn += line.rfind("vn ", 0) == 0;
   CHECK(vn == m.V.rows());
+}
+
+TEST_CASE("mesh_io: the V, F, N overload writes what the TriangleMesh one writes") {
+  const xsr::TriangleMesh m = icosphere(1, 0.5);
+  const Eigen::MatrixXd V = m.V, N = m.V.rowwise().normalized();
+  const Eigen::MatrixXi F = m.F;
+  const std::string p = temp_path("matrices.off");
+  xsr::write_mesh(p, V, F, N);
+  const xsr::TriangleMesh r = xsr::read_mesh(p);
+  REQUIRE(r.V.rows() == V.rows());
+  CHECK((r.V - m.V).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(face_set(r) == face_set(m));
+  REQUIRE(r.N.rows() == N.rows());
+  CHECK((Eigen::MatrixXd(r.N) - N).cwiseAbs().maxCoeff() < 1e-12);
+  // without normals: none come back
+  xsr::write_mesh(p, V, F);
+  CHECK(xsr::read_mesh(p).N.rows() == 0);
 }
 
 TEST_CASE("mesh_io: polygons are triangulated, area kept") {
@@ -128,9 +145,9 @@ TEST_CASE("mesh_io: bad files are InputError naming the file") {
   CHECK_THROWS_WITH_AS(xsr::read_mesh(huge), doctest::Contains("vertex 2: a coordinate exceeds the supported magnitude"),
                        xsr::InputError);
   xsr::TriangleMesh m = icosphere(0);
-  CHECK_THROWS_AS(xsr::write_mesh(m, temp_path("out.xyz")), xsr::InputError);
+  CHECK_THROWS_AS(xsr::write_mesh(temp_path("out.xyz"), m), xsr::InputError);
   m.F(0, 0) = 99;
-  CHECK_THROWS_AS(xsr::write_mesh(m, temp_path("bad.off")), xsr::InputError);
+  CHECK_THROWS_AS(xsr::write_mesh(temp_path("bad.off"), m), xsr::InputError);
 }
 
 TEST_CASE("mesh_io: non-manifold meshes are read and written as they are") {
@@ -140,7 +157,7 @@ TEST_CASE("mesh_io: non-manifold meshes are read and written as they are") {
   CHECK(m.V.rows() == 5);
   CHECK(m.F.rows() == 3);
   const std::string q = temp_path("fin_out.off");
-  xsr::write_mesh(m, q);
+  xsr::write_mesh(q, m);
   const xsr::TriangleMesh r = xsr::read_mesh(q);
   CHECK(face_set(r) == face_set(m));
 }

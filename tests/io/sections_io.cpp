@@ -116,16 +116,19 @@ TEST_CASE("sections_io: a 2D JSON file round trips through the file system") {
   s.sections.push_back(a);
   s.sections.push_back(Section<2>());   // a line that misses the shape
   const std::string path = temp_path("two.json");
-  write_sections(s, path);
-  const AnySections r = read_sections(path);
+  write_sections(path, s);
+  const AnySections r = read_any_sections(path);
   REQUIRE(r.dimension == 2);
+  CHECK(r.s2.source == path);
   REQUIRE(r.s2.sections.size() == 2);
   CHECK(r.s2.sections[0].origin == a.origin);
   CHECK(r.s2.sections[0].contours.at(0) == iv);
   CHECK(r.s2.sections[1].contours.empty());
   CHECK(!r.s2.domain.has_value());
-  CHECK(read_sections_2(path).sections.size() == 2);
-  CHECK(has(input_error([&] { read_sections_3(path); }), "2D"));
+  const Sections<2> r2 = read_sections<2>(path);
+  CHECK(r2.sections.size() == 2);
+  CHECK(r2.source == path);
+  CHECK(has(input_error([&] { read_sections<3>(path); }), "2D"));
 }
 
 TEST_CASE("sections_io: normals are normalised on read") {
@@ -189,10 +192,11 @@ TEST_CASE("sections_io: JSON errors name the file, the section and the problem")
 }
 
 TEST_CASE("sections_io: file-level errors") {
-  CHECK(has(input_error([] { read_sections("/nonexistent/dir/x.json"); }), "/nonexistent/dir/x.json: cannot read"));
-  CHECK(has(input_error([] { read_sections("sections.txt"); }), "expected .json or .csl"));
+  CHECK(has(input_error([] { read_any_sections("/nonexistent/dir/x.json"); }), "/nonexistent/dir/x.json: cannot read"));
+  CHECK(has(input_error([] { read_sections<3>("/nonexistent/dir/x.json"); }), "/nonexistent/dir/x.json: cannot read"));
+  CHECK(has(input_error([] { read_any_sections("sections.txt"); }), "expected .json or .csl"));
   Sections<2> s2;
-  CHECK(has(input_error([&] { write_sections(s2, temp_path("a.csl")); }), "3D sections only"));
+  CHECK(has(input_error([&] { write_sections(temp_path("a.csl"), s2); }), "3D sections only"));
 }
 
 TEST_CASE("sections_io: reading CSL") {
@@ -215,11 +219,9 @@ TEST_CASE("sections_io: reading CSL") {
 }
 
 TEST_CASE("sections_io: off-plane CSL vertices are projected, with a warning") {
-  static std::vector<std::string> warnings;
-  warnings.clear();
-  const WarningSink old = set_warning_sink([](const std::string& m) { warnings.push_back(m); });
-  const Sections<3> s = parse_csl("CSLC\n1 2\n1 3 1 0 0 1 -0.86\n0 0 0.8636\n1 0 0.8636\n0 1 0.8636\n3 1 0 1 2\n", "p.csl");
-  set_warning_sink(old);
+  std::vector<std::string> warnings;
+  const Sections<3> s = parse_csl("CSLC\n1 2\n1 3 1 0 0 1 -0.86\n0 0 0.8636\n1 0 0.8636\n0 1 0.8636\n3 1 0 1 2\n", "p.csl",
+                                  [&](const std::string& m) { warnings.push_back(m); });
   REQUIRE(s.sections.size() == 1);
   for (Eigen::Index i = 0; i < 3; ++i) CHECK(s.sections[0].contours[0](i, 2) == doctest::Approx(0.86).epsilon(1e-14));
   REQUIRE(warnings.size() == 1);
@@ -263,8 +265,9 @@ TEST_CASE("sections_io: CSL write then read gives the same sections") {
   t.contours.push_back(ring({t.origin - 0.1 * u, t.origin - 0.5 * v, t.origin - 0.5 * u}));
   s.sections.push_back(t);
   const std::string path = temp_path("round.csl");
-  write_sections(s, path);
-  const Sections<3> r = read_sections_3(path);
+  write_sections(path, s);
+  const Sections<3> r = read_sections<3>(path);
+  CHECK(r.source == path);
   REQUIRE(r.sections.size() == s.sections.size());
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
     const Section<3>& a = s.sections[k];

@@ -13,9 +13,9 @@ using namespace xsr;
 namespace {
 
 template <int D>
-std::string problem(const Sections<D>& s, const ValidationOptions& o = {}) {
+std::string problem(const Sections<D>& s, const Options& o = {}, const WarningCallback& warn = print_warning) {
   try {
-    validate_sections(s, "input.json", o);
+    validate_sections(s, "input.json", o, warn);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -285,14 +285,11 @@ TEST_CASE("validate_sections: duplicate hyperplanes") {
 }
 
 TEST_CASE("validate_sections: repeated consecutive points pass with a warning") {
-  static std::vector<std::string> warnings;
-  warnings.clear();
-  const WarningSink old = set_warning_sink([](const std::string& m) { warnings.push_back(m); });
+  std::vector<std::string> warnings;
   Sections<3> s = good_3d();
   Points<3> closed = ring({{-1, -1, 0}, {1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, {-1, -1, 0}});
   s.sections[0].contours[0] = closed;   // a repeat and the first point repeated at the end
-  const std::string m = problem(s);
-  set_warning_sink(old);
+  const std::string m = problem(s, {}, [&](const std::string& w) { warnings.push_back(w); });
   CHECK(m == "");
   REQUIRE(warnings.size() == 1);
   CHECK(has(warnings[0], "section 0, contour 0"));
@@ -302,8 +299,8 @@ TEST_CASE("validate_sections: the tolerance scales with the domain") {
   Sections<2> s = good_2d();
   s.sections[1].contours[0](1, 1) = 0.5 + 1e-4;   // 1e-4 off a line, in a domain of diagonal ~3
   CHECK(has(problem(s), "off the line"));
-  ValidationOptions loose;
-  loose.tolerance = 1e-3;
+  Options loose;
+  loose.plane_tolerance = 1e-3;
   CHECK(problem(s, loose) == "");
   s.domain = Box<2>(Vec<2>(-1000, -1000), Vec<2>(1000, 1000));   // a huge user domain
   CHECK(problem(s) == "");
@@ -328,8 +325,10 @@ TEST_CASE("merge_duplicate_sections: planes 1e-9 rad apart with equal contours m
   c.origin = Vec<3>(0, 0, 0.5);
   c.normal = Vec<3>::UnitX();
   S.sections = {a, c, b};
-  CHECK(merge_duplicate_sections<3>(S, "f.json") == 1);
+  std::vector<std::string> warnings;
+  CHECK(merge_duplicate_sections<3>(S, "f.json", {}, [&](const std::string& m) { warnings.push_back(m); }) == 1);
   CHECK(S.sections.size() == 2);
+  CHECK(warnings.size() == 1);   // the dropped section is reported
   CHECK_NOTHROW(validate_sections<3>(S, "f.json"));
 
   Sections<3> T;

@@ -16,49 +16,72 @@ Points<2> to_frame(const Points<3>& c, const Vec<3>& u, const Vec<3>& v) {
   return p;
 }
 
+std::vector<Points<2>> to_frame(const std::vector<Points<3>>& contours, const Vec<3>& u, const Vec<3>& v) {
+  std::vector<Points<2>> out;
+  out.reserve(contours.size());
+  for (const auto& c : contours) out.push_back(to_frame(c, u, v));
+  return out;
+}
+
 double signed_area(const Points<2>& p) {
+  const Eigen::Index n = p.rows();
+  if (n == 0) return 0.0;
+  const double ox = p(0, 0), oy = p(0, 1);
   double s = 0;
-  for (Eigen::Index i = 0, n = p.rows(); i < n; ++i) {
+  for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index j = (i + 1) % n;
-    s += p(i, 0) * p(j, 1) - p(j, 0) * p(i, 1);
+    s += (p(i, 0) - ox) * (p(j, 1) - oy) - (p(j, 0) - ox) * (p(i, 1) - oy);
   }
   return 0.5 * s;
 }
 
 bool contains_point(const Points<2>& p, const Vec<2>& q) {
   bool in = false;
+  // Edge j -> i; the crossing's x from the edge's end i (the rounding every stage has used).
   for (Eigen::Index i = 0, n = p.rows(), j = n - 1; i < n; j = i++) {
-    const double yi = p(i, 1), yj = p(j, 1);
-    if ((yi > q[1]) != (yj > q[1])) {
-      const double x = p(j, 0) + (q[1] - yj) / (yi - yj) * (p(i, 0) - p(j, 0));
-      if (q[0] < x) in = !in;
-    }
+    const double xi = p(i, 0), yi = p(i, 1), xj = p(j, 0), yj = p(j, 1);
+    if ((yi > q[1]) != (yj > q[1]) && q[0] < (xj - xi) * (q[1] - yi) / (yj - yi) + xi) in = !in;
   }
   return in;
 }
 
-std::vector<int> nesting_depths(const std::vector<Points<2>>& rings) {
-  std::vector<int> depth(rings.size(), 0);
+std::vector<std::vector<std::size_t>> containing_rings(const std::vector<Points<2>>& rings) {
+  std::vector<std::vector<std::size_t>> out(rings.size());
   for (std::size_t i = 0; i < rings.size(); ++i) {
     if (rings[i].rows() == 0) continue;
     const Vec<2> q = rings[i].row(0).transpose();
     for (std::size_t j = 0; j < rings.size(); ++j)
-      if (j != i && rings[j].rows() >= 3 && contains_point(rings[j], q)) ++depth[i];
+      if (j != i && rings[j].rows() >= 3 && contains_point(rings[j], q)) out[i].push_back(j);
   }
+  return out;
+}
+
+std::vector<int> nesting_depths(const std::vector<Points<2>>& rings) {
+  const auto containers = containing_rings(rings);
+  std::vector<int> depth(rings.size());
+  for (std::size_t i = 0; i < rings.size(); ++i) depth[i] = int(containers[i].size());
   return depth;
 }
 
 template <int D>
-Points<D> without_repeated_points(const Points<D>& c, double tol) {
+std::vector<Eigen::Index> distinct_point_rows(const Points<D>& c, double tol) {
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < c.rows(); ++i)
     if (keep.empty() || (c.row(i) - c.row(keep.back())).norm() > tol) keep.push_back(i);
   while (keep.size() > 1 && (c.row(keep.back()) - c.row(keep.front())).norm() <= tol) keep.pop_back();
-  Points<D> p(keep.size(), D);
-  for (std::size_t i = 0; i < keep.size(); ++i) p.row(i) = c.row(keep[i]);
+  return keep;
+}
+
+template <int D>
+Points<D> without_repeated_points(const Points<D>& c, double tol) {
+  const std::vector<Eigen::Index> keep = distinct_point_rows<D>(c, tol);
+  Points<D> p(Eigen::Index(keep.size()), D);
+  for (std::size_t i = 0; i < keep.size(); ++i) p.row(Eigen::Index(i)) = c.row(keep[i]);
   return p;
 }
 
+template std::vector<Eigen::Index> distinct_point_rows<2>(const Points<2>&, double);
+template std::vector<Eigen::Index> distinct_point_rows<3>(const Points<3>&, double);
 template Points<2> without_repeated_points<2>(const Points<2>&, double);
 template Points<3> without_repeated_points<3>(const Points<3>&, double);
 

@@ -1,6 +1,7 @@
 // Planar helpers shared by every stage that works in a hyperplane: the plane's frame, signed
 // area, even-odd point in contour, nesting, and repeated points. One copy of each.
 #pragma once
+#include <cstddef>
 #include <vector>
 #include "xsr/core/types.h"
 
@@ -12,20 +13,32 @@ void plane_frame(const Vec<3>& n, Vec<3>& u, Vec<3>& v);
 
 // A contour (#P by 3) in the frame (u, v): #P by 2 coordinates.
 Points<2> to_frame(const Points<3>& contour, const Vec<3>& u, const Vec<3>& v);
+// Each contour in the frame (u, v).
+std::vector<Points<2>> to_frame(const std::vector<Points<3>>& contours, const Vec<3>& u, const Vec<3>& v);
 
 // Signed area of a closed polygon (#P by 2, first point not repeated): > 0 if counter-clockwise.
+// Summed relative to the first point, so that small rings far from the origin keep their sign.
 double signed_area(const Points<2>& ring);
 
 // Even-odd (crossing number) test: is q inside the closed polygon (#P by 2)? Points on the
 // boundary may fall either way.
 bool contains_point(const Points<2>& ring, const Vec<2>& q);
 
+// For each ring, the other rings (of at least 3 points) that contain its first point, in
+// increasing order; an empty ring is in none.
+std::vector<std::vector<std::size_t>> containing_rings(const std::vector<Points<2>>& rings);
+
 // For each ring, how many of the other rings contain its first point (even-odd nesting: even
-// depth is an outer ring, odd a hole).
+// depth is an outer ring, odd a hole); the sizes of containing_rings.
 std::vector<int> nesting_depths(const std::vector<Points<2>>& rings);
 
+// The rows of the contour (#P by D) kept when consecutive points closer than tol count once, the
+// closing pair included (the first point kept), in increasing order.
+template <int D>
+std::vector<Eigen::Index> distinct_point_rows(const Points<D>& contour, double tol);
+
 // The contour (#P by D) without consecutive points closer than tol, the closing pair included
-// (the first point kept).
+// (the first point kept): the rows of distinct_point_rows.
 template <int D>
 Points<D> without_repeated_points(const Points<D>& contour, double tol);
 

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "xsr/core/error.h"
+#include "xsr/core/planar.h"
 #include "xsr/eval/surface_mesh.h"
 
 namespace xsr {
@@ -19,27 +20,6 @@ namespace {
 
 using K = SurfaceKernel;
 using Mesh = SurfaceMesh;
-
-
-// Twice the signed area of a contour in the plane's frame (u, v) with u × v = normal.
-double signed_area(const std::vector<Eigen::Vector2d>& q) {
-  double a = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const auto& p = q[i];
-    const auto& r = q[(i + 1) % q.size()];
-    a += p.x() * r.y() - p.y() * r.x();
-  }
-  return a;
-}
-
-bool inside(const std::vector<Eigen::Vector2d>& q, const Eigen::Vector2d& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = q.size() - 1; i < q.size(); j = i++)
-    if ((q[i].y() > p.y()) != (q[j].y() > p.y()) &&
-        p.x() < (q[j].x() - q[i].x()) * (p.y() - q[i].y()) / (q[j].y() - q[i].y()) + q[i].x())
-      in = !in;
-  return in;
-}
 
 template <int D>
 Vec<D> read_vector(const nlohmann::json& j, const char* key, const std::string& path, const std::string& where) {
@@ -63,6 +43,18 @@ double uniform01(std::mt19937& g) { return (double(g()) + 0.5) / 4294967296.0; }
 double normal01(std::mt19937& g) {
   const double u1 = uniform01(g), u2 = uniform01(g);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+}
+
+// A random direction (not normalised, length >= 1e-9) with standard normal components, the
+// component along `flat` (if any) zero.
+template <int D>
+Vec<D> random_direction(std::mt19937& g, int flat = -1) {
+  Vec<D> n;
+  do {
+    for (int a = 0; a < D; ++a) n[a] = normal01(g);
+    if (flat >= 0) n[flat] = 0.0;
+  } while (n.norm() < 1e-9);
+  return n;
 }
 
 }  // namespace
@@ -101,7 +93,7 @@ Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Sectio
   if (closed_mesh.F.rows() == 0) throw InputError("", "mesh", "no triangle to slice");
   const Mesh sm = to_surface_mesh(closed_mesh);
   const double diag = (closed_mesh.V.colwise().maxCoeff() - closed_mesh.V.colwise().minCoeff()).norm();
-  const double dup2 = std::pow(1e-12 * diag, 2);
+  const double dup = 1e-12 * diag;
   CGAL::Polygon_mesh_slicer<Mesh, K> slicer(sm);  // builds the AABB tree once for all planes
   for (std::size_t pi = 0; pi < planes.size(); ++pi) {
     Section<3> s;
@@ -111,33 +103,22 @@ Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Sectio
     std::vector<std::vector<K::Point_3>> polylines;
     slicer(K::Plane_3(n.x(), n.y(), n.z(), -n.dot(s.origin)), std::back_inserter(polylines));
 
-    const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
-    std::vector<std::vector<Eigen::Vector3d>> rings;
     for (const auto& pl : polylines) {
       if (pl.size() <= 1) continue;   // a plane touching the mesh at one vertex: no contour
       if (pl.front() != pl.back())
         throw InputError("", "section " + std::to_string(pi), "the cut gives an open polyline: the mesh is not closed");
-      std::vector<Eigen::Vector3d> r;
-      for (std::size_t i = 0; i + 1 < pl.size(); ++i) {
-        const Eigen::Vector3d p(pl[i].x(), pl[i].y(), pl[i].z());
-        if (r.empty() || (p - r.back()).squaredNorm() > dup2) r.push_back(p);
-      }
-      while (r.size() > 1 && (r.front() - r.back()).squaredNorm() <= dup2) r.pop_back();
-      if (r.size() >= 3) rings.push_back(std::move(r));  // a touching point is no contour
+      Points<3> P(Eigen::Index(pl.size() - 1), 3);
+      for (std::size_t i = 0; i + 1 < pl.size(); ++i) P.row(Eigen::Index(i)) << pl[i].x(), pl[i].y(), pl[i].z();
+      P = without_repeated_points(P, dup);
+      if (P.rows() >= 3) s.contours.push_back(std::move(P));  // a touching point is no contour
     }
     // Orient by even-odd nesting depth: outer rings counter-clockwise seen from the normal.
-    std::vector<std::vector<Eigen::Vector2d>> flat(rings.size());
-    for (std::size_t c = 0; c < rings.size(); ++c)
-      for (const auto& p : rings[c]) flat[c].emplace_back((p - s.origin).dot(u), (p - s.origin).dot(v));
-    for (std::size_t c = 0; c < rings.size(); ++c) {
-      int depth = 0;
-      for (std::size_t o = 0; o < rings.size(); ++o)
-        if (o != c && inside(flat[o], flat[c][0])) ++depth;
-      if ((signed_area(flat[c]) > 0) != (depth % 2 == 0)) std::reverse(rings[c].begin(), rings[c].end());
-      Points<3> P(Eigen::Index(rings[c].size()), 3);
-      for (std::size_t i = 0; i < rings[c].size(); ++i) P.row(Eigen::Index(i)) = rings[c][i].transpose();
-      s.contours.push_back(std::move(P));
-    }
+    Vec<3> u, v;
+    plane_frame(n, u, v);
+    const std::vector<Points<2>> flat = to_frame(s.contours, u, v);
+    const std::vector<int> depth = nesting_depths(flat);
+    for (std::size_t c = 0; c < flat.size(); ++c)
+      if ((signed_area(flat[c]) > 0) != (depth[c] % 2 == 0)) s.contours[c] = s.contours[c].colwise().reverse().eval();
     out.sections.push_back(std::move(s));
   }
   return out;
@@ -201,11 +182,7 @@ std::vector<Section<D>> random_planes(const Box<D>& box, int k, unsigned seed) {
   for (int i = 0; i < k; ++i) {
     Section<D> s;
     for (int a = 0; a < D; ++a) s.origin[a] = box.min()[a] + box.sizes()[a] * (0.2 + 0.6 * uniform01(g));
-    Vec<D> n;
-    do {
-      for (int a = 0; a < D; ++a) n[a] = normal01(g);
-    } while (n.norm() < 1e-9);
-    s.normal = n.normalized();
+    s.normal = random_direction<D>(g).normalized();
     out.push_back(s);
   }
   return out;
@@ -225,11 +202,7 @@ std::vector<Section<D>> spread_planes(const Box<D>& box, int k, unsigned seed) {
     Section<D> s;
     s.origin = box.center();
     s.origin[axis] = box.min()[axis] + box.sizes()[axis] * (0.05 + 0.9 * (i + 0.5) / across);
-    Vec<D> t;
-    do {
-      for (int a = 0; a < D; ++a) t[a] = normal01(g);
-      t[axis] = 0.0;
-    } while (t.norm() < 1e-9);
+    const Vec<D> t = random_direction<D>(g, axis);
     const double tilt = max_tilt * uniform01(g);
     s.normal = (std::cos(tilt) * Vec<D>::Unit(axis) + std::sin(tilt) * t.normalized()).normalized();
     out.push_back(s);
@@ -237,11 +210,7 @@ std::vector<Section<D>> spread_planes(const Box<D>& box, int k, unsigned seed) {
   for (int i = 0; i < along; ++i) {    // containing the longest axis, through the centre
     Section<D> s;
     s.origin = box.center();
-    Vec<D> n;
-    do {
-      for (int a = 0; a < D; ++a) n[a] = normal01(g);
-      n[axis] = 0.0;
-    } while (n.norm() < 1e-9);
+    Vec<D> n = random_direction<D>(g, axis);
     if constexpr (D == 3) {   // two lengthwise planes about 90 degrees apart
       if (i == 1) n = Vec<3>::Unit(axis).cross(out.back().normal).normalized();
     }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 #include "xsr/core/error.h"
+#include "xsr/core/planar.h"
 
 namespace xsr {
 
@@ -41,24 +42,17 @@ int square_segments(const bool inside[4], bool join_inside, int segments[2][2]) 
 namespace {
 
 struct Ring {
-  std::vector<Point2> points;  // open: the first point is not repeated
-  double area = 0;             // signed: > 0 counter-clockwise
+  Points<2> points;   // #P by 2, open: the first point is not repeated
+  double area = 0;    // signed: > 0 counter-clockwise
   Box<2> box;
 };
 
-// Even-odd point in ring; the rings never touch, so p is never on r.
-bool inside_ring(const Point2& p, const Ring& r) {
-  bool in = false;
-  const std::size_t n = r.points.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Point2& a = r.points[i];
-    const Point2& b = r.points[j];
-    if ((a.y() > p.y()) != (b.y() > p.y())) {
-      const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      if (p.x() < x) in = !in;
-    }
-  }
-  return in;
+// The ring closed (the first point repeated), as Boost.Geometry holds it.
+Polygon2::ring_type closed(const Ring& r) {
+  Polygon2::ring_type out;
+  for (Eigen::Index i = 0; i <= r.points.rows(); ++i)
+    out.emplace_back(r.points(i % r.points.rows(), 0), r.points(i % r.points.rows(), 1));
+  return out;
 }
 
 }  // namespace
@@ -111,24 +105,22 @@ MultiPolygon2 marching_squares(const Grid<2>& g, double iso, const WarningCallba
   std::vector<Ring> rings;
   for (std::int64_t start = 0; start < std::int64_t(next.size()); ++start) {
     if (next[start] < 0) continue;
-    Ring r;
+    std::vector<Point2> points;
     std::int64_t k = start;
     do {
       const std::int64_t n = next[k];
       if (n < 0) throw std::logic_error("marching_squares: open ring");
-      r.points.push_back(position(k));
+      points.push_back(position(k));
       next[k] = -1;
       k = n;
     } while (k != start);
-    // Shoelace relative to the first point: tiny rings keep their sign.
-    const Point2 o = r.points[0];
-    for (std::size_t a = 0; a < r.points.size(); ++a) {
-      const Point2& p = r.points[a];
-      const Point2& q = r.points[(a + 1) % r.points.size()];
-      r.area += (p.x() - o.x()) * (q.y() - o.y()) - (q.x() - o.x()) * (p.y() - o.y());
-      r.box.extend(Vec<2>(p.x(), p.y()));
+    Ring r;
+    r.points.resize(Eigen::Index(points.size()), 2);
+    for (std::size_t a = 0; a < points.size(); ++a) {
+      r.points.row(Eigen::Index(a)) << points[a].x(), points[a].y();
+      r.box.extend(Vec<2>(points[a].x(), points[a].y()));
     }
-    r.area *= 0.5;
+    r.area = signed_area(r.points);   // relative to the first point: tiny rings keep their sign
     rings.push_back(std::move(r));
   }
 
@@ -139,27 +131,24 @@ MultiPolygon2 marching_squares(const Grid<2>& g, double iso, const WarningCallba
   for (std::size_t a = 0; a < rings.size(); ++a)
     if (rings[a].area > 0) {
       Polygon2 poly;
-      poly.outer().assign(rings[a].points.begin(), rings[a].points.end());
-      poly.outer().push_back(rings[a].points[0]);
+      poly.outer() = closed(rings[a]);
       out.push_back(std::move(poly));
       outer_of_polygon.push_back(a);
     }
   std::size_t orphans = 0;
   for (const Ring& h : rings) {
     if (h.area > 0) continue;
-    std::ptrdiff_t best = -1;
+    std::ptrdiff_t best = -1;   // the rings never touch, so h's first point is never on o
     for (std::size_t p = 0; p < out.size(); ++p) {
       const Ring& o = rings[outer_of_polygon[p]];
-      if (!o.box.contains(h.box) || !inside_ring(h.points[0], o)) continue;
+      if (!o.box.contains(h.box) || !contains_point(o.points, h.points.row(0).transpose())) continue;
       if (best < 0 || o.area < rings[outer_of_polygon[best]].area) best = std::ptrdiff_t(p);
     }
     if (best < 0) {  // impossible with exact arithmetic: the padding is outside
       ++orphans;
       continue;
     }
-    Polygon2::ring_type ring(h.points.begin(), h.points.end());
-    ring.push_back(h.points[0]);
-    out[best].inners().push_back(std::move(ring));
+    out[best].inners().push_back(closed(h));
   }
   if (orphans) warn("marching_squares: dropped " + std::to_string(orphans) + " hole(s) outside every outer ring");
   return out;

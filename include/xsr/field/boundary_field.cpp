@@ -76,21 +76,42 @@ int section_side<2>(const Section<2>& s, const Vec<2>& x) {
   return -1;
 }
 
+namespace {
+
+// section_side for many points of one section: 3D, the contours are projected into the plane's
+// frame once (section_side runs per face-mesh vertex per plane).
+template <int D>
+struct SideTest;
+
+template <>
+struct SideTest<2> {
+  const Section<2>* s;
+  explicit SideTest(const Section<2>& section) : s(&section) {}
+  int operator()(const Vec<2>& x) const { return section_side<2>(*s, x); }
+};
+
+template <>
+struct SideTest<3> {
+  Vec<3> u, v;
+  std::vector<Points<2>> rings;
+  explicit SideTest(const Section<3>& s) {
+    plane_frame(s.normal.normalized(), u, v);
+    rings = to_frame(s.contours, u, v);
+  }
+  // Even-odd over all the contours together.
+  int operator()(const Vec<3>& x) const {
+    const Vec<2> q(x.dot(u), x.dot(v));
+    bool in = false;
+    for (const auto& r : rings) in ^= contains_point(r, q);
+    return in ? 1 : -1;
+  }
+};
+
+}  // namespace
+
 template <>
 int section_side<3>(const Section<3>& s, const Vec<3>& x) {
-  Vec<3> u, v;
-  plane_frame(s.normal.normalized(), u, v);
-  const double qx = x.dot(u), qy = x.dot(v);
-  bool in = false;
-  for (const auto& c : s.contours) {
-    const int n = int(c.rows());
-    for (int j = 0, i = n - 1; j < n; i = j++) {
-      const Vec<3> pi = c.row(i).transpose(), pj = c.row(j).transpose();
-      const double xi = pi.dot(u), yi = pi.dot(v), xj = pj.dot(u), yj = pj.dot(v);
-      if ((yj > qy) != (yi > qy) && qx < (xi - xj) * (qy - yj) / (yi - yj) + xj) in = !in;
-    }
-  }
-  return in ? 1 : -1;
+  return SideTest<3>(s)(x);
 }
 
 template <int D>
@@ -104,6 +125,9 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
   ContourDistance<D> all;
   for (const auto& s : S.sections) all.add(s);
   all.build();
+  std::vector<SideTest<D>> side_of;
+  side_of.reserve(S.sections.size());
+  for (const auto& s : S.sections) side_of.emplace_back(s);
   std::vector<ContourDistance<D>> own;
   if (options.field == Field::local) {
     own.resize(S.sections.size());
@@ -120,7 +144,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
     for (int p : B.planes[v]) {
       if (!P.is_cut(p)) { on_side = true; continue; }
       const int k = p - P.first_cut;
-      const int side = section_side<D>(S.sections[k], x);
+      const int side = side_of[k](x);
       (side > 0 ? pos : neg)++;
       if (options.field == Field::local && !own[k].empty()) {
         Vec<D> q;

@@ -25,6 +25,8 @@ BoundaryField<D> boundary_field(const Partition<D>& partition, const CellBoundar
                                 const WarningCallback& warn = print_warning);
 
 // +1 if x (on the section's hyperplane) is inside the section, -1 if outside (even-odd fill).
+// 3D: each call projects the section's contours into its plane's frame (boundary_field does that
+// once per section).
 template <int D>
 int section_side(const Section<D>& section, const Vec<D>& x);
 

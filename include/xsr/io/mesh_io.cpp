@@ -14,6 +14,7 @@
 #include <map>
 
 #include "xsr/core/error.h"
+#include "xsr/io/text_io.h"
 
 namespace xsr {
 namespace {
@@ -23,13 +24,10 @@ using Mesh = CGAL::Surface_mesh<K::Point_3>;
 using VI = Mesh::Vertex_index;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
+// The extension without its dot, lower case ("off").
 std::string extension_of(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  const auto slash = path.find_last_of("/\\");
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string e = path.substr(dot + 1);
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e;
+  const std::string e = detail::extension(path);
+  return e.empty() ? e : e.substr(1);
 }
 
 bool known_format(const std::string& e) { return e == "off" || e == "obj" || e == "ply" || e == "stl"; }

@@ -1,15 +1,13 @@
 #include "xsr/io/shape_wkt.h"
 
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include "xsr/core/error.h"
 #include "xsr/core/types.h"
+#include "xsr/io/text_io.h"
 
 namespace xsr {
 MultiPolygon2 parse_wkt(const std::string& text, const std::string& name) {
@@ -76,13 +74,7 @@ MultiPolygon2 parse_wkt(const std::string& text, const std::string& name) {
   return m;
 }
 
-MultiPolygon2 read_wkt(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", std::string("cannot read the file: ") + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_wkt(ss.str(), path);
-}
+MultiPolygon2 read_wkt(const std::string& path) { return parse_wkt(detail::read_text(path), path); }
 
 std::string to_wkt(const MultiPolygon2& m) {
   std::ostringstream ss;
@@ -91,11 +83,6 @@ std::string to_wkt(const MultiPolygon2& m) {
   return ss.str();
 }
 
-void write_wkt(const MultiPolygon2& m, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  out << to_wkt(m) << "\n";
-  out.close();
-  if (!out) throw std::runtime_error(path + ": cannot write the file");
-}
+void write_wkt(const std::string& path, const MultiPolygon2& m) { detail::write_text(path, to_wkt(m) + "\n"); }
 
 }  // namespace xsr

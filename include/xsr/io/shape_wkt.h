@@ -16,6 +16,6 @@ MultiPolygon2 parse_wkt(const std::string& text, const std::string& name);
 // MULTIPOLYGON text, with enough digits that the coordinates read back bit for bit.
 std::string to_wkt(const MultiPolygon2& m);
 // Writes to_wkt(m) and a newline to path; throws std::runtime_error when it cannot.
-void write_wkt(const MultiPolygon2& m, const std::string& path);
+void write_wkt(const std::string& path, const MultiPolygon2& m);
 
 }  // namespace xsr

@@ -7,7 +7,7 @@
 namespace xsr {
 
 template <int D>
-void write_nrrd(const Grid<D>& g, const std::string& path) {
+void write_nrrd(const std::string& path, const Grid<D>& g) {
   std::ofstream o(path, std::ios::binary);
   if (!o) throw std::runtime_error(path + ": cannot be written");
   o << "NRRD0004\n# xsr: the reconstruction's field, >= 0 inside\ntype: double\ndimension: " << D
@@ -26,7 +26,7 @@ void write_nrrd(const Grid<D>& g, const std::string& path) {
   if (!o) throw std::runtime_error(path + ": write failed");
 }
 
-template void write_nrrd<2>(const Grid<2>&, const std::string&);
-template void write_nrrd<3>(const Grid<3>&, const std::string&);
+template void write_nrrd<2>(const std::string&, const Grid<2>&);
+template void write_nrrd<3>(const std::string&, const Grid<3>&);
 
 }  // namespace xsr

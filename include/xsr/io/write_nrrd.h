@@ -6,5 +6,5 @@
 
 namespace xsr {
 template <int D>
-void write_nrrd(const Grid<D>& grid, const std::string& path);   // std::runtime_error if unwritable
+void write_nrrd(const std::string& path, const Grid<D>& grid);   // std::runtime_error if unwritable
 }  // namespace xsr

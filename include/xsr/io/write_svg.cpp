@@ -2,8 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <stdexcept>
+
+#include "xsr/io/text_io.h"
 
 namespace xsr {
 namespace {
@@ -139,11 +140,7 @@ std::string svg_figure(const MultiPolygon2& reconstruction, const Sections<2>& s
 
 void write_svg(const std::string& path, const MultiPolygon2& reconstruction, const Sections<2>& sections,
                const Box<2>& domain, const SvgOptions& options) {
-  const std::string doc = svg_figure(reconstruction, sections, domain, options);
-  std::ofstream out(path, std::ios::binary);
-  out << doc;
-  out.close();
-  if (!out) throw std::runtime_error(path + ": cannot write the file");
+  detail::write_text(path, svg_figure(reconstruction, sections, domain, options));
 }
 
 }  // namespace xsr

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <set>
@@ -14,6 +15,7 @@
 
 #include "xsr/core/error.h"
 #include "xsr/core/planar.h"
+#include "xsr/partition/face_mesh_builder.h"
 
 namespace xsr {
 namespace {
@@ -26,274 +28,10 @@ using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_requiring_constructions_tag>;
 
 using Vec2 = Vec<2>;
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t(a) << 32) | std::uint64_t(b);
-}
-
-// 2D coordinates of a point in the frame of a plane (D = 3) or its parameter on a line (D = 2).
-struct PlaneFrame {
-  Vec<3> o, u, v, n;
-  Vec2 operator()(const Vec<3>& x) const { return Vec2((x - o).dot(u), (x - o).dot(v)); }
-};
-
-template <int D>
-struct Builder {
-  const Partition<D>& P;
-  const Sections<D>& S;
-  CellBoundaries<D>& B;
-  double h = 0.0, snap = 0.0;
-  std::map<std::array<int, 3>, int> contour_vertex_id;     // (section, contour, vertex) -> id
-  // (section, contour, segment) -> crossings (parameter along the segment, vertex id)
-  std::map<std::array<int, 3>, std::vector<std::pair<double, int>>> crossings;
-  std::unordered_map<std::uint64_t, std::vector<int>> chains;  // edge (a < b) -> ids from a to b
-  std::vector<std::vector<Vec<3>>> contour_edge_normals;        // 3D: per section*contour, per edge
-
-  int add_vertex(const Vec<D>& x, std::vector<int> planes) {
-    B.vertices.push_back(x);
-    B.planes.push_back(std::move(planes));
-    B.on_contour.push_back(0);
-    B.contour_normal.push_back(Vec<D>::Zero());
-    return int(B.vertices.size()) - 1;
-  }
-  void mark_contour(int id, const Vec<D>& normal) {
-    if (B.on_contour[id] && B.contour_normal[id].squaredNorm() > 0) {
-      const Vec<D> m = B.contour_normal[id] + normal;   // several contours through one point
-      B.contour_normal[id] = m.norm() > 1e-12 ? Vec<D>(m.normalized()) : Vec<D>::Zero();
-    } else {
-      B.contour_normal[id] = normal;
-    }
-    B.on_contour[id] = 1;
-  }
-
-  Vec<D> contour_point(int s, int c, int j) const {
-    const auto& C = S.sections[s].contours[c];
-    const int n = int(C.rows());
-    return C.row(((j % n) + n) % n).transpose();
-  }
-
-  // Inward in-plane normal at a contour vertex.
-  Vec<D> vertex_normal(int s, int c, int j) const {
-    if constexpr (D == 2) {
-      const Vec<2> d = contour_point(s, c, 1 - j) - contour_point(s, c, j);
-      return d.normalized();
-    } else {
-      const auto& N = contour_edge_normals[flat(s, c)];
-      const int n = int(N.size());
-      const Vec<3> m = N[(j - 1 + n) % n] + N[j % n];
-      return m.norm() > 1e-12 ? Vec<3>(m.normalized()) : N[j % n];
-    }
-  }
-  std::vector<int> section_offset;
-  int flat(int s, int c) const { return section_offset[s] + c; }
-
-  int contour_vertex(int s, int c, int j) {
-    if constexpr (D == 3) j %= int(S.sections[s].contours[c].rows());
-    auto it = contour_vertex_id.find({s, c, j});
-    if (it != contour_vertex_id.end()) return it->second;
-    const int id = add_vertex(contour_point(s, c, j), {P.first_cut + s});
-    mark_contour(id, vertex_normal(s, c, j));
-    contour_vertex_id[{s, c, j}] = id;
-    return id;
-  }
-  // The contour vertex coincides with an existing vertex (snapped).
-  void alias_contour_vertex(int s, int c, int j, int id) {
-    if constexpr (D == 3) j %= int(S.sections[s].contours[c].rows());
-    if (contour_vertex_id.count({s, c, j})) return;
-    contour_vertex_id[{s, c, j}] = id;
-    mark_contour(id, vertex_normal(s, c, j));
-  }
-
-  PlaneFrame frame_of(int plane) const {
-    PlaneFrame f;
-    if constexpr (D == 3) {
-      f.n = P.hyperplanes[plane].normal();
-      f.o = -P.hyperplanes[plane].offset() * f.n;
-      plane_frame(f.n, f.u, f.v);
-    }
-    return f;
-  }
-
-  // Where the contours of two planes through an arrangement edge cross it at points farther
-  // apart than `snap` and than polygons of one smooth shape would (scanned or traced data rarely
-  // agree exactly), each plane keeps its own
-  // crossing; the places and the largest gap are counted here and reported once. Each crossing
-  // is paired with every other section's nearest crossing on the same edge; gaps beyond
-  // `max_gap` are not one place seen twice but different parts of the shape.
-  int disagree_places = 0;
-  double disagree_gap = 0.0, max_gap = 0.0;
-  std::pair<int, int> disagree_sections{-1, -1};
-  template <class Hit>
-  double segment_length(const Hit& h) const {
-    return (contour_point(h.s, h.c, h.k + 1) - contour_point(h.s, h.c, h.k)).norm();
-  }
-  template <class Hit>
-  void report_disagreements(const std::vector<Hit>& hits, double len) {
-    std::set<std::pair<std::size_t, std::size_t>> pairs;
-    for (std::size_t i = 0; i < hits.size(); ++i) {
-      std::map<int, std::size_t> nearest;   // other section -> its nearest crossing
-      for (std::size_t j = 0; j < hits.size(); ++j) {
-        if (hits[j].s == hits[i].s) continue;
-        auto it = nearest.find(hits[j].s);
-        if (it == nearest.end() || std::abs(hits[j].se - hits[i].se) < std::abs(hits[it->second].se - hits[i].se))
-          nearest[hits[j].s] = j;
-      }
-      for (auto [sec, j] : nearest) pairs.insert({std::min(i, j), std::max(i, j)});
-    }
-    for (auto [i, j] : pairs) {
-      const double gap = std::abs(hits[i].se - hits[j].se) * len;
-      // Two polygons approximating one smooth shape cross a line at chord points up to a
-      // sagitta (about segment² / 8R) apart: only gaps beyond a tenth of the longer segment count.
-      const double chord = std::max(segment_length(hits[i]), segment_length(hits[j]));
-      if (gap <= std::max(snap, 0.1 * chord) || gap > max_gap) continue;
-      ++disagree_places;
-      if (gap > disagree_gap) {
-        disagree_gap = gap;
-        disagree_sections = {std::min(hits[i].s, hits[j].s), std::max(hits[i].s, hits[j].s)};
-      }
-    }
-  }
-
-  // Splits arrangement edge a-b into its chain.
-  void build_chain(int a, int b) {
-    const std::uint64_t key = edge_key(a, b);
-    if (chains.count(key)) return;
-    if (a > b) std::swap(a, b);
-    const Vec<D> xa = P.vertices[a], xb = P.vertices[b];
-    const double len = (xb - xa).norm();
-    const std::vector<int> L = common_planes(P.vertex_planes[a], P.vertex_planes[b]);
-    std::vector<std::pair<double, int>> split = {{0.0, a}, {1.0, b}};
-    struct Hit { double se, tk; int s, c, k; bool at_vertex; };   // a contour segment crossing the edge
-    std::vector<Hit> hits;
-    for (int p : L) {
-      if (!P.is_cut(p)) continue;
-      const int s = p - P.first_cut;
-      const auto& sec = S.sections[s];
-      for (int c = 0; c < int(sec.contours.size()); ++c) {
-        if constexpr (D == 2) {
-          for (int j = 0; j < 2; ++j) {
-            const Vec2 q = contour_point(s, c, j);
-            const double t = (q - xa).dot(xb - xa) / (len * len);
-            if (t * len < -snap || (1 - t) * len < -snap) continue;
-            if (std::abs(t) * len <= snap) alias_contour_vertex(s, c, j, a);
-            else if (std::abs(1 - t) * len <= snap) alias_contour_vertex(s, c, j, b);
-            else split.push_back({t, contour_vertex(s, c, j)});
-          }
-        } else {
-          const PlaneFrame F = frame_of(p);
-          const Vec2 a2 = F(xa), b2 = F(xb), e = b2 - a2;
-          const int n = int(sec.contours[c].rows());
-          for (int k = 0; k < n; ++k) {
-            const Vec2 p0 = F(contour_point(s, c, k)), p1 = F(contour_point(s, c, k + 1)), g = p1 - p0;
-            const double lk = g.norm();
-            const double denom = cross2(e, g);
-            if (std::abs(denom) <= 1e-14 * len * lk) {   // parallel: a contour vertex may lie on the edge
-              const double se = (p0 - a2).dot(e) / (len * len);
-              const bool on_line = std::abs(cross2(e, p0 - a2)) / len <= snap;
-              if (on_line && se * len >= -snap && (1 - se) * len >= -snap) hits.push_back({se, 0.0, s, c, k, true});
-              continue;
-            }
-            const double se = cross2(p0 - a2, g) / denom;       // along the edge
-            const double tk = cross2(p0 - a2, e) / denom;       // along the contour segment
-            if (se * len < -snap || (1 - se) * len < -snap) continue;
-            if (tk * lk < -snap || (1 - tk) * lk <= snap) continue;   // the next segment's start
-            hits.push_back({se, tk, s, c, k, std::abs(tk) * lk <= snap});
-          }
-        }
-      }
-    }
-    if constexpr (D == 3) {
-      report_disagreements(hits, len);
-      // Hits closer than `snap` along the edge are one point: where the contours of the two
-      // planes through the edge meet their common line (consistent sections always do), or a
-      // contour vertex lying on the edge.
-      std::sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.se < y.se; });
-      for (std::size_t i = 0; i < hits.size();) {
-        std::size_t j = i;
-        while (j + 1 < hits.size() && (hits[j + 1].se - hits[j].se) * len <= snap) ++j;
-        const double se = hits[i].se;
-        const bool at_a = std::abs(se) * len <= snap, at_b = std::abs(1 - se) * len <= snap;
-        int id = at_a ? a : (at_b ? b : -1);
-        for (std::size_t m = i; m <= j && id < 0; ++m)
-          if (hits[m].at_vertex) id = contour_vertex(hits[m].s, hits[m].c, hits[m].k);
-        if (id < 0) id = add_vertex(xa + se * (xb - xa), L);
-        for (int q : L) add_plane(B.planes[id], q);
-        for (std::size_t m = i; m <= j; ++m) {
-          const Hit& h = hits[m];
-          if (h.at_vertex) {
-            alias_contour_vertex(h.s, h.c, h.k, id);
-          } else {
-            mark_contour(id, contour_edge_normals[flat(h.s, h.c)][h.k]);
-            crossings[{h.s, h.c, h.k}].push_back({h.tk, id});
-          }
-        }
-        if (!at_a && !at_b) split.push_back({se, id});
-        i = j + 1;
-      }
-    }
-    std::sort(split.begin(), split.end());
-    std::vector<int> chain;
-    for (std::size_t i = 0; i < split.size(); ++i) {
-      if (!chain.empty() && chain.back() == split[i].second) continue;
-      if (!chain.empty()) {
-        const double t0 = split[i - 1].first, t1 = split[i].first;
-        const int pieces = std::max(1, int(std::ceil((t1 - t0) * len / h - 1e-9)));
-        for (int q = 1; q < pieces; ++q)
-          chain.push_back(add_vertex(xa + (t0 + (t1 - t0) * q / pieces) * (xb - xa), L));
-      }
-      chain.push_back(split[i].second);
-    }
-    chains[key] = chain;
-  }
-
-  std::vector<int> chain(int a, int b) const {
-    std::vector<int> c = chains.at(edge_key(a, b));
-    if (a > b) std::reverse(c.begin(), c.end());
-    return c;
-  }
-};
-
-// 3D only: in-plane inward normals of every contour edge (even-odd fill of the section).
-void contour_normals(Builder<3>& bld) {
-  const auto& S = bld.S;
-  for (int s = 0; s < int(S.sections.size()); ++s) {
-    const auto& sec = S.sections[s];
-    Vec<3> u, v;
-    const Vec<3> n = sec.normal.normalized();
-    plane_frame(n, u, v);
-    auto proj = [&](const Vec<3>& x) { return Vec2(x.dot(u), x.dot(v)); };
-    for (int c = 0; c < int(sec.contours.size()); ++c) {
-      const auto& C = sec.contours[c];
-      const int m = int(C.rows());
-      double area = 0.0;
-      for (int j = 0; j < m; ++j) area += cross2(proj(C.row(j)), proj(C.row((j + 1) % m)));
-      // nesting depth: how many other contours contain this one's first vertex
-      int depth = 0;
-      const Vec2 q = proj(C.row(0));
-      for (int o = 0; o < int(sec.contours.size()); ++o) {
-        if (o == c) continue;
-        const auto& O = sec.contours[o];
-        bool in = false;
-        for (int j = 0, i = int(O.rows()) - 1; j < int(O.rows()); i = j++) {
-          const Vec2 pi = proj(O.row(i)), pj = proj(O.row(j));
-          if ((pj.y() > q.y()) != (pi.y() > q.y()) &&
-              q.x() < (pi.x() - pj.x()) * (q.y() - pj.y()) / (pi.y() - pj.y()) + pj.x())
-            in = !in;
-        }
-        depth += in;
-      }
-      const double side = (area > 0 ? 1.0 : -1.0) * (depth % 2 == 0 ? 1.0 : -1.0);
-      std::vector<Vec<3>> N;
-      for (int j = 0; j < m; ++j) {
-        const Vec<3> t = (C.row((j + 1) % m) - C.row(j)).transpose();
-        N.push_back(side * n.cross(t).normalized());   // n x t: left of t in the plane
-      }
-      bld.contour_edge_normals.push_back(N);
-    }
-  }
-}
+using detail::Builder;
+using detail::contour_normals;
+using detail::cross2;
+using detail::PlaneFrame;
 
 template <int D>
 double median_segment(const Sections<D>& s) {
@@ -349,6 +87,17 @@ void mesh_faces_3(Builder<3>& bld) {
     const int plane = P.first_cut + s;
     const PlaneFrame F = bld.frame_of(plane);
     const auto& sec = bld.S.sections[s];
+    // The plane's faces in its frame. A cycle is counter-clockwise around the outward normal;
+    // in this plane's frame it runs either way: the signed area orients the inside test.
+    const std::vector<int>& plane_faces = faces_of_plane[plane];
+    std::vector<Points<2>> face_ring(plane_faces.size());
+    std::vector<double> orient(plane_faces.size());
+    for (std::size_t i = 0; i < plane_faces.size(); ++i) {
+      const auto& cyc = faces[plane_faces[i]].cycle;
+      face_ring[i].resize(Eigen::Index(cyc.size()), 2);
+      for (std::size_t q = 0; q < cyc.size(); ++q) face_ring[i].row(Eigen::Index(q)) = F(P.vertices[cyc[q]]).transpose();
+      orient[i] = signed_area(face_ring[i]) > 0 ? 1.0 : -1.0;
+    }
     for (int c = 0; c < int(sec.contours.size()); ++c) {
       const int n = int(sec.contours[c].rows());
       for (int k = 0; k < n; ++k) {
@@ -362,20 +111,15 @@ void mesh_faces_3(Builder<3>& bld) {
           const Vec2 m = F(0.5 * (B.vertices[a] + B.vertices[b]));
           int best = -1;
           double best_depth = -std::numeric_limits<double>::infinity();
-          for (int fi : faces_of_plane[plane]) {
-            const auto& cyc = faces[fi].cycle;
-            // the cycle is counter-clockwise around the outward normal; in this plane's frame it
-            // runs either way: use the signed area to orient the inside test
-            double area = 0.0;
-            for (std::size_t q = 0; q < cyc.size(); ++q)
-              area += cross2(F(P.vertices[cyc[q]]), F(P.vertices[cyc[(q + 1) % cyc.size()]]));
-            const double orient = area > 0 ? 1.0 : -1.0;
+          for (std::size_t f = 0; f < plane_faces.size(); ++f) {
+            const Points<2>& ring = face_ring[f];
+            const Eigen::Index r = ring.rows();
             double depth = std::numeric_limits<double>::infinity();
-            for (std::size_t q = 0; q < cyc.size(); ++q) {
-              const Vec2 p0 = F(P.vertices[cyc[q]]), p1 = F(P.vertices[cyc[(q + 1) % cyc.size()]]);
-              depth = std::min(depth, orient * cross2(p1 - p0, m - p0) / (p1 - p0).norm());
+            for (Eigen::Index q = 0; q < r; ++q) {
+              const Vec2 p0 = ring.row(q).transpose(), p1 = ring.row((q + 1) % r).transpose();
+              depth = std::min(depth, orient[f] * cross2(p1 - p0, m - p0) / (p1 - p0).norm());
             }
-            if (depth > best_depth) { best_depth = depth; best = fi; }
+            if (depth > best_depth) { best_depth = depth; best = plane_faces[f]; }
           }
           if (best >= 0) faces[best].constraints.push_back({a, b});
         }

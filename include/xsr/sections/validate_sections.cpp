@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 #include "xsr/core/error.h"
+#include "xsr/core/planar.h"
 
 namespace xsr {
 namespace {
@@ -113,10 +114,8 @@ struct Edge {
 void check_section(const Section<3>& S, std::size_t k, const std::string& file, double tol, std::size_t& repeats,
                    std::string& first_repeat) {
   const Vec<3> n = S.normal.normalized();
-  int axis = 0;
-  n.cwiseAbs().minCoeff(&axis);
-  const Vec<3> u = n.cross(Vec<3>::Unit(axis)).normalized();
-  const Vec<3> v = n.cross(u);
+  Vec<3> u, v;
+  plane_frame(n, u, v);
 
   std::vector<std::vector<K::Point_2>> rings(S.contours.size());
   std::vector<std::vector<Eigen::Index>> source(S.contours.size());   // ring point -> contour row
@@ -130,10 +129,7 @@ void check_section(const Section<3>& S, std::size_t k, const std::string& file, 
                                               " (tolerance " + fmt(tol) + ")");
     }
     // Drop consecutive points closer than tol (also across the wrap-around).
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index i = 0; i < P.rows(); ++i)
-      if (keep.empty() || (P.row(i) - P.row(keep.back())).norm() > tol) keep.push_back(i);
-    while (keep.size() > 1 && (P.row(keep.back()) - P.row(keep.front())).norm() <= tol) keep.pop_back();
+    std::vector<Eigen::Index> keep = distinct_point_rows<3>(P, tol);
     if (keep.size() < 3)
       throw InputError(file, con(k, c), "has fewer than 3 distinct points (" + std::to_string(keep.size()) + ")");
     if (Eigen::Index(keep.size()) < P.rows()) {

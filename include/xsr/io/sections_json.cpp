@@ -1,0 +1,199 @@
+// The native JSON sections file (both dimensions): docs/formats.md.
+#include "xsr/io/sections_io.h"
+
+#include <cctype>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include "xsr/core/error.h"
+#include "xsr/io/text_io.h"
+
+namespace xsr {
+namespace {
+
+using json = nlohmann::json;
+using detail::contour_where;
+using detail::num;
+using detail::section_where;
+
+// nlohmann rejects numbers that overflow a double (1e999) with no position. We swap such a token
+// for a marker string and parse again, so the field check can name the section that holds it.
+const std::string kNonFinite = "xsr-nonfinite:";
+
+bool is_number_char(char c) {
+  return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-';
+}
+
+// Replaces the first occurrence of the number token `tok` outside strings by a marker string.
+bool mark_overflow(std::string& text, const std::string& tok) {
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') { in_string = true; continue; }
+    if (text.compare(i, tok.size(), tok) == 0 && (i == 0 || !is_number_char(text[i - 1])) &&
+        (i + tok.size() == text.size() || !is_number_char(text[i + tok.size()]))) {
+      text.replace(i, tok.size(), "\"" + kNonFinite + tok + "\"");
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string strip_json_prefix(const std::string& what) {
+  const auto p = what.find("] ");
+  return p == std::string::npos ? what : what.substr(p + 2);
+}
+
+json parse_json_text(std::string text, const std::string& name) {
+  for (int tries = 0;; ++tries) {
+    try {
+      return json::parse(text);
+    } catch (const json::parse_error& e) {
+      throw InputError(name, "", "malformed JSON: " + strip_json_prefix(e.what()));
+    } catch (const json::exception& e) {
+      const std::string msg = strip_json_prefix(e.what());
+      const auto a = msg.find('\''), b = msg.rfind('\'');
+      if (tries >= 100 || a == std::string::npos || b <= a ||
+          !mark_overflow(text, msg.substr(a + 1, b - a - 1)))
+        throw InputError(name, "", "malformed JSON: " + msg + " (numbers must be finite)");
+    }
+  }
+}
+
+const json& field(const json& obj, const char* key, const std::string& name, const std::string& where) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) throw InputError(name, where, std::string("missing field \"") + key + "\"");
+  return *it;
+}
+
+double number(const json& v, const std::string& name, const std::string& where, const std::string& what) {
+  if (v.is_string()) {
+    const auto& s = v.get_ref<const std::string&>();
+    if (s.compare(0, kNonFinite.size(), kNonFinite) == 0)
+      throw InputError(name, where, what + " is not a finite number (" + s.substr(kNonFinite.size()) + ")");
+  }
+  if (!v.is_number()) throw InputError(name, where, what + " must be a number, not " + v.type_name());
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) throw InputError(name, where, what + " is not a finite number");
+  return x;
+}
+
+template <int D>
+Vec<D> vector(const json& v, const std::string& name, const std::string& where, const std::string& what) {
+  if (!v.is_array())
+    throw InputError(name, where, what + " must be an array of " + std::to_string(D) + " numbers, not " + v.type_name());
+  if (v.size() != std::size_t(D))
+    throw InputError(name, where, what + " has " + std::to_string(v.size()) + " numbers; expected " +
+                                      std::to_string(D) + " in a " + std::to_string(D) + "D file");
+  Vec<D> x;
+  for (int a = 0; a < D; ++a) x[a] = number(v[a], name, where, what + "[" + std::to_string(a) + "]");
+  return x;
+}
+
+template <int D>
+Sections<D> sections_from_json(const json& root, const std::string& name) {
+  Sections<D> out;
+  const json& secs = field(root, "sections", name, "");
+  if (!secs.is_array()) throw InputError(name, "", std::string("\"sections\" must be an array, not ") + secs.type_name());
+  out.sections.reserve(secs.size());
+  for (std::size_t k = 0; k < secs.size(); ++k) {
+    const std::string where = section_where(k);
+    const json& js = secs[k];
+    if (!js.is_object()) throw InputError(name, where, std::string("a section must be an object, not ") + js.type_name());
+    Section<D> sec;
+    sec.origin = vector<D>(field(js, "origin", name, where), name, where, "origin");
+    const Vec<D> n = vector<D>(field(js, "normal", name, where), name, where, "normal");
+    const double len = n.stableNorm();   // no overflow for huge components
+    if (!(len > 0)) throw InputError(name, where, "the normal is zero");
+    sec.normal = n / len;
+    const json& jc = field(js, "contours", name, where);
+    if (!jc.is_array()) throw InputError(name, where, std::string("\"contours\" must be an array, not ") + jc.type_name());
+    for (std::size_t c = 0; c < jc.size(); ++c) {
+      const std::string cw = contour_where(k, c);
+      const json& pts = jc[c];
+      if (!pts.is_array()) throw InputError(name, cw, std::string("a contour must be an array of points, not ") + pts.type_name());
+      if (D == 2 && pts.size() != 2)
+        throw InputError(name, cw, "has " + std::to_string(pts.size()) +
+                                       " points; a 2D contour is one inside interval: exactly 2 points");
+      Points<D> P(Eigen::Index(pts.size()), D);
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        P.row(Eigen::Index(i)) = vector<D>(pts[i], name, cw, "point " + std::to_string(i)).transpose();
+      sec.contours.push_back(std::move(P));
+    }
+    out.sections.push_back(std::move(sec));
+  }
+  const auto dom = root.find("domain");
+  if (dom != root.end()) {
+    if (!dom->is_object()) throw InputError(name, "domain", std::string("must be an object, not ") + dom->type_name());
+    const Vec<D> lo = vector<D>(field(*dom, "min", name, "domain"), name, "domain", "min");
+    const Vec<D> hi = vector<D>(field(*dom, "max", name, "domain"), name, "domain", "max");
+    for (int a = 0; a < D; ++a)
+      if (lo[a] > hi[a]) throw InputError(name, "domain", "min exceeds max on axis " + std::to_string(a));
+    out.domain = Box<D>(lo, hi);
+  }
+  return out;
+}
+
+void check_finite(double x, const std::string& where) {
+  if (!std::isfinite(x)) throw InputError("", where, "a non-finite number cannot be written to JSON");
+}
+
+template <int D>
+std::string json_vec(const Vec<D>& v, const std::string& where) {
+  std::string s = "[";
+  for (int a = 0; a < D; ++a) {
+    check_finite(v[a], where);
+    s += (a ? ", " : "") + num(v[a]);
+  }
+  return s + "]";
+}
+
+}  // namespace
+
+AnySections parse_sections_json(const std::string& text, const std::string& name) {
+  const json root = parse_json_text(text, name);
+  if (!root.is_object()) throw InputError(name, "", std::string("the top level must be a JSON object, not ") + root.type_name());
+  const json& jd = field(root, "dimension", name, "");
+  if (!jd.is_number_integer() || (jd.get<long>() != 2 && jd.get<long>() != 3))
+    throw InputError(name, "", "\"dimension\" must be 2 or 3, not " + jd.dump());
+  AnySections out;
+  out.dimension = jd.get<int>();
+  if (out.dimension == 2) out.s2 = sections_from_json<2>(root, name);
+  else out.s3 = sections_from_json<3>(root, name);
+  return out;
+}
+
+template <int D>
+std::string to_json(const Sections<D>& s) {
+  std::string o = "{\n  \"dimension\": " + std::to_string(D) + ",\n  \"sections\": [";
+  for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    const Section<D>& sec = s.sections[k];
+    const std::string where = section_where(k);
+    o += k ? ",\n" : "\n";
+    o += "    {\"origin\": " + json_vec<D>(sec.origin, where) + ", \"normal\": " + json_vec<D>(sec.normal, where) +
+         ",\n     \"contours\": [";
+    for (std::size_t c = 0; c < sec.contours.size(); ++c) {
+      const Points<D>& P = sec.contours[c];
+      o += c ? ",\n       [" : "\n       [";
+      for (Eigen::Index i = 0; i < P.rows(); ++i)
+        o += (i ? ", " : "") + json_vec<D>(P.row(i).transpose(), contour_where(k, c));
+      o += "]";
+    }
+    o += sec.contours.empty() ? "]}" : "\n     ]}";
+  }
+  o += s.sections.empty() ? "]" : "\n  ]";
+  if (s.domain)
+    o += ",\n  \"domain\": {\"min\": " + json_vec<D>(s.domain->min(), "domain") +
+         ", \"max\": " + json_vec<D>(s.domain->max(), "domain") + "}";
+  return o + "\n}\n";
+}
+
+template std::string to_json<2>(const Sections<2>&);
+template std::string to_json<3>(const Sections<3>&);
+
+}  // namespace xsr
