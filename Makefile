@@ -31,7 +31,7 @@ SAN_SET  = partition/partition_domain|partition/cell_boundaries|interpolate/mean
 test: build data
 	@cd $(BUILD) && ctest --output-on-failure
 	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \
-	  -DXSR_BUILD_PYTHON=OFF -DXSR_BUILD_EXAMPLES=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" > /dev/null
+	  -DXSR_BUILD_PYTHON=OFF -DXSR_BUILD_EXAMPLES=OFF -DXSR_TESTS_ONLY='^($(SAN_SET))$$' -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" > /dev/null
 	@cmake --build $(SAN) -j $(JOBS) --target xsr_tests xsr_cli
 	@mkdir -p $(SAN)/data && rm -rf $(SAN)/data/meshes && ln -s $(CURDIR)/$(BUILD)/data/meshes $(SAN)/data/meshes
 	@cd $(SAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -R '^($(SAN_SET))$$'

@@ -1,7 +1,8 @@
-// Reconstructs a closed curve from cutting lines built in code: a disc of radius 1 cut by four
+// Reconstructs a closed curve from cutting lines built in code: a disc of radius 1 cut by eight
 // lines through its centre, each carrying the one interval where it crosses the disc.
 //   reconstruct_lines [RESOLUTION]
-// Prints the curve's vertex and edge counts and its area (pi for a perfect reconstruction).
+// Prints the curve's vertex and edge counts and its area (about 0.98 pi: between the lines the
+// curve is the method's guess, not the circle).
 // Uses only <xsr/xsr.h>: copy it as the start of your own program.
 #include <xsr/xsr.h>
 
@@ -12,8 +13,8 @@
 int main(int argc, char** argv) {
   const double pi = std::acos(-1.0);
   xsr::Sections<2> sections;
-  for (int k = 0; k < 4; ++k) {
-    const double a = pi * k / 4;
+  for (int k = 0; k < 8; ++k) {
+    const double a = pi * k / 8;
     xsr::Section<2> line;
     line.origin = xsr::Vec<2>(0, 0);
     line.normal = xsr::Vec<2>(-std::sin(a), std::cos(a));   // the line runs along (cos a, sin a)

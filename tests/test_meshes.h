@@ -1,5 +1,6 @@
 // Small closed boundaries for the interpolation tests.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -66,6 +67,15 @@ inline TriangleMesh icosphere(int levels, double r = 1.0) {
   mesh.F.resize(Eigen::Index(f.size()), 3);
   for (std::size_t i = 0; i < f.size(); ++i) mesh.F.row(Eigen::Index(i)) << f[i][0], f[i][1], f[i][2];
   return mesh;
+}
+
+// Largest distance between the ends of an edge of m: bounds how far a mesh inscribed in a
+// sphere strays from it.
+inline double max_edge(const TriangleMesh& m) {
+  double e = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) e = std::max(e, (m.V.row(m.F(f, k)) - m.V.row(m.F(f, (k + 1) % 3))).norm());
+  return e;
 }
 
 }  // namespace xsr::test

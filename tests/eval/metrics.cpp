@@ -13,14 +13,8 @@
 
 namespace {
 using xsr::test::icosphere;
+using xsr::test::max_edge;
 
-// Largest distance between the ends of an edge: bounds how far the mesh strays from the sphere.
-double max_edge(const xsr::TriangleMesh& m) {
-  double e = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) e = std::max(e, (m.V.row(m.F(f, k)) - m.V.row(m.F(f, (k + 1) % 3))).norm());
-  return e;
-}
 
 // A regular n-gon approximating the disc of radius r centred at (cx, cy).
 xsr::MultiPolygon2 disc(double r, double cx = 0, double cy = 0, int n = 4096) {

@@ -16,14 +16,8 @@
 
 namespace {
 using xsr::test::icosphere;
+using xsr::test::max_edge;
 
-// Largest distance between the ends of an edge: bounds how far the mesh strays from the sphere.
-double max_edge(const xsr::TriangleMesh& m) {
-  double e = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) e = std::max(e, (m.V.row(m.F(f, k)) - m.V.row(m.F(f, (k + 1) % 3))).norm());
-  return e;
-}
 
 // Signed area of a contour seen from the normal's side (positive: counter-clockwise).
 double signed_area(const xsr::Points<3>& c, const Eigen::Vector3d& n) {

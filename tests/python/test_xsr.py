@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Tests of the Python module xsr (python/xsr_python.cpp); the ctest `python`.
+"""Tests of the Python module xsr (python/module.cpp and the files beside it); the ctest `python`.
 
     PYTHONPATH=build/python XSR_SOURCE_DIR=. /usr/bin/python3 tests/python/test_xsr.py
 

@@ -195,10 +195,11 @@ void write_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::
                 const WarningCallback& warn) {
   if ((V.rows() && V.cols() != 3) || (F.rows() && F.cols() != 3) || (N.rows() && (N.cols() != 3 || N.rows() != V.rows())))
     throw InputError(path, "", "V and N must be #V by 3 and F #F by 3");
+  // TriangleMesh has 3 columns at compile time: an empty (0 by 0) matrix becomes 0 by 3.
   TriangleMesh m;
-  m.V = V;
-  m.F = F;
-  m.N = N;
+  if (V.rows()) m.V = V; else m.V.resize(0, 3);
+  if (F.rows()) m.F = F; else m.F.resize(0, 3);
+  if (N.rows()) m.N = N; else m.N.resize(0, 3);
   write_mesh(path, m, warn);
 }
 

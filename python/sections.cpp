@@ -1,0 +1,133 @@
+// The classes Section2/3 and Sections2/3 of the Python module `xsr` (the objects are in convert.h).
+#include <cstddef>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.h"
+#include "convert.h"
+
+using namespace pybind11::literals;
+
+namespace xsr_python {
+
+namespace {
+
+template <int D>
+std::string repr_array(const py::array_t<double>& a) {
+  std::ostringstream o;
+  o << "[";
+  for (int i = 0; i < D && i < a.size(); ++i) o << (i ? ", " : "") << a.data()[i];
+  return o.str() + "]";
+}
+
+}  // namespace
+
+template <int D>
+void bind_sections(py::module_& m) {
+  const std::string d = std::to_string(D);
+  const std::string section = "Section" + d, sections = "Sections" + d;
+  const char* contour_doc = D == 3 ? "closed polygons on the plane, each an array (n, 3), its first point not "
+                                     "repeated; the section's region is their even-odd fill"
+                                   : "inside intervals of the line, each an array (2, 2) holding its two ends";
+  py::class_<PySection<D>>(m, section.c_str(),
+                           (std::string("One cutting ") + (D == 3 ? "plane" : "line") +
+                            " and what it cuts: origin, normal (arrays of shape (" + d +
+                            ",)) and contours (a list of " + contour_doc +
+                            "). No contours: the hyperplane misses the shape.")
+                               .c_str())
+      .def(py::init([](py::handle origin, py::handle normal, py::handle contours) {
+             PySection<D> s;
+             s.set_origin(origin);
+             s.set_normal(normal);
+             s.set_contours(contours);
+             return s;
+           }),
+           "origin"_a, "normal"_a, "contours"_a = py::list())
+      .def_property("origin", [](const PySection<D>& s) { return s.origin; }, &PySection<D>::set_origin,
+                    "a point on the hyperplane, float64 array of shape (D,)")
+      .def_property("normal", [](const PySection<D>& s) { return s.normal; }, &PySection<D>::set_normal,
+                    "its normal (need not be unit length), float64 array of shape (D,)")
+      .def_property("contours", [](const PySection<D>& s) { return s.contours; }, &PySection<D>::set_contours,
+                    contour_doc)
+      .def_property_readonly_static("dimension", [](py::handle) { return D; })
+      .def("__repr__", [section](const PySection<D>& s) {
+        return section + "(origin=" + repr_array<D>(s.origin) + ", normal=" + repr_array<D>(s.normal) + ", " +
+               std::to_string(py::len(s.contours)) + " contours)";
+      });
+
+  py::class_<PySections<D>>(m, sections.c_str(),
+                            ("The input of a reconstruction: sections (a list of " + section +
+                             "), domain (None: the contours' box scaled by domain_scale; or (min, max), two arrays "
+                             "of shape (" + d + ",)) and source (the file name that error messages name).")
+                                .c_str())
+      .def(py::init([](py::handle sections, py::handle domain, std::string source) {
+             PySections<D> s;
+             s.set_sections(sections);
+             s.set_domain(domain);
+             s.source = std::move(source);
+             return s;
+           }),
+           "sections"_a = py::list(), "domain"_a = py::none(), "source"_a = "")
+      .def_static(
+          "from_arrays",
+          [](py::handle origins, py::handle normals, py::handle contours, py::handle domain) {
+            const py::array_t<double> O = numbers(origins, "origins", D), N = numbers(normals, "normals", D);
+            if (N.shape(0) != O.shape(0))
+              throw py::value_error("normals: " + std::to_string(N.shape(0)) + " normals for " +
+                                    std::to_string(O.shape(0)) + " origins");
+            const py::ssize_t K = O.shape(0);
+            std::vector<py::object> lists;
+            if (!contours.is_none())
+              for (py::handle c : contours) lists.push_back(py::reinterpret_borrow<py::object>(c));
+            if (!contours.is_none() && py::ssize_t(lists.size()) != K)
+              throw py::value_error("contours: " + std::to_string(lists.size()) + " lists of contours for " +
+                                    std::to_string(K) + " sections");
+            PySections<D> s;
+            for (py::ssize_t k = 0; k < K; ++k) {
+              PySection<D> p;
+              p.origin = numbers(O[py::int_(k)], "origins", -D);
+              p.normal = numbers(N[py::int_(k)], "normals", -D);
+              try {
+                if (!lists.empty()) p.set_contours(lists[std::size_t(k)]);
+              } catch (py::error_already_set& e) {
+                throw;
+              } catch (const py::builtin_exception& e) {
+                // name the section: "contours of section 2, contour 0: ..."
+                const std::string what = "section " + std::to_string(k) + ", " + e.what();
+                if (dynamic_cast<const py::type_error*>(&e)) throw py::type_error(what);
+                throw py::value_error(what);
+              }
+              s.sections.append(py::cast(std::move(p)));
+            }
+            s.set_domain(domain);
+            return s;
+          },
+          "origins"_a, "normals"_a, "contours"_a = py::none(), "domain"_a = py::none(),
+          ("Sections from arrays: origins and normals of shape (K, " + d + "), contours a list of K lists of " +
+           "arrays (" + (D == 3 ? "n, 3" : "2, 2") + "), or None for K hyperplanes that miss the shape.")
+              .c_str())
+      .def_property("sections", [](const PySections<D>& s) { return s.sections; }, &PySections<D>::set_sections,
+                    ("the list of " + section + " (a Python list: append, remove, reorder it in place)").c_str())
+      .def_property("domain", [](const PySections<D>& s) { return s.domain; }, &PySections<D>::set_domain,
+                    "None, or (min, max): the box that is partitioned and sampled")
+      .def_readwrite("source", &PySections<D>::source, "the file read ('' if built in memory)")
+      .def_property_readonly_static("dimension", [](py::handle) { return D; })
+      .def("__len__", [](const PySections<D>& s) { return py::len(s.sections); })
+      .def("__iter__", [](const PySections<D>& s) { return s.sections.attr("__iter__")(); })
+      .def("__getitem__", [](const PySections<D>& s, py::handle i) { return py::object(s.sections[i]); })
+      .def("__repr__", [sections](const PySections<D>& s) {
+        std::size_t contours = 0;
+        for (py::handle item : s.sections)
+          if (py::isinstance<PySection<D>>(item)) contours += py::len(item.cast<const PySection<D>&>().contours);
+        return sections + "(" + std::to_string(py::len(s.sections)) + " sections, " + std::to_string(contours) +
+               " contours" + (s.domain.is_none() ? "" : ", with a domain") +
+               (s.source.empty() ? "" : ", from '" + s.source + "'") + ")";
+      });
+}
+
+template void bind_sections<2>(py::module_& m);
+template void bind_sections<3>(py::module_& m);
+
+}  // namespace xsr_python
