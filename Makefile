@@ -50,6 +50,8 @@ experiments: build data
 	$(BUILD)/bin/thesis_2d $(BUILD)/data/meshes docs/2d --resolution 256
 	$(BUILD)/bin/thesis_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/results_3d.md docs/3d/results_3d.md
+	$(BUILD)/bin/gradients_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
+	cp $(BUILD)/experiments/gradients_3d.md docs/3d/gradients_3d.md
 
 # libFuzzer harnesses (tests/fuzz/): built with clang into build-fuzz/, FUZZ_SECONDS each (150).
 .PHONY: fuzz

@@ -181,7 +181,8 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
   const TriangleMesh A = read_mesh(ref), R = read_mesh(rec);
   const Metrics3 m = named(ref, [&] { return metrics_3(A, R); });
   std::cout << "{\"volume_ratio\": " << number(m.volume_ratio) << ", \"area_ratio\": " << number(m.area_ratio)
-            << ", \"hausdorff\": " << number(m.hausdorff);
+            << ", \"hausdorff\": " << number(m.hausdorff) << ", \"normal_angle\": " << number(m.normal_angle)
+            << ", \"normal_consistency\": " << number(m.normal_consistency);
   if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_3(R, read_sections<3>(sections)));
   std::cout << "}\n";
   return 0;
@@ -204,7 +205,7 @@ int main(int argc, char** argv) {
       ->envname("XSR_OPENCL_DEVICE");
   add_enum(rec, "--field", o.field, &parse_field, "sdf, chi or local");
   add_enum(rec, "--interpolation", o.interpolation, &parse_interpolation, "hermite or linear");
-  add_enum(rec, "--gradient", o.gradient, &parse_gradient, "off-contour gradient: zero or distance");
+  add_enum(rec, "--gradient", o.gradient, &parse_gradient, "gradients at the face vertices: zero, distance or surface");
   rec->add_option("--threads", o.threads, "CPU threads (0: every core)")->capture_default_str();
   rec->add_option("--spacing", o.spacing, "face-mesh spacing in world units (0: automatic)")->capture_default_str();
   rec->add_option("--domain-scale", o.domain_scale, "domain: the contours' box scaled by this")->capture_default_str();

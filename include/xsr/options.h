@@ -11,8 +11,12 @@ namespace xsr {
 // Values at the face vertices (docs/method.md): the signed distance to all contours, ±1 (Bermano
 // et al.), or the distance to the vertex's own hyperplane's contours (Sharma & Anton).
 enum class Field { sdf, chi, local };
-// Gradient at face vertices away from the contours: 0, or the distance field's gradient.
-enum class Gradient { zero, distance };
+// Gradients at the face vertices. zero: 0 away from the contours, the in-plane inward normal on
+// them (the reference implementation); distance: the distance field's gradient away from the
+// contours, the in-plane normal on them; surface: as distance, but on the contours the
+// surface's own normal, tilted out of the plane by the slope that the neighbouring sections
+// show (docs/method.md), so the surface need not meet every plane at a right angle.
+enum class Gradient { zero, distance, surface };
 // Inside a cell: Hermite mean-value interpolation (smooth) or plain mean-value (linear).
 enum class Interpolation { hermite, linear };
 // Where the grid is evaluated.
@@ -26,7 +30,7 @@ using ProgressCallback = std::function<void(const std::string& stage, double fra
 struct Options {
   int resolution = 128;                  // grid samples along the domain's longest side (>= 2)
   Field field = Field::sdf;              // values at the face vertices
-  Gradient gradient = Gradient::distance;  // off-contour gradient; on contours: the inward normal
+  Gradient gradient = Gradient::distance;  // gradients at the face vertices (see Gradient)
   Interpolation interpolation = Interpolation::hermite;
   Backend backend = Backend::cpu;
   std::string device;                    // OpenCL "platform:device" (indices); "" = the first device

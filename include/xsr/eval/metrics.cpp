@@ -2,9 +2,11 @@
 
 #include <CGAL/AABB_segment_primitive.h>
 #include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_slicer.h>
 #include <CGAL/Surface_mesh.h>
@@ -176,6 +178,27 @@ Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruc
     return CGAL::parameters::number_of_points_on_faces(n).random_seed(0);
   };
   m.hausdorff = PMP::approximate_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(o, r, np(ao), np(ar)) / diag;
+
+  // Normals: each face of R against the face of O nearest its centroid, weighted by area.
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  const Tree tree(faces(o).first, faces(o).second, o);
+  double angle = 0, cosine = 0, area = 0;
+  for (const auto f : faces(r)) {
+    const auto h = halfedge(f, r);
+    const K::Point_3 a = r.point(source(h, r)), b = r.point(target(h, r)), c = r.point(target(next(h, r), r));
+    const double w = std::sqrt(CGAL::squared_area(a, b, c));
+    if (!(w > 0)) continue;
+    const K::Vector_3 nr = PMP::compute_face_normal(f, r);
+    const auto nearest = tree.closest_point_and_primitive(CGAL::centroid(a, b, c));
+    const K::Vector_3 no = PMP::compute_face_normal(nearest.second, o);
+    const double cs = std::clamp(nr * no, -1.0, 1.0);
+    angle += w * std::acos(cs);
+    cosine += w * cs;
+    area += w;
+  }
+  m.normal_angle = area > 0 ? angle / area * 180.0 / std::acos(-1.0) : kInf;
+  m.normal_consistency = area > 0 ? cosine / area : -1.0;
   return m;
 }
 

@@ -36,6 +36,8 @@ struct Metrics3 {
   double volume_ratio = std::numeric_limits<double>::quiet_NaN();   // V̂ = V_R / V_O
   double area_ratio = std::numeric_limits<double>::quiet_NaN();     // Â = A_R / A_O
   double hausdorff = std::numeric_limits<double>::quiet_NaN();      // d̂_H: symmetric Hausdorff / diagonal of O's box
+  double normal_angle = std::numeric_limits<double>::quiet_NaN();   // degrees: mean angle between R's and O's normals
+  double normal_consistency = std::numeric_limits<double>::quiet_NaN();  // the mean cosine of that angle
   double section_error = std::numeric_limits<double>::quiet_NaN();  // world units; NaN unless asked (section_error_3)
 };
 
@@ -44,6 +46,9 @@ struct Metrics3 {
 // warning). d̂_H through PMP::approximate_symmetric_Hausdorff_distance (sequential), sampling
 // each mesh with about one point per (2e-3 · diagonal)² of area (at least 1000, at most 2e5
 // points, plus vertices and edges) with a fixed seed, so repeated runs agree.
+// Normals: for each face of R, the face of O nearest its centroid; normal_angle is the mean
+// angle between their normals (degrees) and normal_consistency its mean cosine, both weighted
+// by R's face areas. They tell a smooth surface from a ribbed one of the same Hausdorff distance.
 // InputError if either mesh is empty or non-manifold, or O has zero volume or area.
 Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruction,
                    const WarningCallback& warn = print_warning);

@@ -63,6 +63,54 @@ struct ContourDistance {
   }
 };
 
+// Gradient::surface at a contour vertex x of section k: the surface's unit normal, in the plane
+// spanned by the in-plane inward normal a and the hyperplane's normal N (3D: the contour's
+// tangent is perpendicular to both, and the surface holds the tangent). The neighbouring
+// sections show the slope: the sections nearly parallel to x's (within 30°: across them the
+// contour moves; an oblique section says little about the slope here), each through its contour
+// point q nearest x, where q lies off x's hyperplane (|(q - x)·N| >= 0.2 |q - x|) and within 1.5
+// times the nearest such distance (the next section on each side, as a central difference).
+// n is perpendicular to the principal direction of those points in the (a, N) coordinates, each
+// weighted by 1/|q - x|^2, and keeps a positive part along a (at least 0.2: the surface never
+// lies in the plane at its contour). Without such a neighbour (a single section, or a cap
+// beyond the last one seen from nowhere) it stays a.
+template <int D>
+struct SurfaceNormal {
+  Vec<D> n;
+  double reach;
+};
+template <int D>
+SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& N, int k,
+                                const std::vector<ContourDistance<D>>& own, const std::vector<Vec<D>>& normals) {
+  struct Seen { double d, u, v; };
+  std::vector<Seen> seen;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < int(own.size()); ++j) {
+    if (j == k || own[j].empty() || std::abs(normals[j].dot(N)) < 0.866) continue;
+    Vec<D> q;
+    const double d = own[j].query(x, q);
+    const Vec<D> r = q - x;
+    if (!(d > 0) || std::abs(r.dot(N)) < 0.2 * d) continue;
+    seen.push_back({d, r.dot(a), r.dot(N)});
+    nearest = std::min(nearest, d);
+  }
+  double m00 = 0, m01 = 0, m11 = 0;
+  for (const Seen& s : seen) {
+    if (s.d > 1.5 * nearest) continue;
+    const double w = 1.0 / (s.d * s.d * s.d * s.d);   // 1/d^2 on the unit direction
+    m00 += w * s.u * s.u;
+    m01 += w * s.u * s.v;
+    m11 += w * s.v * s.v;
+  }
+  if (seen.empty() || !(m00 + m11 > 0)) return {a, std::numeric_limits<double>::infinity()};
+  // Principal direction (cos t, sin t) of the scatter; the normal is perpendicular to it.
+  const double t = 0.5 * std::atan2(2 * m01, m00 - m11);
+  double nu = -std::sin(t), nv = std::cos(t);
+  if (nu < 0) { nu = -nu; nv = -nv; }
+  if (nu < 0.2) { nu = 0.2; nv = std::copysign(std::sqrt(1 - 0.04), nv); }
+  return {nu * a + nv * N, nearest};
+}
+
 }  // namespace
 
 template <>
@@ -128,8 +176,10 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
   std::vector<SideTest<D>> side_of;
   side_of.reserve(S.sections.size());
   for (const auto& s : S.sections) side_of.emplace_back(s);
+  std::vector<Vec<D>> normals;
+  for (const auto& s : S.sections) normals.push_back(s.normal.normalized());
   std::vector<ContourDistance<D>> own;
-  if (options.field == Field::local) {
+  if (options.field == Field::local || options.gradient == Gradient::surface) {
     own.resize(S.sections.size());
     for (std::size_t k = 0; k < S.sections.size(); ++k) { own[k].add(S.sections[k]); own[k].build(); }
   }
@@ -160,6 +210,11 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
     if (B.on_contour[v]) {   // f = 0 exactly, gradient: the contour's inward normal
       out.f[v] = 0.0;
       out.g[v] = B.contour_normal[v];
+      if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
+        int k = -1;
+        for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
+        out.g[v] = surface_normal<D>(x, B.contour_normal[v], S.sections[k].normal.normalized(), k, own, normals).n;
+      }
       continue;
     }
     Vec<D> q = x;
@@ -178,7 +233,26 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
         }
         break;
     }
-    if (options.gradient == Gradient::distance) out.g[v] = grad;
+    if (options.gradient != Gradient::zero) out.g[v] = grad;
+    // Gradient::surface on a cutting hyperplane, near its contours: the surface is tilted there
+    // (normal n at the nearest contour point p, at an angle whose cosine is n·a to the plane),
+    // so its signed distance is about sign·|v - p|·(n·a) with gradient n, not the in-plane
+    // distance. Blended into the distance field's over the reach of the neighbours' slope.
+    if (options.gradient == Gradient::surface && options.field == Field::sdf && pos + neg == 1 && !on_side) {
+      int k = -1;
+      for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
+      if (own[k].empty()) continue;
+      Vec<D> p;
+      const double dk = own[k].query(x, p);
+      if (!(dk > 0)) continue;
+      const Vec<D> a = sign * (x - p) / dk;   // the inward in-plane normal at p
+      const SurfaceNormal<D> s = surface_normal<D>(p, a, S.sections[k].normal.normalized(), k, own, normals);
+      if (!std::isfinite(s.reach)) continue;
+      const double w = std::exp(-(dk / s.reach) * (dk / s.reach));
+      out.f[v] = w * sign * dk * s.n.dot(a) + (1 - w) * out.f[v];
+      const Vec<D> g = w * s.n + (1 - w) * out.g[v];
+      if (g.norm() > 0) out.g[v] = g.normalized();
+    }
   }
   if (out.disagreements)
     warn(std::to_string(out.disagreements) +

@@ -1,0 +1,179 @@
+// Gradients at the face vertices: Gradient::surface tilts the contour gradient out of the plane
+// by the slope the neighbouring sections show, so the surface no longer meets every plane at a
+// right angle (the "ribbed" look of stacks of parallel planes). Measured against the analytic
+// normals of a sphere and an ellipsoid, away from the planes, where the two gradients differ in
+// what they leave to interpolation.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <tuple>
+
+#include "mesh_checks.h"
+#include "analytic_sections.h"
+#include "xsr/eval/metrics.h"
+#include "xsr/eval/slice.h"
+#include "xsr/field/boundary_field.h"
+#include "xsr/reconstruct.h"
+
+using namespace xsr;
+
+namespace {
+
+using Normal = std::function<Vec<3>(const Vec<3>&)>;   // the analytic outward normal near a point
+
+struct Shape {
+  std::string name;
+  std::function<Sections<3>(const std::vector<Section<3>>&)> cut;   // its exact contours on planes
+  Normal normal;
+  double volume;
+};
+
+// The ellipsoid x²/a² + y²/b² + z²/c² = 1 is the unit sphere scaled by (a, b, c): a plane's
+// contour is the unit sphere's on the plane mapped back, sampled finely.
+Shape ellipsoid(double a, double b, double c) {
+  const Vec<3> s(a, b, c);
+  auto cut = [s](const std::vector<Section<3>>& planes) {
+    Sections<3> S;
+    for (const Section<3>& p : planes) {
+      // the plane n·x = n·o in unit-sphere coordinates y = x / s: (n ∘ s)·y = n·o
+      const Vec<3> m = p.normal.cwiseProduct(s);
+      const double d = p.normal.dot(p.origin) / m.norm();
+      Section<3> unit = test::sphere_section(Vec<3>::Zero(), 1.0, d * m.normalized(), m, 256);
+      Section<3> q = p;
+      for (auto& contour : unit.contours) q.contours.push_back(contour * s.asDiagonal());
+      S.sections.push_back(q);
+    }
+    return S;
+  };
+  return {"ellipsoid", cut, [s](const Vec<3>& p) { return Vec<3>(p.cwiseQuotient(s.cwiseProduct(s)).normalized()); },
+          4.0 / 3.0 * M_PI * a * b * c};
+}
+
+Shape sphere() {
+  Shape s = ellipsoid(1, 1, 1);
+  s.name = "sphere";
+  return s;
+}
+
+// Mean angle (degrees) between the output's normals and the analytic normal, over the output's
+// vertices farther than `clear` from every plane, each weighted by a third of the area of its
+// triangles. The output's vertex normals are the field's central differences (marching_cubes):
+// they show the field's shape without the facets' noise.
+double angle_between_planes(const TriangleMesh& m, const Normal& normal, const std::vector<Section<3>>& planes,
+                            double clear) {
+  Eigen::VectorXd area = Eigen::VectorXd::Zero(m.V.rows());
+  for (int f = 0; f < m.F.rows(); ++f) {
+    const Vec<3> a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    for (int k = 0; k < 3; ++k) area[m.F(f, k)] += (b - a).cross(c - a).norm() / 6;
+  }
+  double angle = 0, total = 0;
+  for (int i = 0; i < m.V.rows(); ++i) {
+    const Vec<3> x = m.V.row(i);
+    bool away = true;
+    for (const auto& p : planes) away = away && std::abs(p.normal.normalized().dot(x - p.origin)) > clear;
+    if (!away) continue;
+    angle += area[i] * std::acos(std::clamp(Vec<3>(m.N.row(i)).normalized().dot(normal(x)), -1.0, 1.0));
+    total += area[i];
+  }
+  return total > 0 ? angle / total * 180 / M_PI : 0;
+}
+
+struct Run {
+  double angle, volume_error, section_error, spacing;
+  bool closed;
+};
+
+Run run(const Shape& s, const std::vector<Section<3>>& planes, Gradient g, int resolution) {
+  const Sections<3> S = s.cut(planes);
+  Options o;
+  o.resolution = resolution;
+  o.gradient = g;
+  const Result<3> R = reconstruct<3>(S, o);
+  const TriangleMesh m = test::mesh_of(R);
+  Run r;
+  r.spacing = R.grid.spacing;
+  // Between the planes: farther than two grid spacings from each, or a quarter of the distance
+  // between two parallel planes where that is less.
+  double gap = std::numeric_limits<double>::infinity();
+  for (const auto& p : planes)
+    for (const auto& q : planes)
+      if (&p != &q && std::abs(p.normal.normalized().dot(q.normal.normalized())) > 1 - 1e-12)
+        gap = std::min(gap, std::abs(p.normal.normalized().dot(q.origin - p.origin)));
+  r.angle = angle_between_planes(m, s.normal, planes, std::min(2 * R.grid.spacing, gap / 4));
+  r.volume_error = std::abs(test::mesh_volume(m) / s.volume - 1);
+  r.section_error = section_error_3(m, S);
+  r.closed = test::closed_oriented_manifold(m);
+  return r;
+}
+
+// k parallel planes across the box along `axis`, evenly spaced inside it.
+std::vector<Section<3>> stack(const Box<3>& b, int axis, int k) {
+  std::vector<Section<3>> planes;
+  for (int i = 0; i < k; ++i) {
+    Section<3> s;
+    s.normal = Vec<3>::Unit(axis);
+    s.origin = b.center();
+    s.origin[axis] = b.min()[axis] + (i + 1) * b.sizes()[axis] / (k + 1);
+    planes.push_back(s);
+  }
+  return planes;
+}
+
+struct Comparison {
+  Run distance, surface;
+};
+
+Comparison compare(const Shape& s, const std::vector<Section<3>>& planes, const std::string& cut, int resolution) {
+  const Comparison c{run(s, planes, Gradient::distance, resolution), run(s, planes, Gradient::surface, resolution)};
+  const Run &d = c.distance, &u = c.surface;
+  MESSAGE(s.name, " / ", cut, ": normal angle between the planes ", d.angle, " (distance) -> ", u.angle,
+          " (surface) degrees; volume error ", d.volume_error, " -> ", u.volume_error, "; section error ",
+          d.section_error, " -> ", u.section_error, " (grid spacing ", u.spacing, ")");
+  CHECK(u.closed);
+  CHECK(u.section_error <= u.spacing);   // still through the contours
+  return c;
+}
+
+
+}  // namespace
+
+// Parallel stacks, the case the surface gradient is for. Measured with exact contours (mean
+// angle, distance -> surface): sphere 6 planes 13.0 -> 5.9 degrees, ellipsoid 8 planes
+// 12.9 -> 7.5; the bounds are those with a little headroom. (A torus cut across its ring by 10
+// planes, where the sections change shape fastest, measured 14.1 -> 11.0 at resolution 56: not
+// asserted here, it takes a minute.)
+TEST_CASE("surface gradient: parallel planes, a sphere and an ellipsoid") {
+  for (const auto& [shape, size, k, ratio] :
+       {std::make_tuple(sphere(), Vec<3>(1, 1, 1), 6, 0.5), std::make_tuple(ellipsoid(1.0, 0.7, 1.4), Vec<3>(1.0, 0.7, 1.4), 8, 0.65)}) {
+    const Comparison c = compare(shape, stack(Box<3>(-size, size), 2, k), std::to_string(k) + " parallel planes", 48);
+    CHECK(c.surface.angle <= ratio * c.distance.angle);
+    CHECK(c.surface.volume_error <= c.distance.volume_error + 1e-3);   // not larger (0.1 % of the volume)
+  }
+}
+
+// Oblique sets: only the sections nearly parallel to a contour's tell its slope, so the gain is
+// smaller (measured: sphere 7 spread planes 15.3 -> 11.0 degrees; an ellipsoid with 8 spread
+// planes 16.4 -> 14.9, its volume error 1.6 % -> 2.0 %).
+TEST_CASE("surface gradient: oblique planes") {
+  const Comparison a = compare(sphere(), spread_planes<3>(Box<3>(Vec<3>::Constant(-1), Vec<3>::Constant(1)), 7, 3),
+                               "7 spread planes", 48);
+  CHECK(a.surface.angle < 0.85 * a.distance.angle);
+}
+
+TEST_CASE("surface gradient: a single plane keeps the in-plane normal") {
+  // With nothing to learn the slope from, the field equals the distance gradient's.
+  Section<3> p;
+  p.normal = Vec<3>::UnitZ();
+  const Sections<3> S = sphere().cut({p});
+  Options o;
+  o.resolution = 24;
+  o.gradient = Gradient::distance;
+  const Result<3> a = sample_field<3>(S, o);
+  o.gradient = Gradient::surface;
+  const Result<3> b = sample_field<3>(S, o);
+  REQUIRE(a.grid.values.size() == b.grid.values.size());
+  for (std::size_t i = 0; i < a.grid.values.size(); ++i) CHECK(a.grid.values[i] == b.grid.values[i]);
+}
