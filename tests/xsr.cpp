@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <map>
-#include <utility>
+
+#include "mesh_checks.h"
 
 namespace fs = std::filesystem;
 
@@ -68,18 +68,9 @@ TEST_CASE("xsr.h: read, reconstruct, write and read back a surface; the mesh is 
   CHECK(r.N.rows() == r.V.rows());
   CHECK(r.F.minCoeff() >= 0);
   CHECK(r.F.maxCoeff() < r.V.rows());
-  // every directed edge once and its reverse once: closed and consistently oriented
-  std::map<std::pair<int, int>, int> edges;
-  double volume = 0;
-  for (int f = 0; f < r.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) ++edges[{r.F(f, k), r.F(f, (k + 1) % 3)}];
-    const Eigen::Vector3d a = r.V.row(r.F(f, 0)), b = r.V.row(r.F(f, 1)), c = r.V.row(r.F(f, 2));
-    volume += a.dot(b.cross(c)) / 6;
-  }
-  for (const auto& [e, n] : edges) {
-    CHECK(n == 1);
-    CHECK(edges.count({e.second, e.first}) == 1);
-  }
+  const xsr::TriangleMesh mesh = xsr::test::mesh_of(r);
+  CHECK(xsr::test::closed_oriented_manifold(mesh));
+  const double volume = xsr::test::mesh_volume(mesh);
   CHECK(volume > 0);   // outward: positive volume
   CHECK(volume < 4.0 / 3.0 * pi * 1.1);
   CHECK(r.grid.values.size() == std::size_t(r.grid.count()));
