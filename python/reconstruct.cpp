@@ -62,7 +62,7 @@ const OptionSpec kOptions[] = {
     {"field", "values at the face vertices: 'sdf', 'chi' or 'local'",
      [](xsr::Options& o, py::handle h, const char* n) { o.field = xsr::parse_field(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.field)); }},
-    {"gradient", "off-contour gradient at face vertices: 'zero' or 'distance'",
+    {"gradient", "gradients at the face vertices: 'zero', 'distance' or 'surface'",
      [](xsr::Options& o, py::handle h, const char* n) { o.gradient = xsr::parse_gradient(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.gradient)); }},
     {"interpolation", "inside a cell: 'hermite' (smooth) or 'linear'",
@@ -71,6 +71,9 @@ const OptionSpec kOptions[] = {
     {"backend", "where the grid is evaluated: 'cpu' or 'opencl'",
      [](xsr::Options& o, py::handle h, const char* n) { o.backend = xsr::parse_backend(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.backend)); }},
+    {"sampling", "which samples are evaluated: 'sparse' (near the surface) or 'dense' (every one)",
+     [](xsr::Options& o, py::handle h, const char* n) { o.sampling = xsr::parse_sampling(to_str(h, n)); },
+     [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.sampling)); }},
     {"device", "OpenCL 'platform:device' (indices); '' = the first device",
      [](xsr::Options& o, py::handle h, const char* n) { o.device = to_str(h, n); },
      [](const xsr::Options& o) -> py::object { return py::str(o.device); }},
@@ -83,7 +86,7 @@ const OptionSpec kOptions[] = {
     {"domain_scale", "domain: the contours' box scaled by this (>= 1)",
      [](xsr::Options& o, py::handle h, const char* n) { o.domain_scale = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.domain_scale); }},
-    {"max_memory_mib", "largest grid, MiB; checked before anything is allocated",
+    {"max_memory_mib", "largest grid storage, MiB; estimated first, enforced while sampling",
      [](xsr::Options& o, py::handle h, const char* n) { o.max_memory_mib = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.max_memory_mib); }},
     {"max_cells", "most cells the hyperplanes may cut the domain into",
@@ -163,10 +166,10 @@ PyResult<D> make_result(xsr::Result<D>&& r) {
     p.E = from_matrix<int>(r.E, 2);
   }
   // The grid's values, x fastest, become a C-order array of shape (nz, ny, nx) / (ny, nx)
-  // without a copy: the array owns the vector.
+  // (samples that hold only their side are ±inf); the array owns the vector.
   std::vector<py::ssize_t> shape;
   for (int a = D - 1; a >= 0; --a) shape.push_back(r.grid.size[a]);
-  auto* values = new std::vector<double>(std::move(r.grid.values));
+  auto* values = new std::vector<double>(r.grid.dense());
   const py::capsule owner(values, [](void* v) { delete static_cast<std::vector<double>*>(v); });
   if (py::ssize_t(values->size()) != r.grid.count()) values->resize(std::size_t(r.grid.count()), 0.0);
   p.field = py::array_t<double>(shape, values->data(), owner);

@@ -160,15 +160,17 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
     return S;
   };
   auto compare = [](const auto& R1, const auto& Ra, double a) {
-    REQUIRE(R1.grid.values.size() == Ra.grid.values.size());
+    REQUIRE(R1.grid.count() == Ra.grid.count());
     double worst = 0.0;
-    int nan_mismatch = 0;
-    for (std::size_t i = 0; i < R1.grid.values.size(); ++i) {
-      const double v1 = R1.grid.values[i], va = Ra.grid.values[i] / a;
+    int nan_mismatch = 0, side_mismatch = 0;
+    for (std::int64_t i = 0; i < R1.grid.count(); ++i) {
+      const double v1 = R1.grid.value(i), va = Ra.grid.value(i) / a;
       if (std::isnan(v1) != std::isnan(va)) ++nan_mismatch;
+      else if (std::isinf(v1) || std::isinf(va)) side_mismatch += v1 != va;   // sparse: the same samples
       else if (!std::isnan(v1)) worst = std::max(worst, std::abs(va - v1));
     }
     CHECK(nan_mismatch == 0);
+    CHECK(side_mismatch == 0);
     CHECK(worst <= 1e-12 * R1.domain.diagonal().norm());
   };
   Options o;

@@ -73,10 +73,12 @@ TEST_CASE("xsr.h: read, reconstruct, write and read back a surface; the mesh is 
   const double volume = xsr::test::mesh_volume(mesh);
   CHECK(volume > 0);   // outward: positive volume
   CHECK(volume < 4.0 / 3.0 * pi * 1.1);
-  CHECK(r.grid.values.size() == std::size_t(r.grid.count()));
-  CHECK(r.grid.values[r.grid.index(((r.grid.size.array() - 1) / 2).matrix())] > 0);   // inside near the centre
+  CHECK(r.grid.valid());
+  CHECK(r.grid.value(((r.grid.size.array() - 1) / 2).matrix()) > 0);   // inside near the centre
   CHECK(r.timings.cells == 8);
-  CHECK(r.timings.evaluate.points == r.grid.count());
+  // Sparse by default: some samples summed, not all.
+  CHECK(r.timings.evaluate.points > 0);
+  CHECK(r.timings.evaluate.points < r.grid.count());
   xsr::write_mesh(out, r.V, r.F);
   const xsr::TriangleMesh back = xsr::read_mesh(out);
   CHECK(back.F.rows() == r.F.rows());

@@ -59,7 +59,7 @@ std::unique_ptr<Input> load(const std::string& path, int resolution, unsigned se
   const BoundaryField<3> field = boundary_field<3>(P, B, in->sections, o);
   in->cells = cell_boundaries_with_field<3>(B, field);
   in->grid = make_grid<3>(domain, resolution);
-  in->batches = batch_grid_points<3>(P, in->grid, 0);
+  in->batches = batch_points<3>(P, in->grid, {}, 0);
   in->eps = 1e-12 * domain.diagonal().norm();   // as sample_field<3>
   for (const auto& b : in->batches) {
     in->points += std::int64_t(b.points.size());
@@ -74,7 +74,8 @@ bool opencl_ready(std::string& why) {
     Grid<3> g = make_grid<3>(Box<3>(Vec<3>::Zero(), Vec<3>::Ones()), 2);
     Options o;
     o.backend = Backend::opencl;
-    evaluate_grid<3>({}, {}, g, 1e-12, o);
+    std::vector<CellBatch> none;
+    evaluate_points<3>({}, none, g, 1e-12, o);
     return true;
   } catch (const std::exception& e) {
     why = e.what();
@@ -91,13 +92,13 @@ void interpolation(benchmark::State& state, const Input* in, Backend backend) {
   Options o;
   o.backend = backend;
   o.threads = cpu_threads;
-  Grid<3> grid = in->grid;
+  std::vector<CellBatch> batches = in->batches;
   EvaluateStats st;
   // One untimed run: PoCL compiles a kernel's work-group code at its first launch.
-  evaluate_grid<3>(in->cells, in->batches, grid, in->eps, o, &st);
+  evaluate_points<3>(in->cells, batches, in->grid, in->eps, o, &st);
   for (auto _ : state) {
-    evaluate_grid<3>(in->cells, in->batches, grid, in->eps, o, &st);
-    benchmark::DoNotOptimize(grid.values.data());
+    evaluate_points<3>(in->cells, batches, in->grid, in->eps, o, &st);
+    benchmark::DoNotOptimize(batches[0].values.data());
   }
   state.counters["pairs/s"] = benchmark::Counter(double(in->pairs), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["pairs"] = double(in->pairs);

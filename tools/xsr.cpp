@@ -35,6 +35,7 @@ const std::pair<const char*, const char*> option_flags[] = {
     {"resolution", "--resolution"},       {"field", "--field"},
     {"gradient", "--gradient"},           {"interpolation", "--interpolation"},
     {"backend", "--backend"},             {"device", "--device"},
+    {"sampling", "--sampling"},
     {"threads", "--threads"},             {"spacing", "--spacing"},
     {"domain_scale", "--domain-scale"},   {"max_memory_mib", "--max-memory"},
     {"max_cells", "--max-cells"},         {"plane_tolerance", "--plane-tolerance"},
@@ -203,13 +204,15 @@ int main(int argc, char** argv) {
   add_enum(rec, "--backend", o.backend, &parse_backend, "cpu or opencl")->envname("XSR_BACKEND");
   rec->add_option("--device", o.device, "OpenCL device platform:device (default: the first with doubles)")
       ->envname("XSR_OPENCL_DEVICE");
+  add_enum(rec, "--sampling", o.sampling, &parse_sampling,
+           "sparse (evaluate near the surface only) or dense (every sample, the reference)");
   add_enum(rec, "--field", o.field, &parse_field, "sdf, chi or local");
   add_enum(rec, "--interpolation", o.interpolation, &parse_interpolation, "hermite or linear");
   add_enum(rec, "--gradient", o.gradient, &parse_gradient, "gradients at the face vertices: zero, distance or surface");
   rec->add_option("--threads", o.threads, "CPU threads (0: every core)")->capture_default_str();
   rec->add_option("--spacing", o.spacing, "face-mesh spacing in world units (0: automatic)")->capture_default_str();
   rec->add_option("--domain-scale", o.domain_scale, "domain: the contours' box scaled by this")->capture_default_str();
-  rec->add_option("--max-memory", o.max_memory_mib, "largest grid in MiB")->capture_default_str();
+  rec->add_option("--max-memory", o.max_memory_mib, "largest grid storage in MiB (estimated first, enforced while sampling)")->capture_default_str();
   rec->add_option("--max-cells", o.max_cells, "most cells the planes may cut the domain into")->capture_default_str();
   rec->add_option("--plane-tolerance", o.plane_tolerance, "on-plane tolerance, relative to the domain's diagonal")
       ->capture_default_str();

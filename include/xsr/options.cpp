@@ -29,6 +29,7 @@ const char* const field_names[] = {"sdf", "chi", "local"};
 const char* const gradient_names[] = {"zero", "distance", "surface"};
 const char* const interpolation_names[] = {"hermite", "linear"};
 const char* const backend_names[] = {"cpu", "opencl"};
+const char* const sampling_names[] = {"sparse", "dense"};
 
 }  // namespace
 
@@ -47,7 +48,8 @@ void check_options(const Options& o) {
   for (const auto& [name, t] : tolerances)
     if (!(t > 0.0 && t < 1e-2)) bad(name, "must be a fraction of the domain's diagonal in (0, 0.01)", t);
   if (int(o.field) < 0 || int(o.field) > 2 || int(o.gradient) < 0 || int(o.gradient) > 2 ||
-      int(o.interpolation) < 0 || int(o.interpolation) > 1 || int(o.backend) < 0 || int(o.backend) > 1)
+      int(o.interpolation) < 0 || int(o.interpolation) > 1 || int(o.backend) < 0 || int(o.backend) > 1 ||
+      int(o.sampling) < 0 || int(o.sampling) > 1)
     throw InputError("", "options", "an enumeration holds a value outside its names");
 }
 
@@ -61,6 +63,8 @@ std::string to_string(Field v) { return field_names[int(v)]; }
 std::string to_string(Gradient v) { return gradient_names[int(v)]; }
 std::string to_string(Interpolation v) { return interpolation_names[int(v)]; }
 std::string to_string(Backend v) { return backend_names[int(v)]; }
+Sampling parse_sampling(const std::string& s) { return parse<Sampling>(s, "sampling", sampling_names); }
+std::string to_string(Sampling v) { return sampling_names[int(v)]; }
 
 int thread_count(int requested) {
   if (requested > 0) return requested;

@@ -21,6 +21,9 @@ enum class Gradient { zero, distance, surface };
 enum class Interpolation { hermite, linear };
 // Where the grid is evaluated.
 enum class Backend { cpu, opencl };
+// Which grid samples are evaluated: those near the zero set and the contours (sparse; the
+// others keep only their side) or every one (dense, the reference). docs/performance.md.
+enum class Sampling { sparse, dense };
 
 // Called with each warning (usable but suspicious data) as it arises.
 using WarningCallback = std::function<void(const std::string& message)>;
@@ -33,11 +36,12 @@ struct Options {
   Gradient gradient = Gradient::distance;  // gradients at the face vertices (see Gradient)
   Interpolation interpolation = Interpolation::hermite;
   Backend backend = Backend::cpu;
+  Sampling sampling = Sampling::sparse;  // evaluate near the surface only, or every sample
   std::string device;                    // OpenCL "platform:device" (indices); "" = the first device
   int threads = 0;                       // CPU threads, 0 = every core (at most 1024)
   double spacing = 0.0;                  // face-mesh spacing in world units, 0 = automatic
   double domain_scale = 1.1;             // domain: the contours' box scaled by this (>= 1)
-  double max_memory_mib = 8192;          // largest grid, MiB; checked before anything is allocated
+  double max_memory_mib = 8192;          // largest grid storage, MiB; estimated before anything is allocated, enforced while sampling
   std::size_t max_cells = 500000;        // most cells the hyperplanes may cut the domain into
   double plane_tolerance = 1e-6;         // × domain diagonal: contour points this close lie on their plane
   double partition_tolerance = 1e-9;     // × domain diagonal: arrangement vertices this close lie on a hyperplane
@@ -54,10 +58,12 @@ Field parse_field(const std::string& name);
 Gradient parse_gradient(const std::string& name);
 Interpolation parse_interpolation(const std::string& name);
 Backend parse_backend(const std::string& name);
+Sampling parse_sampling(const std::string& name);
 std::string to_string(Field value);
 std::string to_string(Gradient value);
 std::string to_string(Interpolation value);
 std::string to_string(Backend value);
+std::string to_string(Sampling value);
 
 // The number of threads that Options::threads stands for.
 int thread_count(int requested);

@@ -10,6 +10,7 @@
 #include "xsr/extract/marching_squares.h"
 #include "xsr/field/boundary_field.h"
 #include "xsr/interpolate/evaluate_grid.h"
+#include "xsr/interpolate/sample_grid.h"
 #include "xsr/partition/cell_boundaries.h"
 #include "xsr/partition/partition_domain.h"
 #include "xsr/sections/validate_sections.h"
@@ -93,16 +94,6 @@ std::string Timings::to_json() const {
 }
 
 template <int D>
-double grid_memory(const Box<D>& domain, int resolution) {
-  const Vec<D> sz = domain.sizes();
-  const double spacing = sz.maxCoeff() / double(resolution - 1);
-  double n = 1.0;
-  for (int a = 0; a < D; ++a) n *= std::floor(sz[a] / spacing + 1e-9) + 1.0;
-  // values (8 bytes) + the cell of each point during batching (4) + its index in a batch (8)
-  return n * 20.0;
-}
-
-template <int D>
 Result<D> sample_field(const Sections<D>& input, const Options& o) {
   const auto t_start = std::chrono::steady_clock::now();
   Result<D> R;
@@ -122,11 +113,11 @@ Result<D> sample_field(const Sections<D>& input, const Options& o) {
   if constexpr (D == 3)
     for (auto& sec : S.sections)
       for (auto& c : sec.contours) c = without_repeated_points(c, o.plane_tolerance * diagonal);
-  const double bytes = grid_memory(R.domain, o.resolution);
+  const double bytes = sampling_memory<D>(R.domain, S, o);
   if (!(bytes <= o.max_memory_mib * double(1 << 20))) {
     std::ostringstream m;
-    m << "a grid of resolution " << o.resolution << " would need about " << bytes / double(1 << 20)
-      << " MiB, over the limit of " << o.max_memory_mib << " MiB (max_memory_mib)";
+    m << "a " << to_string(o.sampling) << " grid of resolution " << o.resolution << " would need about "
+      << bytes / double(1 << 20) << " MiB, over the limit of " << o.max_memory_mib << " MiB (max_memory_mib)";
     throw InputError("", "resolution", m.str());
   }
 
@@ -151,8 +142,7 @@ Result<D> sample_field(const Sections<D>& input, const Options& o) {
   t = std::chrono::steady_clock::now();
   R.grid = make_grid<D>(R.domain, o.resolution);
   warn_small_contours<D>(S, R.grid.spacing, warn);
-  const std::vector<CellBatch> batches = batch_grid_points<D>(P, R.grid, o.threads);
-  evaluate_grid<D>(cells, batches, R.grid, 1e-12 * diagonal, o, &R.timings.evaluate);
+  sample_grid<D>(P, cells, S, R.grid, 1e-12 * diagonal, o, &R.timings.evaluate);
   R.timings.interpolation = seconds_since(t);
   R.timings.total = seconds_since(t_start);
   return R;
@@ -194,8 +184,6 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
   return R;
 }
 
-template double grid_memory<2>(const Box<2>&, int);
-template double grid_memory<3>(const Box<3>&, int);
 template Result<2> sample_field<2>(const Sections<2>&, const Options&);
 template Result<3> sample_field<3>(const Sections<3>&, const Options&);
 template Result<2> reconstruct<2>(const Sections<2>&, const Options&);

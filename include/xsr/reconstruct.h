@@ -15,8 +15,8 @@ namespace xsr {
 
 // What the evaluator did.
 struct EvaluateStats {
-  std::int64_t points = 0;   // grid points evaluated
-  std::int64_t pairs = 0;    // (point, boundary simplex) pairs evaluated
+  std::int64_t points = 0;   // grid points summed
+  std::int64_t pairs = 0;    // (point, boundary simplex) pairs summed
   int threads = 0;           // CPU threads, or the OpenCL device's compute units
   std::string device;        // what evaluated them
 };
@@ -46,7 +46,7 @@ template <> struct Extracted<2> {
 template <int D>
 struct Result : Extracted<D> {
   Box<D> domain;                      // Ω, the box that was partitioned and sampled
-  Grid<D> grid;                       // the sampled field F (F >= 0 inside), x fastest
+  Grid<D> grid;                       // the sampled field F (F >= 0 inside; ±inf: side only, see grid.h)
   Timings timings;
   std::vector<std::string> warnings;  // every warning of the run, in order
 };
@@ -62,9 +62,5 @@ Result<D> reconstruct(const Sections<D>& sections, const Options& options = {});
 template <int D>
 Result<D> sample_field(const Sections<D>& sections, const Options& options = {});
 
-// Memory the grid of this resolution over `domain` would take, in bytes (checked against
-// Options::max_memory_mib before anything is allocated).
-template <int D>
-double grid_memory(const Box<D>& domain, int resolution);
 
 }  // namespace xsr

@@ -23,8 +23,8 @@ Grid<3> sample(const V3& lo, double h, const Eigen::Vector3i& n, const std::func
   g.origin = lo;
   g.spacing = h;
   g.size = n;
-  g.values.resize(std::size_t(g.count()));
-  for (std::int64_t s = 0; s < g.count(); ++s) g.values[std::size_t(s)] = f(g.point(s));
+  g.store_all();
+  for (std::int64_t s = 0; s < g.count(); ++s) g.set(s, f(g.point(s)));
   return g;
 }
 
@@ -112,7 +112,7 @@ int misclassified(const Grid<3>& g, const TriangleMesh& m, std::int64_t stride =
   int wrong = 0;
   for (std::int64_t s = 0; s < g.count(); s += stride) {
     const double w = winding(m, g.point(s));
-    const double expect = g.values[std::size_t(s)] >= iso ? 1.0 : 0.0;
+    const double expect = g.value(std::int64_t(s)) >= iso ? 1.0 : 0.0;
     if (std::abs(w - expect) > 1e-6) ++wrong;
   }
   return wrong;
@@ -249,7 +249,7 @@ TEST_CASE("marching_cubes: two spheres, apart, nearly touching and touching at a
     // Near the contact: every sample within 2h of the origin.
     int wrong = 0;
     for (std::int64_t s = 0; s < g.count(); ++s)
-      if (g.point(s).norm() < 2 * h) wrong += std::abs(winding(m, g.point(s)) - (g.values[std::size_t(s)] >= 0)) > 1e-6;
+      if (g.point(s).norm() < 2 * h) wrong += std::abs(winding(m, g.point(s)) - (g.value(std::int64_t(s)) >= 0)) > 1e-6;
     CHECK(wrong == 0);
   }
 }
@@ -311,11 +311,11 @@ TEST_CASE("marching_cubes: all 256 sign patterns of one cube are closed, manifol
       CAPTURE(mask);
       Grid<3> g;
       g.size = Eigen::Vector3i(2, 2, 2);
-      g.values.resize(8);
+      g.store_all();
       for (int s = 0; s < 8; ++s) {
         const bool in = (mask >> s) & 1;
         const double m = variant == 0 ? 1.0 : mag(rng);
-        g.values[s] = variant == 2 ? (in ? 0.0 : -m) : (in ? m : -m);  // variant 2: inside exactly at iso
+        g.set(s, variant == 2 ? (in ? 0.0 : -m) : (in ? m : -m));  // variant 2: inside exactly at iso
       }
       const TriangleMesh m = marching_cubes(g);
       if (mask == 0) {
@@ -341,8 +341,9 @@ TEST_CASE("marching_cubes: an ambiguous face is decided by the mean of its corne
     CAPTURE(out);
     Grid<3> g;
     g.size = Eigen::Vector3i(2, 2, 2);
-    g.values.assign(8, -out);
-    g.values[0] = g.values[3] = in;
+    g.store_all(-out);
+    g.set(0, in);
+    g.set(3, in);
     const TriangleMesh m = marching_cubes(g);
     const Topology t = topology(m);
     CHECK(t.closed);
@@ -361,8 +362,8 @@ TEST_CASE("marching_cubes: random fields (ambiguous faces between real cubes) st
     Grid<3> g;
     g.size = Eigen::Vector3i(3 + trial % 4, 2 + trial % 3, 4 + trial % 2);
     g.spacing = 0.5;
-    g.values.resize(std::size_t(g.count()));
-    for (double& v : g.values) v = trial % 3 == 0 ? std::round(u(rng)) : u(rng);  // with exact zeros
+    g.store_all();
+    for (std::int64_t s = 0; s < g.count(); ++s) g.set(s, trial % 3 == 0 ? std::round(u(rng)) : u(rng));  // with exact zeros
     const TriangleMesh m = marching_cubes(g);
     const Topology t = topology(m);
     CHECK(t.closed);
@@ -385,7 +386,7 @@ TEST_CASE("marching_cubes: a grid split into z-slabs is welded across the seams;
   CHECK(t.vertex_manifold);
 
   Grid<3> bad = g;
-  bad.values.pop_back();
+  bad.slot.pop_back();
   CHECK_THROWS_AS(marching_cubes(bad), InputError);
   bad.size = Eigen::Vector3i(0, 2, 2);
   CHECK_THROWS_AS(marching_cubes(bad), InputError);

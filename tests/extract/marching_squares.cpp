@@ -17,11 +17,11 @@ Grid<2> square_grid(double lo, double hi, int n, const std::function<double(doub
   g.origin = Vec<2>(lo, lo);
   g.spacing = (hi - lo) / (n - 1);
   g.size = Eigen::Vector2i(n, n);
-  g.values.resize(std::size_t(n) * n);
+  g.store_all();
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const Vec<2> p = g.point(Eigen::Vector2i(i, j));
-      g.values[std::size_t(j) * n + i] = f(p[0], p[1]);
+      g.set(std::int64_t(j) * n + i, f(p[0], p[1]));
     }
   return g;
 }
@@ -40,7 +40,7 @@ void check_valid_and_separating(const Grid<2>& g, const MultiPolygon2& mp, doubl
   int wrong = 0;
   for (std::int64_t s = 0; s < g.count(); ++s) {
     const Vec<2> p = g.point(s);
-    const bool in = g.values[std::size_t(s)] >= iso;
+    const bool in = g.value(std::int64_t(s)) >= iso;
     if (bg::within(Point2(p[0], p[1]), mp) != in) ++wrong;
   }
   CHECK(wrong == 0);
@@ -97,7 +97,7 @@ TEST_CASE("marching_squares: the level is a parameter, f == iso counts as inside
 
   // A single sample exactly at the level is inside: a tiny valid diamond around it.
   Grid<2> one = square_grid(0, 4, 5, [](double, double) { return -1.0; });
-  one.values[2 * 5 + 2] = 0.0;
+  one.set(2 * 5 + 2, 0.0);
   const MultiPolygon2 dot = marching_squares(one);
   check_valid_and_separating(one, dot);
   CHECK(dot.size() == 1);
@@ -200,10 +200,10 @@ TEST_CASE("marching_squares: an ambiguous cell is decided by the mean of its cor
     g.spacing = 0.25;  // binary fractions: exact products, an exactly zero mean for c = 0
     g.size = Eigen::Vector2i(10, 10);
     g.origin = Vec<2>(-1.125, -1.125);
-    g.values.resize(100);
+    g.store_all();
     for (std::int64_t s = 0; s < g.count(); ++s) {
       const Vec<2> p = g.point(s);
-      g.values[std::size_t(s)] = p[0] * p[1] - c;
+      g.set(s, p[0] * p[1] - c);
     }
     const MultiPolygon2 mp = marching_squares(g);
     check_valid_and_separating(g, mp);
@@ -220,19 +220,19 @@ TEST_CASE("marching_squares: all 16 sign patterns of one cell, unit and random m
       CAPTURE(mask);
       Grid<2> g;
       g.size = Eigen::Vector2i(2, 2);
-      g.values.resize(4);
+      g.store_all();
       // Sample order x fastest: (0,0), (1,0), (0,1), (1,1).
       for (int s = 0; s < 4; ++s) {
         const bool in = (mask >> s) & 1;
         const double m = variant == 0 ? 1.0 : mag(rng);
-        g.values[s] = variant == 2 ? (in ? 0.0 : -m) : (in ? m : -m);  // variant 2: inside exactly at iso
+        g.set(s, variant == 2 ? (in ? 0.0 : -m) : (in ? m : -m));  // variant 2: inside exactly at iso
       }
       const MultiPolygon2 mp = marching_squares(g);
       check_valid_and_separating(g, mp);
       CHECK(holes(mp) == 0);  // every outside sample touches the padding
       std::size_t expect = mask == 0 ? 0 : 1;
       if (mask == 0b1001 || mask == 0b0110) {  // diagonal pair: joined iff the mean is >= 0
-        const double mean = (g.values[0] + g.values[1] + g.values[2] + g.values[3]) / 4;
+        const double mean = (g.value(std::int64_t(0)) + g.value(std::int64_t(1)) + g.value(std::int64_t(2)) + g.value(std::int64_t(3))) / 4;
         expect = mean >= 0 ? 1 : 2;
       }
       CHECK(mp.size() == expect);
@@ -246,8 +246,8 @@ TEST_CASE("marching_squares: random fields stay valid and separate the samples")
     Grid<2> g;
     g.size = Eigen::Vector2i(3 + trial % 7, 2 + trial % 5);
     g.spacing = 0.1;
-    g.values.resize(std::size_t(g.count()));
-    for (double& v : g.values) v = trial % 3 == 0 ? std::round(u(rng)) : u(rng);  // with exact zeros
+    g.store_all();
+    for (std::int64_t s = 0; s < g.count(); ++s) g.set(s, trial % 3 == 0 ? std::round(u(rng)) : u(rng));  // with exact zeros
     CAPTURE(trial);
     check_valid_and_separating(g, marching_squares(g));
   }
@@ -262,6 +262,6 @@ TEST_CASE("marching_squares: a full grid is closed along its border; bad grids a
   CHECK(bg::area(mp) == doctest::Approx(side * side).epsilon(1e-12));
 
   Grid<2> bad = g;
-  bad.values.pop_back();
+  bad.slot.pop_back();
   CHECK_THROWS_AS(marching_squares(bad), InputError);
 }

@@ -174,6 +174,6 @@ TEST_CASE("surface gradient: a single plane keeps the in-plane normal") {
   const Result<3> a = sample_field<3>(S, o);
   o.gradient = Gradient::surface;
   const Result<3> b = sample_field<3>(S, o);
-  REQUIRE(a.grid.values.size() == b.grid.values.size());
-  for (std::size_t i = 0; i < a.grid.values.size(); ++i) CHECK(a.grid.values[i] == b.grid.values[i]);
+  REQUIRE(a.grid.count() == b.grid.count());
+  for (std::int64_t i = 0; i < a.grid.count(); ++i) CHECK(a.grid.value(i) == b.grid.value(i));
 }

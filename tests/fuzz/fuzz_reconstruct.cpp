@@ -40,7 +40,7 @@ void run(const xsr::Sections<D>& s, int resolution) {
     o.max_memory_mib = 64;
     o.threads = 1;
     const xsr::Result<D> r = xsr::reconstruct<D>(s, o);
-    XSR_FUZZ_CHECK(std::int64_t(r.grid.values.size()) == r.grid.count());
+    XSR_FUZZ_CHECK(r.grid.valid());
     if constexpr (D == 2) {
       XSR_FUZZ_CHECK(xsr::bg::is_valid(r.polygons));
       XSR_FUZZ_CHECK(r.V.cols() == 2 && r.E.cols() == 2);

@@ -74,7 +74,8 @@ TEST_CASE("without OpenCL the opencl backend is an InputError naming the backend
   CHECK(refused_option([&] { reconstruct<2>(S, o); }) == "backend");
   CHECK(refused_option([&] { sample_field<2>(S, o); }) == "backend");
   Grid<3> g = make_grid<3>(Box<3>(Vec<3>::Zero(), Vec<3>::Ones()), 2);
-  CHECK(refused_option([&] { evaluate_grid<3>({}, {}, g, 1e-12, o); }) == "backend");
+  std::vector<CellBatch> none;
+  CHECK(refused_option([&] { evaluate_points<3>({}, none, g, 1e-12, o); }) == "backend");
   // the CPU backend of the same build works
   o.backend = Backend::cpu;
   CHECK(refused_option([&] { reconstruct<2>(S, o); }) == "");
@@ -89,7 +90,7 @@ constexpr double relative_tolerance = 1e-9;
 template <int D>
 double max_abs(const Grid<D>& g) {
   double m = 0.0;
-  for (double v : g.values)
+  for (double v : g.values)   // the stored samples
     if (std::isfinite(v)) m = std::max(m, std::abs(v));
   return m;
 }
@@ -97,15 +98,22 @@ double max_abs(const Grid<D>& g) {
 // Checks the fields agree point by point; returns the absolute tolerance used.
 template <int D>
 double check_same_field(const Grid<D>& cpu, const Grid<D>& cl) {
-  REQUIRE(cpu.values.size() == std::size_t(cpu.count()));
-  REQUIRE(cl.values.size() == cpu.values.size());
+  REQUIRE(cpu.valid());
+  REQUIRE(cl.valid());
+  REQUIRE(cl.count() == cpu.count());
   const double tol = relative_tolerance * (1.0 + max_abs(cpu));
-  std::int64_t bad = 0, nan_mismatch = 0, inside = 0, sign_mismatch = 0;
+  std::int64_t bad = 0, nan_mismatch = 0, inside = 0, sign_mismatch = 0, side_only_mismatch = 0;
   double worst = 0.0;
-  for (std::size_t i = 0; i < cpu.values.size(); ++i) {
-    const double a = cpu.values[i], b = cl.values[i];
+  for (std::int64_t i = 0; i < cpu.count(); ++i) {
+    const double a = cpu.value(i), b = cl.value(i);
     if (std::isnan(a) || std::isnan(b)) {
       nan_mismatch += std::isnan(a) != std::isnan(b);
+      continue;
+    }
+    // Sparse sampling: both must have evaluated the same samples.
+    if (std::isinf(a) || std::isinf(b)) {
+      side_only_mismatch += a != b;
+      inside += a >= 0.0;
       continue;
     }
     worst = std::max(worst, std::abs(a - b));
@@ -113,12 +121,13 @@ double check_same_field(const Grid<D>& cpu, const Grid<D>& cl) {
     inside += a >= 0.0;
     sign_mismatch += (a >= 0.0) != (b >= 0.0);
   }
-  MESSAGE("max |opencl - cpu| = " << worst << " (tolerance " << tol << ", " << cpu.values.size() << " points)");
+  MESSAGE("max |opencl - cpu| = " << worst << " (tolerance " << tol << ", " << cpu.count() << " points)");
   CHECK(nan_mismatch == 0);
+  CHECK(side_only_mismatch == 0);
   CHECK(bad == 0);
   // The comparison of extracted shapes below needs both an inside and an outside.
   CHECK(inside > 0);
-  CHECK(inside < std::int64_t(cpu.values.size()));
+  CHECK(inside < cpu.count());
   // Equal classification makes the extractions comparable element by element.
   CHECK(sign_mismatch == 0);
   return tol;
@@ -227,19 +236,22 @@ TEST_CASE("OpenCL and CPU agree on single cells, points on vertices, edges and f
     for (std::int64_t i = 0; i < g3.count(); ++i) b3.points.push_back(i);
     Options o;
     o.interpolation = how;
-    Grid<3> cl3 = g3;
-    evaluate_grid<3>({c3}, {b3}, g3, 1e-12, o);
+    std::vector<CellBatch> v3{b3}, cl3{b3};
+    evaluate_points<3>({c3}, v3, g3, 1e-12, o);
     o.backend = Backend::opencl;
     EvaluateStats st;
-    evaluate_grid<3>({c3}, {b3}, cl3, 1e-12, o, &st);
+    evaluate_points<3>({c3}, cl3, g3, 1e-12, o, &st);
     CHECK(st.device.rfind("opencl", 0) == 0);
     CHECK(st.points == g3.count());
-    const double tol3 = relative_tolerance * (1.0 + max_abs(g3));
-    for (std::int64_t i = 0; i < g3.count(); ++i) CHECK(std::abs(g3.values[i] - cl3.values[i]) <= tol3);
+    double m3 = 0.0;
+    for (double v : v3[0].values) m3 = std::max(m3, std::abs(v));
+    const double tol3 = relative_tolerance * (1.0 + m3);
+    REQUIRE(cl3[0].values.size() == std::size_t(g3.count()));
+    for (std::int64_t i = 0; i < g3.count(); ++i) CHECK(std::abs(v3[0].values[i] - cl3[0].values[i]) <= tol3);
     // At the corners both return the vertex value exactly (the XSR_ON_ELEMENT path).
     for (int m = 0; m < 8; ++m) {
       const Eigen::Vector3i ijk(4 * (m & 1), 4 * ((m >> 1) & 1), 4 * ((m >> 2) & 1));
-      CHECK(cl3(ijk) == doctest::Approx(c3.f[m]).epsilon(1e-12));
+      CHECK(cl3[0].values[g3.index(ijk)] == doctest::Approx(c3.f[m]).epsilon(1e-12));
     }
 
     // 2D: the unit square with its side midpoints as vertices, counter-clockwise.
@@ -258,16 +270,18 @@ TEST_CASE("OpenCL and CPU agree on single cells, points on vertices, edges and f
     CellBatch b2;
     b2.cell = 0;
     for (std::int64_t i = 0; i < g2.count(); ++i) b2.points.push_back(i);
-    Grid<2> cl2 = g2;
+    std::vector<CellBatch> v2{b2}, cl2{b2};
     o.backend = Backend::cpu;
-    evaluate_grid<2>({c2}, {b2}, g2, 1e-12, o);
+    evaluate_points<2>({c2}, v2, g2, 1e-12, o);
     o.backend = Backend::opencl;
-    evaluate_grid<2>({c2}, {b2}, cl2, 1e-12, o);
-    const double tol2 = relative_tolerance * (1.0 + max_abs(g2));
-    for (std::int64_t i = 0; i < g2.count(); ++i) CHECK(std::abs(g2.values[i] - cl2.values[i]) <= tol2);
+    evaluate_points<2>({c2}, cl2, g2, 1e-12, o);
+    double m2 = 0.0;
+    for (double v : v2[0].values) m2 = std::max(m2, std::abs(v));
+    const double tol2 = relative_tolerance * (1.0 + m2);
+    for (std::int64_t i = 0; i < g2.count(); ++i) CHECK(std::abs(v2[0].values[i] - cl2[0].values[i]) <= tol2);
     for (int i = 0; i < 8; ++i) {
       const Eigen::Vector2i ij(int(std::lround(8 * c2.V(i, 0))), int(std::lround(8 * c2.V(i, 1))));
-      CHECK(cl2(ij) == doctest::Approx(c2.f[i]).epsilon(1e-12));
+      CHECK(cl2[0].values[g2.index(ij)] == doctest::Approx(c2.f[i]).epsilon(1e-12));
     }
   }
 }

@@ -146,7 +146,9 @@ class Sphere(unittest.TestCase):
         np.testing.assert_array_equal(r.domain[1], self.domain[1])
         self.assertEqual(set(r.timings), TIMING_KEYS)
         self.assertEqual(r.timings["threads"], 2)
-        self.assertEqual(r.timings["grid_points"], r.field.size)
+        # sparse by default: the samples summed are some of the field's, the others are +-inf
+        self.assertGreaterEqual(r.timings["grid_points"], np.isfinite(r.field).sum())
+        self.assertLess(r.timings["grid_points"], r.field.size)
         self.assertGreater(r.timings["cells"], 1)
         self.assertGreaterEqual(r.timings["total"], r.timings["interpolation"])
         self.assertIsInstance(r.timings["device"], str)
@@ -386,8 +388,8 @@ class BadInput(unittest.TestCase):
 
     def test_defaults(self):
         d = xsr.default_options()
-        self.assertEqual(set(d), {"resolution", "field", "gradient", "interpolation", "backend", "device", "threads",
-                                  "spacing", "domain_scale", "max_memory_mib", "max_cells", "plane_tolerance",
+        self.assertEqual(set(d), {"resolution", "field", "gradient", "interpolation", "backend", "sampling", "device",
+                                  "threads", "spacing", "domain_scale", "max_memory_mib", "max_cells", "plane_tolerance",
                                   "partition_tolerance", "snap", "progress", "warning"})
         self.assertIn("resolution=%r" % d["resolution"], xsr.reconstruct.__doc__)
         # every option is accepted with its default

@@ -87,24 +87,62 @@ struct Samples {
     for (int a = 0; a < 3; ++a) n[a] = g.size[a];
     px = n[0] + 2;
     py = n[1] + 2;
+    find_groups();
   }
   bool in_grid(int i, int j, int k) const { return i >= 0 && j >= 0 && k >= 0 && i < n[0] && j < n[1] && k < n[2]; }
   // Samples beyond the grid form a padding layer that is outside.
   double value(int i, int j, int k) const {
-    return in_grid(i, j, k) ? g.values[(std::size_t(k) * n[1] + j) * n[0] + i]
-                            : -std::numeric_limits<double>::infinity();
+    return in_grid(i, j, k) ? g.value(Eigen::Vector3i(i, j, k)) : -std::numeric_limits<double>::infinity();
   }
+  // Cubes are grouped by q = (c + 1) / 8 per axis (c from -1, the padding): the corners of
+  // group q lie in the point blocks q - 1 and q. A group may be crossed only if one of those
+  // blocks is stored, or they (and the padding beyond the grid) hold both signs; every other
+  // cube has corners of one side only and is skipped.
+  int groups[3];
+  std::vector<char> cross, row_cross;   // per group; per (qj, qk) row
+  void find_groups() {
+    const Eigen::Vector3i nb = g.blocks();
+    for (int a = 0; a < 3; ++a) groups[a] = n[a] / Grid<3>::block_side + 1;
+    cross.assign(std::size_t(groups[0]) * groups[1] * groups[2], 0);
+    row_cross.assign(std::size_t(groups[1]) * groups[2], 0);
+    for (int qk = 0; qk < groups[2]; ++qk)
+      for (int qj = 0; qj < groups[1]; ++qj)
+        for (int qi = 0; qi < groups[0]; ++qi) {
+          const int q[3] = {qi, qj, qk};
+          int signs = 0;
+          bool stored = false;
+          for (int a = 0; a < 3; ++a)
+            if (8 * q[a] - 1 < 0 || 8 * q[a] + 7 > n[a] - 1) signs |= 2;   // the padding: outside
+          for (int c = 0; c < 8 && !stored; ++c) {
+            const int b[3] = {qi - 1 + (c & 1), qj - 1 + ((c >> 1) & 1), qk - 1 + (c >> 2)};
+            if (b[0] < 0 || b[1] < 0 || b[2] < 0 || b[0] >= nb[0] || b[1] >= nb[1] || b[2] >= nb[2]) continue;
+            const std::size_t id = (std::size_t(b[2]) * nb[1] + b[1]) * nb[0] + b[0];
+            stored = g.slot[id] >= 0;
+            signs |= g.sign[id] > 0 ? 1 : 2;
+          }
+          if (stored || signs == 3) {
+            cross[(std::size_t(qk) * groups[1] + qj) * groups[0] + qi] = 1;
+            row_cross[std::size_t(qk) * groups[1] + qj] = 1;
+          }
+        }
+  }
+
   Key key(const int s[3], int axis) const { return (((Key(s[2]) + 1) * py + (s[1] + 1)) * px + (s[0] + 1)) * 3 + axis; }
 
-  // grad f at a sample: central differences, one-sided at the border.
+  // grad f at a sample: central differences, one-sided at the border and beside samples that
+  // hold only their side (±inf, sparse sampling).
   Vec3 gradient(const int s[3]) const {
     Vec3 d = Vec3::Zero();
+    const double here = value(s[0], s[1], s[2]);
     for (int a = 0; a < 3; ++a) {
       if (n[a] < 2) continue;
       int lo[3] = {s[0], s[1], s[2]}, hi[3] = {s[0], s[1], s[2]};
       lo[a] = std::max(s[a] - 1, 0);
       hi[a] = std::min(s[a] + 1, n[a] - 1);
-      d[a] = (value(hi[0], hi[1], hi[2]) - value(lo[0], lo[1], lo[2])) / (g.spacing * (hi[a] - lo[a]));
+      double vl = value(lo[0], lo[1], lo[2]), vh = value(hi[0], hi[1], hi[2]);
+      if (!std::isfinite(vl)) { vl = here; lo[a] = s[a]; }
+      if (!std::isfinite(vh)) { vh = here; hi[a] = s[a]; }
+      if (hi[a] > lo[a]) d[a] = (vh - vl) / (g.spacing * (hi[a] - lo[a]));
     }
     return d;
   }
@@ -145,9 +183,16 @@ struct Slab {
 void march_slab(const Samples& fd, int k0, int k1, Slab& out) {
   const CubeTopology& T = topology();
   const double iso = fd.iso;
+  constexpr int B = Grid<3>::block_side;
   for (int k = k0; k < k1; ++k)
-    for (int j = -1; j < fd.n[1]; ++j)
+    for (int j = -1; j < fd.n[1]; ++j) {
+      const std::size_t row = std::size_t((k + 1) / B) * fd.groups[1] + (j + 1) / B;
+      if (!fd.row_cross[row]) continue;
       for (int i = -1; i < fd.n[0]; ++i) {
+        if (!fd.cross[row * fd.groups[0] + (i + 1) / B]) {
+          i += B - 1 - (i + 1) % B;   // to the group's last cube
+          continue;
+        }
         double v[8];
         bool in[8];
         int count = 0;
@@ -234,6 +279,7 @@ void march_slab(const Samples& fd, int k0, int k1, Slab& out) {
           for (int a = 0; a < m; ++a) out.triangles.push_back({centre, key[a], key[(a + 1) % m]});
         }
       }
+    }
 }
 
 }  // namespace
@@ -241,9 +287,7 @@ void march_slab(const Samples& fd, int k0, int k1, Slab& out) {
 TriangleMesh marching_cubes(const Grid<3>& g, double iso) {
   for (int a = 0; a < 3; ++a)
     if (g.size[a] < 1) throw InputError("", "grid", "size along axis " + std::to_string(a) + " is " + std::to_string(g.size[a]));
-  if (std::int64_t(g.values.size()) != g.count())
-    throw InputError("", "grid", "holds " + std::to_string(g.values.size()) + " values for " +
-                                     std::to_string(g.count()) + " samples");
+  if (!g.valid()) throw InputError("", "grid", "its block tables do not match its size (call clear or store_all)");
   topology();  // build the static table before the threads start
   const Samples fd(g, iso);
 

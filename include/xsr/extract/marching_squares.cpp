@@ -61,12 +61,10 @@ MultiPolygon2 marching_squares(const Grid<2>& g, double iso, const WarningCallba
   const int nx = g.size[0], ny = g.size[1];
   if (nx < 1 || ny < 1)
     throw InputError("", "grid", "size " + std::to_string(nx) + " x " + std::to_string(ny) + " is empty");
-  if (std::int64_t(g.values.size()) != g.count())
-    throw InputError("", "grid", "holds " + std::to_string(g.values.size()) + " values for " +
-                                     std::to_string(g.count()) + " samples");
+  if (!g.valid()) throw InputError("", "grid", "its block tables do not match its size (call clear or store_all)");
   const double outside = -std::numeric_limits<double>::infinity();  // the padding layer
   auto value = [&](int i, int j) {
-    return (i < 0 || j < 0 || i >= nx || j >= ny) ? outside : g.values[std::size_t(j) * nx + i];
+    return (i < 0 || j < 0 || i >= nx || j >= ny) ? outside : g.value(Eigen::Vector2i(i, j));
   };
   // Grid edges of the padded grid (one layer of padding each side), named by their lower
   // sample and axis: the vertex identity, independent of coordinates.

@@ -12,13 +12,13 @@
 namespace xsr {
 
 // Zero level set of a 2D grid as valid polygons with holes; f >= iso counts as inside.
-//  g    a 2D grid, g.count() values, x fastest
+//  g    a 2D grid (dense or sparse)
 //  iso  the level
 // Returns polygons with counter-clockwise outer rings and clockwise holes (closed rings) that
 // pass bg::is_valid. Samples outside the grid (and NaN samples) count as outside, so a shape
 // that touches the grid's border is closed along it, crossing_margin·spacing beyond the last
 // samples. Every sample with f >= iso lies strictly inside the result, every other strictly
-// outside. Throws InputError when g.values does not hold g.count() values.
+// outside. Throws InputError when g's block tables do not match its size.
 // Holes outside every outer ring (possible only on NaN samples) are dropped with a warning.
 MultiPolygon2 marching_squares(const Grid<2>& g, double iso = 0.0, const WarningCallback& warn = print_warning);
 

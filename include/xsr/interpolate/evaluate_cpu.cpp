@@ -9,7 +9,7 @@
 namespace xsr {
 
 template <int D>
-void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, const std::vector<CellBatch>& batches, Grid<D>& grid,
+void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches, const Grid<D>& grid,
                   double eps, const Options& options, EvaluateStats& stats) {
   struct Task { int batch; std::int64_t begin, end; };
   std::vector<Task> tasks;
@@ -19,9 +19,11 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, const std::vector<C
     return batches[a].points.size() * cells[batches[a].cell].F.rows() >
            batches[b].points.size() * cells[batches[b].cell].F.rows();
   });
-  for (int b : order)
+  for (int b : order) {
+    batches[b].values.resize(batches[b].points.size());
     for (std::int64_t s = 0; s < std::int64_t(batches[b].points.size()); s += 256)
       tasks.push_back({b, s, std::min<std::int64_t>(s + 256, batches[b].points.size())});
+  }
 
   const int threads = thread_count(options.threads);
   std::atomic<std::int64_t> done_pairs{0};
@@ -29,12 +31,11 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, const std::vector<C
   int last_percent = -1;
   parallel_for(std::int64_t(tasks.size()), threads, [&](std::int64_t t) {
     const Task& task = tasks[t];
-    const CellBoundary<D>& cell = cells[batches[task.batch].cell];
+    CellBatch& batch = batches[task.batch];
+    const CellBoundary<D>& cell = cells[batch.cell];
     thread_local Eigen::VectorXd lambda;
-    for (std::int64_t i = task.begin; i < task.end; ++i) {
-      const std::int64_t p = batches[task.batch].points[i];
-      grid.values[p] = hermite_mvc<D>(cell, grid.point(p), options.interpolation, eps, lambda);
-    }
+    for (std::int64_t i = task.begin; i < task.end; ++i)
+      batch.values[i] = hermite_mvc<D>(cell, grid.point(batch.points[i]), options.interpolation, eps, lambda);
     if (options.progress) {
       const std::int64_t d = done_pairs += (task.end - task.begin) * cell.F.rows();
       const int percent = int(100.0 * double(d) / double(std::max<std::int64_t>(1, stats.pairs)));
@@ -49,9 +50,9 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, const std::vector<C
   stats.device = "cpu (" + std::to_string(threads) + " threads)";
 }
 
-template void evaluate_cpu<2>(const std::vector<CellBoundary<2>>&, const std::vector<CellBatch>&, Grid<2>&, double,
+template void evaluate_cpu<2>(const std::vector<CellBoundary<2>>&, std::vector<CellBatch>&, const Grid<2>&, double,
                               const Options&, EvaluateStats&);
-template void evaluate_cpu<3>(const std::vector<CellBoundary<3>>&, const std::vector<CellBatch>&, Grid<3>&, double,
+template void evaluate_cpu<3>(const std::vector<CellBoundary<3>>&, std::vector<CellBatch>&, const Grid<3>&, double,
                               const Options&, EvaluateStats&);
 
 }  // namespace xsr

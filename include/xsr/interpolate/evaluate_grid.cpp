@@ -33,25 +33,27 @@ std::vector<CellBoundary<D>> cell_boundaries_with_field(const CellBoundaries<D>&
 }
 
 template <int D>
-std::vector<CellBatch> batch_grid_points(const Partition<D>& P, const Grid<D>& grid, int threads) {
-  const std::int64_t n = grid.count();
+std::vector<CellBatch> batch_points(const Partition<D>& P, const Grid<D>& grid, const std::vector<std::int64_t>& points,
+                                    int threads) {
+  const bool all = points.empty();
+  const std::int64_t n = all ? grid.count() : std::int64_t(points.size());
   std::vector<int> cell_of(n);
   const std::int64_t chunk = 4096;
   parallel_for((n + chunk - 1) / chunk, thread_count(threads), [&](std::int64_t c) {
-    for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) cell_of[i] = P.locate(grid.point(i));
+    for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i)
+      cell_of[i] = P.locate(grid.point(all ? i : points[i]));
   });
   std::vector<CellBatch> batches(P.cells.size());
   for (std::size_t c = 0; c < batches.size(); ++c) batches[c].cell = int(c);
-  for (std::int64_t i = 0; i < n; ++i) batches[cell_of[i]].points.push_back(i);
+  for (std::int64_t i = 0; i < n; ++i) batches[cell_of[i]].points.push_back(all ? i : points[i]);
   batches.erase(std::remove_if(batches.begin(), batches.end(), [](const CellBatch& b) { return b.points.empty(); }),
                 batches.end());
   return batches;
 }
 
 template <int D>
-void evaluate_grid(const std::vector<CellBoundary<D>>& cells, const std::vector<CellBatch>& batches, Grid<D>& grid,
-                   double eps, const Options& options, EvaluateStats* stats) {
-  grid.values.assign(grid.count(), 0.0);
+void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches, const Grid<D>& grid,
+                     double eps, const Options& options, EvaluateStats* stats) {
   EvaluateStats st;
   for (const auto& b : batches) {
     st.points += std::int64_t(b.points.size());
@@ -60,19 +62,24 @@ void evaluate_grid(const std::vector<CellBoundary<D>>& cells, const std::vector<
   // The one place where the backend is chosen.
   const Evaluator<D> evaluate = options.backend == Backend::opencl ? &evaluate_opencl<D> : &evaluate_cpu<D>;
   evaluate(cells, batches, grid, eps, options, st);
-  if (stats) *stats = st;
+  if (stats) {
+    stats->points += st.points;
+    stats->pairs += st.pairs;
+    stats->threads = st.threads;
+    stats->device = st.device;
+  }
 }
 
 #ifndef XSR_WITH_OPENCL
 // Without OpenCL the backend exists as a clear refusal.
 template <int D>
-void evaluate_opencl(const std::vector<CellBoundary<D>>&, const std::vector<CellBatch>&, Grid<D>&, double,
+void evaluate_opencl(const std::vector<CellBoundary<D>>&, std::vector<CellBatch>&, const Grid<D>&, double,
                      const Options&, EvaluateStats&) {
   throw InputError("", "backend", "opencl: this build of xsr has no OpenCL (configured with XSR_WITH_OPENCL=OFF)");
 }
-template void evaluate_opencl<2>(const std::vector<CellBoundary<2>>&, const std::vector<CellBatch>&, Grid<2>&, double,
+template void evaluate_opencl<2>(const std::vector<CellBoundary<2>>&, std::vector<CellBatch>&, const Grid<2>&, double,
                                  const Options&, EvaluateStats&);
-template void evaluate_opencl<3>(const std::vector<CellBoundary<3>>&, const std::vector<CellBatch>&, Grid<3>&, double,
+template void evaluate_opencl<3>(const std::vector<CellBoundary<3>>&, std::vector<CellBatch>&, const Grid<3>&, double,
                                  const Options&, EvaluateStats&);
 std::vector<std::string> list_opencl_devices() { return {}; }
 bool built_with_opencl() { return false; }
@@ -80,11 +87,11 @@ bool built_with_opencl() { return false; }
 
 template std::vector<CellBoundary<2>> cell_boundaries_with_field<2>(const CellBoundaries<2>&, const BoundaryField<2>&);
 template std::vector<CellBoundary<3>> cell_boundaries_with_field<3>(const CellBoundaries<3>&, const BoundaryField<3>&);
-template std::vector<CellBatch> batch_grid_points<2>(const Partition<2>&, const Grid<2>&, int);
-template std::vector<CellBatch> batch_grid_points<3>(const Partition<3>&, const Grid<3>&, int);
-template void evaluate_grid<2>(const std::vector<CellBoundary<2>>&, const std::vector<CellBatch>&, Grid<2>&, double,
-                               const Options&, EvaluateStats*);
-template void evaluate_grid<3>(const std::vector<CellBoundary<3>>&, const std::vector<CellBatch>&, Grid<3>&, double,
-                               const Options&, EvaluateStats*);
+template std::vector<CellBatch> batch_points<2>(const Partition<2>&, const Grid<2>&, const std::vector<std::int64_t>&, int);
+template std::vector<CellBatch> batch_points<3>(const Partition<3>&, const Grid<3>&, const std::vector<std::int64_t>&, int);
+template void evaluate_points<2>(const std::vector<CellBoundary<2>>&, std::vector<CellBatch>&, const Grid<2>&, double,
+                                 const Options&, EvaluateStats*);
+template void evaluate_points<3>(const std::vector<CellBoundary<3>>&, std::vector<CellBatch>&, const Grid<3>&, double,
+                                 const Options&, EvaluateStats*);
 
 }  // namespace xsr

@@ -1,7 +1,7 @@
-// Evaluation of the interpolated field on a grid (docs/method.md). The unit of work is one
-// cell's boundary with a batch of points inside that cell, so sparse sampling can feed only some
-// points and a backend can keep a cell's boundary in device memory. The backend is a run-time
-// value (Options::backend); the evaluators are in evaluator.h.
+// Evaluation of the interpolated field at grid points (docs/method.md). The unit of work is one
+// cell's boundary with a batch of points inside that cell, so sparse sampling (sample_grid.h)
+// feeds only the points it needs and a backend can keep a cell's boundary in device memory. The
+// backend is a run-time value (Options::backend); the evaluators are in evaluator.h.
 #pragma once
 #include <vector>
 #include "xsr/field/boundary_field.h"
@@ -15,15 +15,17 @@ template <int D>
 std::vector<CellBoundary<D>> cell_boundaries_with_field(const CellBoundaries<D>& boundaries,
                                                         const BoundaryField<D>& field);
 
-// Groups every grid point by the cell that contains it.
+// Groups grid points (indices, as Grid::index) by the cell that contains them; an empty
+// `points` stands for every point of the grid.
 template <int D>
-std::vector<CellBatch> batch_grid_points(const Partition<D>& partition, const Grid<D>& grid, int threads);
+std::vector<CellBatch> batch_points(const Partition<D>& partition, const Grid<D>& grid,
+                                    const std::vector<std::int64_t>& points, int threads);
 
-// Fills grid.values (resized to grid.count(), 0 where no batch has the point) on
-// options.backend; stats, if given, counts points and pairs and names the device.
+// Fills every batch's values on options.backend; stats, if given, adds the points and pairs
+// evaluated and names the device.
 template <int D>
-void evaluate_grid(const std::vector<CellBoundary<D>>& cells, const std::vector<CellBatch>& batches,
-                   Grid<D>& grid, double eps, const Options& options, EvaluateStats* stats = nullptr);
+void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches,
+                     const Grid<D>& grid, double eps, const Options& options, EvaluateStats* stats = nullptr);
 
 // Runs body(i) for i in [0, n) on `threads` threads, dynamically balanced.
 template <class Body>

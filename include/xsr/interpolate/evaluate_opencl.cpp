@@ -193,8 +193,8 @@ std::vector<std::string> list_opencl_devices() {
 }
 
 template <int D>
-void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, const std::vector<CellBatch>& batches,
-                     Grid<D>& grid, double eps, const Options& options, EvaluateStats& stats) {
+void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches,
+                     const Grid<D>& grid, double eps, const Options& options, EvaluateStats& stats) {
   DeviceProgram* dp = nullptr;
   try {
     dp = &device_program(options);
@@ -204,7 +204,6 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, const std::vecto
   }
   stats.device = "opencl: " + dp->name;
   stats.threads = dp->compute_units;
-  grid.values.resize(grid.count());
 
   std::int64_t done_pairs = 0;
   int last_percent = -1;
@@ -214,11 +213,12 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, const std::vecto
     cl::Buffer scratch;
     std::size_t scratch_size = 0;
     std::vector<double> X, out;
-    for (const CellBatch& batch : batches) {
+    for (CellBatch& batch : batches) {
       const CellBoundary<D>& c = cells[batch.cell];
+      batch.values.resize(batch.points.size());
       const int nv = int(c.V.rows()), nf = int(c.F.rows());
       if (nv == 0 || nf == 0) {   // no boundary, no coordinates (as mean_value_coordinates)
-        for (std::int64_t p : batch.points) grid.values[p] = std::nan("");
+        for (double& v : batch.values) v = std::nan("");
         continue;
       }
       // The cell's boundary, once per cell (CellBoundary is row-major: copy as is).
@@ -265,7 +265,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, const std::vecto
         dp->queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(global),
                                        dp->local > 1 ? cl::NDRange(dp->local) : cl::NullRange);
         dp->queue.enqueueReadBuffer(bOut, CL_TRUE, 0, sizeof(double) * P, out.data());
-        for (int k = 0; k < P; ++k) grid.values[batch.points[b + k]] = out[k];
+        for (int k = 0; k < P; ++k) batch.values[b + k] = out[k];
         if (options.progress) {
           done_pairs += std::int64_t(P) * nf;
           const int percent = int(100.0 * double(done_pairs) / double(std::max<std::int64_t>(1, stats.pairs)));
@@ -281,9 +281,9 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, const std::vecto
   }
 }
 
-template void evaluate_opencl<2>(const std::vector<CellBoundary<2>>&, const std::vector<CellBatch>&, Grid<2>&, double,
+template void evaluate_opencl<2>(const std::vector<CellBoundary<2>>&, std::vector<CellBatch>&, const Grid<2>&, double,
                                  const Options&, EvaluateStats&);
-template void evaluate_opencl<3>(const std::vector<CellBoundary<3>>&, const std::vector<CellBatch>&, Grid<3>&, double,
+template void evaluate_opencl<3>(const std::vector<CellBoundary<3>>&, std::vector<CellBatch>&, const Grid<3>&, double,
                                  const Options&, EvaluateStats&);
 
 }  // namespace xsr

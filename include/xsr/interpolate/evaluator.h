@@ -1,6 +1,6 @@
 // The evaluators behind evaluate_grid: one function per backend, all of this one signature,
-// chosen in one place (evaluate_grid.cpp). Each fills grid.values at the batches' points and
-// stats.device / stats.threads; none of them reads the environment.
+// chosen in one place (evaluate_grid.cpp). Each fills every batch's values and stats.device /
+// stats.threads; none of them reads the environment.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -12,27 +12,29 @@
 
 namespace xsr {
 
-// Points of one cell: indices into the grid.
+// Points of one cell: indices into the grid, and their values once evaluated.
 struct CellBatch {
   int cell = -1;
   std::vector<std::int64_t> points;
+  std::vector<double> values;   // filled by the evaluator, one per point
 };
 
-// cells: each cell's boundary with its data; batches: the points to evaluate, by cell; eps: an
+// cells: each cell's boundary with its data; batches: the points to evaluate, by cell (grid
+// gives their positions); eps: an
 // absolute length below which a point counts as on a boundary vertex. Uses options.
 // interpolation, threads (CPU) or device (OpenCL, "platform:device", "" = the first with double
 // precision) and progress.
 template <int D>
-using Evaluator = void (*)(const std::vector<CellBoundary<D>>& cells, const std::vector<CellBatch>& batches,
-                           Grid<D>& grid, double eps, const Options& options, EvaluateStats& stats);
+using Evaluator = void (*)(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches,
+                           const Grid<D>& grid, double eps, const Options& options, EvaluateStats& stats);
 
 template <int D>
-void evaluate_cpu(const std::vector<CellBoundary<D>>&, const std::vector<CellBatch>&, Grid<D>&, double,
+void evaluate_cpu(const std::vector<CellBoundary<D>>&, std::vector<CellBatch>&, const Grid<D>&, double,
                   const Options&, EvaluateStats&);
 // InputError (option "backend" or "device") when no usable OpenCL device exists, or when this
 // build has no OpenCL (XSR_WITH_OPENCL off).
 template <int D>
-void evaluate_opencl(const std::vector<CellBoundary<D>>&, const std::vector<CellBatch>&, Grid<D>&, double,
+void evaluate_opencl(const std::vector<CellBoundary<D>>&, std::vector<CellBatch>&, const Grid<D>&, double,
                      const Options&, EvaluateStats&);
 
 // One line per OpenCL platform and device ("p:d  name  (double: yes|no)"); empty without OpenCL.

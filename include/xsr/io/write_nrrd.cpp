@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iomanip>
 #include <stdexcept>
+#include <vector>
 
 namespace xsr {
 
@@ -10,7 +11,7 @@ template <int D>
 void write_nrrd(const std::string& path, const Grid<D>& g) {
   std::ofstream o(path, std::ios::binary);
   if (!o) throw std::runtime_error(path + ": cannot be written");
-  o << "NRRD0004\n# xsr: the reconstruction's field, >= 0 inside\ntype: double\ndimension: " << D
+  o << "NRRD0004\n# xsr: the reconstruction's field, >= 0 inside; +inf/-inf: inside/outside, not evaluated\ntype: double\ndimension: " << D
     << "\nsizes:";
   for (int a = 0; a < D; ++a) o << ' ' << g.size[a];
   o << std::setprecision(17) << "\nspace dimension: " << D << "\nspace directions:";
@@ -22,7 +23,12 @@ void write_nrrd(const std::string& path, const Grid<D>& g) {
   o << "\nspace origin: (";
   for (int a = 0; a < D; ++a) o << (a ? "," : "") << g.origin[a];
   o << ")\nendian: little\nencoding: raw\n\n";
-  o.write(reinterpret_cast<const char*>(g.values.data()), std::streamsize(g.values.size() * sizeof(double)));
+  // Row by row (x fastest), so a sparse grid is never expanded in memory.
+  std::vector<double> row(std::size_t(g.size[0]));
+  for (std::int64_t r = 0; r < g.count() / g.size[0]; ++r) {
+    for (int i = 0; i < g.size[0]; ++i) row[std::size_t(i)] = g.value(r * g.size[0] + i);
+    o.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * sizeof(double)));
+  }
   if (!o) throw std::runtime_error(path + ": write failed");
 }
 

@@ -1,0 +1,364 @@
+#include "xsr/interpolate/sample_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "xsr/core/error.h"
+#include "xsr/interpolate/evaluate_grid.h"
+
+namespace xsr {
+namespace {
+
+template <int D> using Index = typename Grid<D>::Index;
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// The field's largest slope on the face meshes (see sample_grid.h).
+template <int D>
+double data_slope(const std::vector<CellBoundary<D>>& cells) {
+  double L = 0.0;
+  for (const auto& c : cells) {
+    for (int i = 0; i < c.G.rows(); ++i) L = std::max(L, c.G.row(i).norm());
+    for (int s = 0; s < c.F.rows(); ++s)
+      for (int j = 0; j < D; ++j) {
+        const int a = c.F(s, j), b = c.F(s, (j + 1) % D);
+        const double len = (c.V.row(a) - c.V.row(b)).norm();
+        if (len > 0.0) L = std::max(L, std::abs(c.f[a] - c.f[b]) / len);
+      }
+  }
+  return std::isfinite(L) ? L : inf;
+}
+
+// Cubes of side s (min corners at multiples of s) that contours pass through, as sorted keys.
+template <int D>
+struct ContourCubes {
+  std::vector<std::int64_t> keys[4];   // sides 1, 2, 4, 8
+  Index<D> n;                          // samples per axis
+  static int level(int side) { return side == 1 ? 0 : side == 2 ? 1 : side == 4 ? 2 : 3; }
+  std::int64_t key(const Index<D>& lo, int side) const {
+    std::int64_t k = 0;
+    for (int a = D - 1; a >= 0; --a) k = k * (std::int64_t(n[a]) / side + 2) + lo[a] / side;
+    return k;
+  }
+  bool contains(const Index<D>& lo, int side) const {
+    const auto& v = keys[level(side)];
+    return std::binary_search(v.begin(), v.end(), key(lo, side));
+  }
+};
+
+// Every point of a contour (3D: its closed polygon's edges; 2D: the interval's two ends) lies
+// within a quarter spacing of a sample taken every quarter spacing along it; each sample marks
+// the unit cubes whose box, grown by a quarter spacing, holds it.
+template <int D>
+ContourCubes<D> contour_cubes(const Sections<D>& S, const Grid<D>& g) {
+  ContourCubes<D> out;
+  out.n = g.size;
+  std::vector<std::int64_t>& unit = out.keys[0];
+  auto mark = [&](const Vec<D>& q) {
+    const Vec<D> t = (q - g.origin) / g.spacing;
+    Index<D> lo, hi;
+    for (int a = 0; a < D; ++a) {
+      if (!std::isfinite(t[a])) return;
+      lo[a] = std::max(0, int(std::ceil(t[a] - 1.25)));
+      hi[a] = std::min(g.size[a] - 2, int(std::floor(t[a] + 0.25)));
+      if (lo[a] > hi[a]) return;
+    }
+    Index<D> c = lo;
+    while (true) {
+      unit.push_back(out.key(c, 1));
+      int a = 0;
+      for (; a < D; ++a) {
+        if (++c[a] <= hi[a]) break;
+        c[a] = lo[a];
+      }
+      if (a == D) break;
+    }
+  };
+  for (const auto& sec : S.sections)
+    for (const auto& P : sec.contours) {
+      const int m = int(P.rows());
+      const int edges = D == 2 ? m : m;   // 2D: each end once (a zero-length edge); 3D: closed polygon
+      for (int i = 0; i < edges; ++i) {
+        const Vec<D> a = P.row(i).transpose();
+        const Vec<D> b = D == 2 ? a : Vec<D>(P.row((i + 1) % m).transpose());
+        const int steps = int(std::min(1e7, std::ceil((b - a).norm() / (0.25 * g.spacing)))) + 1;
+        for (int k = 0; k <= steps; ++k) mark(a + (b - a) * (double(k) / steps));
+      }
+    }
+  for (int l = 0; l < 4; ++l) {
+    const int side = 1 << l;
+    if (l > 0)
+      for (std::int64_t k : out.keys[0]) {
+        Index<D> c;
+        std::int64_t r = k;
+        for (int a = 0; a < D; ++a) {
+          const std::int64_t w = std::int64_t(out.n[a]) + 2;
+          c[a] = int(r % w);
+          r /= w;
+        }
+        out.keys[l].push_back(out.key((c / side) * side, side));
+      }
+    std::sort(out.keys[l].begin(), out.keys[l].end());
+    out.keys[l].erase(std::unique(out.keys[l].begin(), out.keys[l].end()), out.keys[l].end());
+  }
+  return out;
+}
+
+// The corner `c` (bits: +side along axis a) of the cube at lo, clamped to the grid.
+template <int D>
+Index<D> corner(const Grid<D>& g, const Index<D>& lo, int side, int c) {
+  Index<D> p;
+  for (int a = 0; a < D; ++a) p[a] = std::min(lo[a] + ((c >> a) & 1) * side, g.size[a] - 1);
+  return p;
+}
+
+template <int D>
+struct Sampler {
+  const Partition<D>& P;
+  const std::vector<CellBoundary<D>>& cells;
+  Grid<D>& g;
+  double eps;
+  const Options& o;
+  EvaluateStats* stats;
+  Index<D> nb;                  // blocks per axis
+  std::vector<double> coarse;   // values at the blocks' corners (see coarse_index)
+
+  // The samples at multiples of 8 and the last sample of each axis, numbered; -1 for others.
+  std::int64_t coarse_index(const Index<D>& p) const {
+    std::int64_t k = 0;
+    for (int a = D - 1; a >= 0; --a) {
+      const int c = p[a] % 8 == 0 ? p[a] / 8 : p[a] == g.size[a] - 1 ? nb[a] : -1;
+      if (c < 0) return -1;
+      k = k * (std::int64_t(nb[a]) + 1) + c;
+    }
+    return k;
+  }
+  double value(const Index<D>& p) const {
+    const std::int64_t k = coarse_index(p);
+    return k >= 0 ? coarse[std::size_t(k)] : g.value(p);
+  }
+
+  // Evaluates the given samples (grid indices, no duplicates); `store` puts them into the grid.
+  std::vector<CellBatch> evaluate(const std::vector<std::int64_t>& points, bool store) {
+    if (points.empty()) return {};
+    if (store) {
+      std::vector<std::int64_t> fresh;
+      for (std::int64_t i : points) {
+        const std::int64_t b = g.block_of(g.coords(i));
+        if (g.slot[std::size_t(b)] < 0) fresh.push_back(b);
+      }
+      std::sort(fresh.begin(), fresh.end());
+      const double blocks = double(g.stored_blocks()) + double(std::unique(fresh.begin(), fresh.end()) - fresh.begin());
+      if (blocks * Grid<D>::block_samples * sizeof(double) > o.max_memory_mib * double(1 << 20)) {
+        std::ostringstream m;
+        m << "the sparse grid of resolution " << o.resolution << " needs over " << o.max_memory_mib
+          << " MiB (max_memory_mib); lower the resolution or raise the limit";
+        throw InputError("", "resolution", m.str());
+      }
+    }
+    std::vector<CellBatch> batches = batch_points<D>(P, g, points, o.threads);
+    evaluate_points<D>(cells, batches, g, eps, o, stats);
+    if (store)
+      for (const auto& b : batches)
+        for (std::size_t k = 0; k < b.points.size(); ++k) g.set(b.points[k], b.values[k]);
+    return batches;
+  }
+};
+
+}  // namespace
+
+template <int D>
+double sampling_memory(const Box<D>& domain, const Sections<D>& S, const Options& o) {
+  const Vec<D> sz = domain.sizes();
+  const double h = sz.maxCoeff() / double(o.resolution - 1);
+  double samples = 1.0, blocks = 1.0;
+  for (int a = 0; a < D; ++a) {
+    const double n = std::floor(sz[a] / h + 1e-9) + 1.0;
+    samples *= n;
+    blocks *= std::ceil(n / 8.0);
+  }
+  if (o.sampling == Sampling::dense)
+    return samples * 8.0 + blocks * 5.0 + samples * 12.0;   // values, block tables, batching
+  // The surface lies inside the contours' box: at most its boundary's measure (a convex shape's
+  // area is below its box's; 2x for folds), three layers of blocks deep.
+  const Box<D> box = default_domain(S, 1.0);
+  const Vec<D> b = box.sizes() / (8.0 * h);
+  double boundary = 0.0;
+  for (int a = 0; a < D; ++a) {
+    double face = 1.0;
+    for (int c = 0; c < D; ++c)
+      if (c != a) face *= std::ceil(b[c]) + 1.0;
+    boundary += 2.0 * face;
+  }
+  const double band_blocks = std::min(blocks, 2.0 * 3.0 * boundary);
+  const double block_bytes = std::pow(8.0, D) * (8.0 + 20.0);   // values + the refinement's lists
+  return band_blocks * block_bytes + blocks * (5.0 + 8.0);   // + block tables and the blocks' corners
+}
+
+template <int D>
+void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cells, const Sections<D>& S, Grid<D>& g,
+                 double eps, const Options& o, EvaluateStats* stats) {
+  g.clear();
+  Options quiet = o;   // the sampler reports progress itself, level by level
+  quiet.progress = nullptr;
+  if (o.sampling == Sampling::dense) {
+    g.store_all(std::nan(""));
+    std::vector<CellBatch> batches = batch_points<D>(P, g, {}, o.threads);
+    evaluate_points<D>(cells, batches, g, eps, o, stats);
+    for (const auto& b : batches)
+      for (std::size_t k = 0; k < b.points.size(); ++k) g.set(b.points[k], b.values[k]);
+    return;
+  }
+  Sampler<D> run{P, cells, g, eps, quiet, stats, g.blocks(), {}};
+
+  const double L = sampling_lipschitz_factor * data_slope<D>(cells);
+  const ContourCubes<D> marked = contour_cubes<D>(S, g);
+  constexpr int corners = 1 << D;
+
+  // Cubes of side 8: one per block, min corner at the block's first sample.
+  std::vector<Index<D>> cubes;
+  const Index<D> nb = run.nb;
+  for (std::int64_t b = 0; b < g.block_count(); ++b) {
+    Index<D> lo;
+    std::int64_t r = b;
+    bool ok = true;
+    for (int a = 0; a < D; ++a) {
+      lo[a] = int(r % nb[a]) * 8;
+      r /= nb[a];
+      ok = ok && lo[a] < g.size[a] - 1;
+    }
+    if (ok) cubes.push_back(lo);
+  }
+
+  struct Settled { Index<D> lo; int side; std::int8_t sign; };
+  std::vector<Settled> settled;
+  // The blocks' corners, kept apart so that a block far from the surface stores nothing.
+  {
+    std::int64_t n = 1;
+    for (int a = 0; a < D; ++a) n *= std::int64_t(nb[a]) + 1;
+    run.coarse.assign(std::size_t(n), std::nan(""));
+    std::vector<std::int64_t> points;
+    for (std::int64_t k = 0; k < n; ++k) {
+      Index<D> p;
+      std::int64_t r = k;
+      bool ok = true;
+      for (int a = 0; a < D; ++a) {
+        const int c = int(r % (std::int64_t(nb[a]) + 1));
+        r /= std::int64_t(nb[a]) + 1;
+        p[a] = c == nb[a] ? g.size[a] - 1 : c * 8;
+        ok = ok && (c < nb[a] || (g.size[a] - 1) % 8 != 0) && p[a] < g.size[a];
+      }
+      if (ok) points.push_back(g.index(p));
+    }
+    for (const auto& b : run.evaluate(points, false))
+      for (std::size_t k = 0; k < b.points.size(); ++k)
+        run.coarse[std::size_t(run.coarse_index(g.coords(b.points[k])))] = b.values[k];
+    // A block left unstored has the sign of its first sample.
+    for (std::int64_t b = 0; b < g.block_count(); ++b) {
+      Index<D> lo;
+      std::int64_t r = b;
+      for (int a = 0; a < D; ++a) {
+        lo[a] = int(r % nb[a]) * 8;
+        r /= nb[a];
+      }
+      g.sign[std::size_t(b)] = run.value(lo) >= 0.0 ? 1 : -1;
+    }
+  }
+
+  for (int side = 8; side >= 1; side /= 2) {
+    // Evaluate the corners not known yet.
+    std::vector<std::int64_t> need;
+    for (const auto& lo : cubes)
+      for (int c = 0; c < corners; ++c) {
+        const Index<D> p = corner<D>(g, lo, side, c);
+        if (std::isinf(run.value(p))) need.push_back(g.index(p));
+      }
+    std::sort(need.begin(), need.end());
+    need.erase(std::unique(need.begin(), need.end()), need.end());
+    run.evaluate(need, true);
+
+    // Decide each cube.
+    std::vector<char> refine(cubes.size());
+    const double reach = L * 0.5 * std::sqrt(double(D)) * side * g.spacing;
+    parallel_for(std::int64_t(cubes.size()), thread_count(o.threads), [&](std::int64_t i) {
+      const Index<D>& lo = cubes[std::size_t(i)];
+      double lowest = inf;
+      int inside = 0;
+      bool nan = false;
+      for (int c = 0; c < corners; ++c) {
+        const double v = run.value(corner<D>(g, lo, side, c));
+        nan = nan || std::isnan(v);
+        inside += v >= 0.0;
+        lowest = std::min(lowest, std::abs(v));
+      }
+      refine[std::size_t(i)] = nan || (inside != 0 && inside != corners) || !(lowest > reach) || marked.contains(lo, side);
+    });
+    std::vector<Index<D>> next;
+    for (std::size_t i = 0; i < cubes.size(); ++i) {
+      const Index<D>& lo = cubes[i];
+      if (!refine[i]) {
+        settled.push_back({lo, side, std::int8_t(run.value(lo) >= 0.0 ? 1 : -1)});
+        continue;
+      }
+      if (side == 1) continue;   // every corner evaluated
+      const int half = side / 2;
+      for (int c = 0; c < corners; ++c) {
+        Index<D> child;
+        bool ok = true;
+        for (int a = 0; a < D; ++a) {
+          child[a] = lo[a] + ((c >> a) & 1) * half;
+          ok = ok && child[a] < g.size[a] - 1;
+        }
+        if (ok) next.push_back(child);
+      }
+    }
+    cubes.swap(next);
+    if (o.progress) o.progress("interpolation", side == 8 ? 0.25 : side == 4 ? 0.5 : side == 2 ? 0.75 : 1.0);
+  }
+
+  // The blocks' corners that lie in stored blocks go there; samples of stored blocks that no
+  // cube evaluated take the sign of the settled cube they lie in.
+  for (std::size_t k = 0; k < run.coarse.size(); ++k) {
+    Index<D> p;
+    std::int64_t r = std::int64_t(k);
+    bool ok = true;
+    for (int a = 0; a < D; ++a) {
+      const int c = int(r % (std::int64_t(nb[a]) + 1));
+      r /= std::int64_t(nb[a]) + 1;
+      p[a] = c == nb[a] ? g.size[a] - 1 : c * 8;
+      ok = ok && p[a] < g.size[a];
+    }
+    if (ok && run.coarse_index(p) == std::int64_t(k) && g.slot[std::size_t(g.block_of(p))] >= 0) g.set(p, run.coarse[k]);
+  }
+  for (const Settled& s : settled) {
+    Index<D> lo = s.lo, hi;
+    for (int a = 0; a < D; ++a) hi[a] = std::min(lo[a] + s.side, g.size[a] - 1);
+    bool touches_stored = false;   // most settled cubes lie in blocks that store nothing
+    for (int c = 0; c < corners && !touches_stored; ++c) touches_stored = g.slot[std::size_t(g.block_of(corner<D>(g, lo, s.side, c)))] >= 0;
+    if (!touches_stored) continue;
+    Index<D> p = lo;
+    while (true) {
+      const std::int64_t b = g.block_of(p);
+      const std::int32_t slot = g.slot[std::size_t(b)];
+      if (slot >= 0) {
+        double& v = g.values[std::size_t(slot) * Grid<D>::block_samples + std::size_t(Grid<D>::local(p))];
+        if (std::isinf(v)) v = s.sign * inf;
+      }
+      int a = 0;
+      for (; a < D; ++a) {
+        if (++p[a] <= hi[a]) break;
+        p[a] = lo[a];
+      }
+      if (a == D) break;
+    }
+  }
+}
+
+template double sampling_memory<2>(const Box<2>&, const Sections<2>&, const Options&);
+template double sampling_memory<3>(const Box<3>&, const Sections<3>&, const Options&);
+template void sample_grid<2>(const Partition<2>&, const std::vector<CellBoundary<2>>&, const Sections<2>&, Grid<2>&,
+                             double, const Options&, EvaluateStats*);
+template void sample_grid<3>(const Partition<3>&, const std::vector<CellBoundary<3>>&, const Sections<3>&, Grid<3>&,
+                             double, const Options&, EvaluateStats*);
+
+}  // namespace xsr

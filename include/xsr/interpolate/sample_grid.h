@@ -1,0 +1,46 @@
+// Sampling the interpolated field on the grid, densely or only near its zero set
+// (Options::sampling, docs/performance.md).
+//
+// Sparse sampling works on the blocks of 8^D samples of Grid. It evaluates the block corners,
+// then refines cubes of side 8, 4, 2, 1 spacings: a cube is refined when the zero set may pass
+// through it, i.e. when
+//   - its corner values differ in sign (or one has no value), or
+//   - min |F(corner)| <= L * (sqrt(D)/2) * side: every point of the cube lies within
+//     (sqrt(D)/2) * side of a corner, so where F changes by at most L per unit length the
+//     cube's sign is the corners' sign; or
+//   - a contour passes through it (so a contour is sampled exactly as densely as by dense
+//     sampling, however small it is against the cube).
+// L = sampling_lipschitz_factor * the field's largest slope on the face meshes (the largest
+// |gradient| at a face vertex and the largest |f_i - f_j| / |v_i - v_j| along a face-mesh
+// edge). The interpolant is a weighted mean of these data and their affine extensions, so its
+// slope is of the same order; the factor 2 is a safety margin whose misses tests and
+// benchmarks measure against dense sampling. Every other cube is settled: its samples keep its
+// corners' sign as ±inf without being evaluated. Cubes of side 1 that are refined have all
+// their corners evaluated, so marching squares/cubes sees every crossing that dense sampling
+// gives.
+#pragma once
+#include <vector>
+#include "xsr/core/grid.h"
+#include "xsr/interpolate/evaluator.h"
+#include "xsr/partition/partition_domain.h"
+#include "xsr/sections/sections.h"
+
+namespace xsr {
+
+constexpr double sampling_lipschitz_factor = 2.0;
+
+// Fills `grid` (made by make_grid) with the field of `cells` (each cell's boundary and data,
+// partition's cells in order): every sample (Sampling::dense) or the samples near the zero set
+// and near every contour of `sections` (Sampling::sparse). eps as in evaluator.h. stats, if
+// given, counts the points and pairs evaluated.
+template <int D>
+void sample_grid(const Partition<D>& partition, const std::vector<CellBoundary<D>>& cells,
+                 const Sections<D>& sections, Grid<D>& grid, double eps, const Options& options,
+                 EvaluateStats* stats = nullptr);
+
+// Bytes the grid's storage is expected to need: dense, every block; sparse, an estimate from
+// the contours' extent (checked against Options::max_memory_mib before anything is allocated).
+template <int D>
+double sampling_memory(const Box<D>& domain, const Sections<D>& sections, const Options& options);
+
+}  // namespace xsr
