@@ -12,13 +12,16 @@
  *   F   #F by D vertex indices         X   P by D points     out  P results
  *   scratch  at least #V * P doubles
  * point_major: the scratch layout (see xsr_interpolate).
+ * R   #F far-field records (3D, mvc_element.h), read only when far_field > 0.
+ * far_field: 3D, the far-field tolerance (0 = exact).
  * linear != 0: plain MVC (sum lambda_i f_i); otherwise Hermite with Langer & Seidel's lift.
  * A point without coordinates (all weights vanish) gets NaN, as on the CPU. */
 
 inline double xsr_interpolate(const int dim, __global const double* V, const int nv, __global const int* F,
                               const int nf, __global const double* f, __global const double* G,
-                              __global const double* X, const int P, const double eps, const int linear,
-                              const int point_major, __global double* scratch, const int p) {
+                              __global const double* R, __global const double* X, const int P, const double eps,
+                              const double far_field, const int linear, const int point_major,
+                              __global double* scratch, const int p) {
   double x[3], s[9], w[3];
   int a, i, j, k;
   /* w_i of point p at scratch[i * vs + ps]: vertex-major (vs = P, ps = p) on GPUs, where
@@ -29,8 +32,23 @@ inline double xsr_interpolate(const int dim, __global const double* V, const int
   for (i = 0; i < nv; ++i) scratch[i * vs + ps] = 0.0;
 
   for (k = 0; k < nf; ++k) {
+    /* the far field, as on the CPU (mean_value_coordinates.h) */
+    const int tier = dim == 3 && far_field > 0.0
+                         ? xsr_far_tier(R[k * XSR_FAR_RECORD] - x[0], R[k * XSR_FAR_RECORD + 1] - x[1],
+                                        R[k * XSR_FAR_RECORD + 2] - x[2], R[k * XSR_FAR_RECORD + 3], far_field)
+                         : 0;
+    if (tier == 1) {
+      xsr_far_midpoint(R + k * XSR_FAR_RECORD, x[0], x[1], x[2], w);
+      for (j = 0; j < 3; ++j) scratch[F[k * 3 + j] * vs + ps] += w[j];
+      continue;
+    }
     for (j = 0; j < dim; ++j)
       for (a = 0; a < dim; ++a) s[j * dim + a] = V[F[k * dim + j] * dim + a] - x[a];
+    if (tier == 2) {
+      xsr_far_rule7(s, w);
+      for (j = 0; j < 3; ++j) scratch[F[k * 3 + j] * vs + ps] += w[j];
+      continue;
+    }
     const int status = dim == 2 ? xsr_mvc_segment(s, w, eps) : xsr_mvc_triangle(s, w, eps);
     if (status == XSR_ON_ELEMENT) {
       /* x lies on this simplex: its own coordinates there are x's coordinates */
@@ -63,19 +81,21 @@ inline double xsr_interpolate(const int dim, __global const double* V, const int
 }
 
 __kernel void xsr_hermite_mvc_2(__global const double* V, const int nv, __global const int* F, const int nf,
-                                __global const double* f, __global const double* G, __global const double* X,
-                                const int P, const double eps, const int linear, const int point_major,
-                                __global double* scratch, __global double* out) {
+                                __global const double* f, __global const double* G, __global const double* R,
+                                __global const double* X,
+                                const int P, const double eps, const double far_field, const int linear,
+                                const int point_major, __global double* scratch, __global double* out) {
   const int p = (int)get_global_id(0);
   if (p >= P) return; /* the launch is rounded up to whole work groups */
-  out[p] = xsr_interpolate(2, V, nv, F, nf, f, G, X, P, eps, linear, point_major, scratch, p);
+  out[p] = xsr_interpolate(2, V, nv, F, nf, f, G, R, X, P, eps, far_field, linear, point_major, scratch, p);
 }
 
 __kernel void xsr_hermite_mvc_3(__global const double* V, const int nv, __global const int* F, const int nf,
-                                __global const double* f, __global const double* G, __global const double* X,
-                                const int P, const double eps, const int linear, const int point_major,
-                                __global double* scratch, __global double* out) {
+                                __global const double* f, __global const double* G, __global const double* R,
+                                __global const double* X,
+                                const int P, const double eps, const double far_field, const int linear,
+                                const int point_major, __global double* scratch, __global double* out) {
   const int p = (int)get_global_id(0);
   if (p >= P) return;
-  out[p] = xsr_interpolate(3, V, nv, F, nf, f, G, X, P, eps, linear, point_major, scratch, p);
+  out[p] = xsr_interpolate(3, V, nv, F, nf, f, G, R, X, P, eps, far_field, linear, point_major, scratch, p);
 }

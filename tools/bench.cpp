@@ -1,41 +1,203 @@
-// xsr_bench (Google Benchmark): the interpolation throughput of both backends on one input, in
-// (grid point x boundary simplex) pairs per second, and the whole reconstruction time
-// (xsr::reconstruct: validation, field, interpolation, extraction) of the thesis's femur
-// (7 random planes, seed 1) at resolutions 64, 128 and 250 (docs/performance.md).
+// xsr_bench: how fast the field is sampled, and how that scales (docs/performance.md).
 //
-//   xsr_bench [FEMUR.off] [--seed=S] [--threads=N] [--benchmark_filter=...]
-// --threads: the CPU backend's threads (default: every core); PoCL's are set by its own
-// POCL_MAX_PTHREAD_COUNT.
-// FEMUR.off defaults to $XSR_DATA_DIR/meshes/femur.off, else build/data/meshes/femur.off
-// (make bench runs it from the repository root). Without a usable OpenCL device the OpenCL
-// benchmarks report the error and are skipped.
+//   xsr_bench [--data=DIR] [--resolutions=64,128,250,512] [--dense-pairs=N] [--threads=N]
+//             [--backends=cpu,opencl] [--seed=S] [--throughput]
+//
+// One Markdown table, one row per input, resolution and mode, every figure from this run:
+//   dense        every sample, every triangle exact (the reference);
+//   sparse       samples near the surface only (Options::sampling), every triangle exact;
+//   sparse+far   sparse, with the far-field rules (Options::far_field_tolerance, the default).
+// Columns: samples summed, (sample, simplex) pairs, interpolation seconds, grid storage (MiB),
+// the ratio of the dense interpolation time to this row's, and the largest |F - F_exact| (×
+// the domain's diagonal) over the samples both evaluated (against dense, else exact sparse).
+// Dense and exact sparse runs whose pair count exceeds --dense-pairs (default 2.5e9) are not
+// run: a dense time is then estimated from its count of pairs and the dense throughput
+// measured on the same input at the highest resolution run, and marked "est.".
+// Inputs (Debian's libcgal-demo meshes, make data): femur.off cut by 7 random planes,
+// elephant.off by 20 random planes, hand.off by 60 planes spread along its length.
+// --throughput runs the Google Benchmark interpolation throughput instead (pairs per second of
+// both backends on the femur at resolution 32).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 
-#include "xsr/partition/cell_boundaries.h"
 #include "xsr/core/error.h"
+#include "xsr/eval/slice.h"
 #include "xsr/interpolate/evaluate_grid.h"
-#include "xsr/io/mesh_io.h"
 #include "xsr/interpolate/evaluator.h"
+#include "xsr/io/mesh_io.h"
+#include "xsr/partition/cell_boundaries.h"
 #include "xsr/partition/partition_domain.h"
 #include "xsr/reconstruct.h"
-#include "xsr/eval/slice.h"
 
 using namespace xsr;
 
 namespace {
 
 int cpu_threads = 0;   // --threads
+unsigned seed = 1;     // --seed
 
-// The femur's sections and, for the throughput benchmark, the evaluator's input at one
-// resolution (everything sample_field<3> does before interpolation).
 struct Input {
+  std::string name;
   Sections<3> sections;
+};
+
+Input cut(const std::string& dir, const std::string& mesh, int planes, bool spread) {
+  const TriangleMesh m = read_mesh(dir + "/meshes/" + mesh);
+  Box<3> box;
+  for (int i = 0; i < m.V.rows(); ++i) box.extend(m.V.row(i).transpose());
+  Input in;
+  in.name = mesh + ", " + std::to_string(planes) + (spread ? " spread" : " random") + " planes";
+  in.sections = slice_mesh(m, spread ? spread_planes<3>(box, planes, seed) : random_planes<3>(box, planes, seed));
+  return in;
+}
+
+// The pairs dense sampling would sum (every sample against its cell's boundary, counted only)
+// and the storage it would take.
+std::int64_t dense_pairs(const Sections<3>& S, int resolution, double& mib) {
+  const Options o;
+  const Box<3> domain = default_domain(S, o.domain_scale);
+  std::vector<Hyperplane<3>> cuts;
+  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
+  const Partition<3> P = partition_domain<3>(domain, cuts, o);
+  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o, [](const std::string&) {});
+  Grid<3> g = make_grid<3>(domain, resolution);
+  mib = (double(g.block_count()) * (Grid<3>::block_samples * sizeof(double) + 5.0)) / double(1 << 20);
+  std::int64_t pairs = 0;
+  for (const auto& b : batch_points<3>(P, g, {}, cpu_threads)) pairs += std::int64_t(b.points.size()) * B.cells[b.cell].size();
+  return pairs;
+}
+
+double storage_mib(const Grid<3>& g) {
+  return (double(g.values.size()) * sizeof(double) + double(g.slot.size()) * 5.0) / double(1 << 20);
+}
+
+double max_error(const Grid<3>& exact, const Grid<3>& g, double diagonal) {
+  double worst = 0.0;
+  for (std::int64_t i = 0; i < g.count(); ++i) {
+    const double a = exact.value(i), b = g.value(i);
+    if (std::isfinite(a) && std::isfinite(b)) worst = std::max(worst, std::abs(a - b));
+  }
+  return worst / diagonal;
+}
+
+struct Row {
+  std::string mode, backend;
+  std::int64_t points = 0, pairs = 0;
+  double seconds = 0, mib = 0, error = 0;
+  bool estimated = false, failed = false;
+  std::string why;
+};
+
+Result<3> run(const Sections<3>& S, int resolution, Sampling sampling, double far, Backend backend, Row& row) {
+  Options o;
+  o.resolution = resolution;
+  o.sampling = sampling;
+  o.far_field_tolerance = far;
+  o.backend = backend;
+  o.threads = cpu_threads;
+  o.warning = [](const std::string&) {};
+  Result<3> r = sample_field<3>(S, o);
+  row.points = r.timings.evaluate.points;
+  row.pairs = r.timings.evaluate.pairs;
+  row.seconds = r.timings.interpolation;
+  row.mib = storage_mib(r.grid);
+  return r;
+}
+
+void print(const Input& in, int resolution, const Row& r, double dense_seconds) {
+  char line[512];
+  if (r.failed) {
+    std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %s |||||\n", in.name.c_str(), resolution, r.mode.c_str(),
+                  r.backend.c_str(), r.why.c_str());
+  } else {
+    std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %lld | %.3g | %.3g%s | %.1f | %.1f%s | %.1e |\n", in.name.c_str(),
+                  resolution, r.mode.c_str(), r.backend.c_str(), (long long)r.points, double(r.pairs), r.seconds,
+                  r.estimated ? " est." : "", r.mib, dense_seconds / r.seconds, r.estimated ? " est." : "", r.error);
+  }
+  std::fputs(line, stdout);
+  std::fflush(stdout);
+}
+
+int table(const std::string& dir, const std::vector<int>& resolutions, double dense_limit,
+          const std::vector<Backend>& backends) {
+  std::vector<Input> inputs;
+  try {
+    inputs.push_back(cut(dir, "femur.off", 7, false));
+    inputs.push_back(cut(dir, "elephant.off", 20, false));
+    inputs.push_back(cut(dir, "hand.off", 60, true));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "xsr_bench: %s (run make data)\n", e.what());
+    return 2;
+  }
+  std::printf("| input | resolution | mode | backend | samples summed | pairs | interpolation s | storage MiB | "
+              "dense / this | max abs(F - exact) / diagonal |\n|---|---:|---|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const Input& in : inputs) {
+    double dense_rate = 0.0;   // exact pairs per second, dense, on this input
+    const double diagonal = default_domain(in.sections, Options().domain_scale).diagonal().norm();
+    for (int res : resolutions) {
+      Row dense{"dense", "cpu"};
+      Result<3> exact;
+      bool have_exact = false;
+      double dense_mib = 0.0;
+      const std::int64_t pairs = dense_pairs(in.sections, res, dense_mib);
+      if (double(pairs) <= dense_limit) {
+        exact = run(in.sections, res, Sampling::dense, 0.0, Backend::cpu, dense);
+        dense_rate = double(dense.pairs) / dense.seconds;
+        have_exact = true;
+      } else {
+        dense.points = 0;
+        dense.pairs = pairs;
+        dense.seconds = double(pairs) / dense_rate;
+        dense.estimated = true;
+        dense.mib = dense_mib;
+      }
+      print(in, res, dense, dense.seconds);
+
+      // The default (sparse + far field) on each backend, then exact sparse where affordable.
+      std::vector<Row> fast_rows;
+      Result<3> fast_cpu;
+      for (Backend b : backends) {
+        Row fast{"sparse+far", to_string(b)};
+        try {
+          Result<3> r = run(in.sections, res, Sampling::sparse, Options().far_field_tolerance, b, fast);
+          if (have_exact) fast.error = max_error(exact.grid, r.grid, diagonal);
+          if (b == Backend::cpu) fast_cpu = std::move(r);
+        } catch (const std::exception& e) {
+          fast.failed = true;
+          fast.why = e.what();
+        }
+        fast_rows.push_back(fast);
+      }
+      Row sparse{"sparse", "cpu"};
+      if (!fast_rows.empty() && double(fast_rows[0].pairs) <= dense_limit) {
+        const Result<3> sparse_exact = run(in.sections, res, Sampling::sparse, 0.0, Backend::cpu, sparse);
+        if (have_exact) sparse.error = max_error(exact.grid, sparse_exact.grid, diagonal);
+        else
+          for (Row& f : fast_rows)
+            if (!f.failed && f.backend == "cpu") f.error = max_error(sparse_exact.grid, fast_cpu.grid, diagonal);
+        print(in, res, sparse, dense.seconds);
+      }
+      for (const Row& f : fast_rows) print(in, res, f, dense.seconds);
+    }
+  }
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  std::printf("\nPeak resident memory of the whole run: %.0f MiB. Errors of sparse+far rows without a dense run are "
+              "against the exact sparse run (the same samples); 0 where neither ran.\n", double(u.ru_maxrss) / 1024.0);
+  return 0;
+}
+
+// --throughput: pairs per second of both backends on the femur at resolution 32.
+struct Throughput {
   std::vector<CellBoundary<3>> cells;
   std::vector<CellBatch> batches;
   Grid<3> grid;
@@ -43,20 +205,15 @@ struct Input {
   std::int64_t pairs = 0, points = 0;
 };
 
-std::unique_ptr<Input> load(const std::string& path, int resolution, unsigned seed) {
-  auto in = std::make_unique<Input>();
-  const TriangleMesh femur = read_mesh(path);
-  Box<3> box;
-  for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
-  in->sections = slice_mesh(femur, random_planes<3>(box, 7, seed));
-
+std::unique_ptr<Throughput> load(const Sections<3>& S, int resolution) {
+  auto in = std::make_unique<Throughput>();
   const Options o;
-  const Box<3> domain = default_domain(in->sections, o.domain_scale);
+  const Box<3> domain = default_domain(S, o.domain_scale);
   std::vector<Hyperplane<3>> cuts;
-  for (const auto& s : in->sections.sections) cuts.push_back(s.hyperplane());
+  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
   const Partition<3> P = partition_domain<3>(domain, cuts, o);
-  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, in->sections, o);
-  const BoundaryField<3> field = boundary_field<3>(P, B, in->sections, o);
+  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o);
+  const BoundaryField<3> field = boundary_field<3>(P, B, S, o);
   in->cells = cell_boundaries_with_field<3>(B, field);
   in->grid = make_grid<3>(domain, resolution);
   in->batches = batch_points<3>(P, in->grid, {}, 0);
@@ -68,34 +225,20 @@ std::unique_ptr<Input> load(const std::string& path, int resolution, unsigned se
   return in;
 }
 
-// Builds the OpenCL program outside the timed loops (it is cached per process).
-bool opencl_ready(std::string& why) {
-  try {
-    Grid<3> g = make_grid<3>(Box<3>(Vec<3>::Zero(), Vec<3>::Ones()), 2);
-    Options o;
-    o.backend = Backend::opencl;
-    std::vector<CellBatch> none;
-    evaluate_points<3>({}, none, g, 1e-12, o);
-    return true;
-  } catch (const std::exception& e) {
-    why = e.what();
-    return false;
-  }
-}
-
-void interpolation(benchmark::State& state, const Input* in, Backend backend) {
-  std::string why;
-  if (backend == Backend::opencl && !opencl_ready(why)) {
-    state.SkipWithError(why.c_str());
-    return;
-  }
+void interpolation(benchmark::State& state, const Throughput* in, Backend backend) {
   Options o;
   o.backend = backend;
   o.threads = cpu_threads;
+  o.far_field_tolerance = 0.0;   // the exact formula's throughput
   std::vector<CellBatch> batches = in->batches;
   EvaluateStats st;
-  // One untimed run: PoCL compiles a kernel's work-group code at its first launch.
-  evaluate_points<3>(in->cells, batches, in->grid, in->eps, o, &st);
+  try {
+    // One untimed run: PoCL compiles a kernel's work-group code at its first launch.
+    evaluate_points<3>(in->cells, batches, in->grid, in->eps, o, &st);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
   for (auto _ : state) {
     evaluate_points<3>(in->cells, batches, in->grid, in->eps, o, &st);
     benchmark::DoNotOptimize(batches[0].values.data());
@@ -106,74 +249,56 @@ void interpolation(benchmark::State& state, const Input* in, Backend backend) {
   state.SetLabel(st.device);
 }
 
-void reconstruction(benchmark::State& state, const Input* in, Backend backend, int resolution) {
-  std::string why;
-  if (backend == Backend::opencl && !opencl_ready(why)) {
-    state.SkipWithError(why.c_str());
-    return;
-  }
-  Options o;
-  o.resolution = resolution;
-  o.backend = backend;
-  o.threads = cpu_threads;
-  Timings t;
-  for (auto _ : state) {
-    const Result<3> r = reconstruct<3>(in->sections, o);
-    benchmark::DoNotOptimize(r.F.data());
-    t = r.timings;
-  }
-  state.counters["interpolation_s"] = t.interpolation;
-  state.counters["extraction_s"] = t.extraction;
-  state.counters["pairs/s"] = t.interpolation > 0 ? double(t.evaluate.pairs) / t.interpolation : 0.0;
-  state.counters["points"] = double(t.evaluate.points);
-  state.counters["cells"] = t.cells;
-  state.SetLabel(t.evaluate.device);
+std::vector<int> parse_list(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(std::stoi(item));
+  return out;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  std::string path;
-  unsigned seed = 1;   // the planes of docs/performance.md
+  const char* env = std::getenv("XSR_DATA_DIR");
+  std::string dir = env ? env : "build/data";
+  std::vector<int> resolutions = {64, 128, 250, 512};
+  std::vector<Backend> backends = {Backend::cpu, Backend::opencl};
+  double dense_limit = 2.5e9;
+  bool throughput = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     try {
       if (a.rfind("--seed=", 0) == 0) seed = unsigned(std::stoul(a.substr(7)));
       else if (a.rfind("--threads=", 0) == 0) cpu_threads = std::stoi(a.substr(10));
-      else if (a[0] != '-') path = a;
+      else if (a.rfind("--data=", 0) == 0) dir = a.substr(7);
+      else if (a.rfind("--resolutions=", 0) == 0) resolutions = parse_list(a.substr(14));
+      else if (a.rfind("--dense-pairs=", 0) == 0) dense_limit = std::stod(a.substr(14));
+      else if (a == "--backends=cpu") backends = {Backend::cpu};
+      else if (a == "--throughput") throughput = true;
+      else {
+        std::fprintf(stderr, "xsr_bench: unknown argument %s\n", a.c_str());
+        return 2;
+      }
     } catch (const std::exception&) {
       std::fprintf(stderr, "xsr_bench: %s: not a number\n", a.c_str());
       return 2;
     }
   }
-  if (path.empty()) {
-    const char* dir = std::getenv("XSR_DATA_DIR");
-    path = dir ? std::string(dir) + "/meshes/femur.off" : "build/data/meshes/femur.off";
-  }
-  if (!std::ifstream(path).good()) {
-    std::fprintf(stderr, "xsr_bench: %s not found (pass the femur's path, or run make data)\n", path.c_str());
-    return 2;
-  }
-  std::unique_ptr<Input> in;
+  if (!throughput) return table(dir, resolutions, dense_limit, backends);
+
+  std::unique_ptr<Throughput> in;
   try {
-    in = load(path, 32, seed);   // the throughput input: 32 samples along the femur, ~5e7 pairs
+    in = load(cut(dir, "femur.off", 7, false).sections, 32);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "xsr_bench: %s\n", e.what());
-    return 1;
+    return 2;
   }
   for (Backend b : {Backend::cpu, Backend::opencl})
     benchmark::RegisterBenchmark(("interpolation/" + to_string(b)).c_str(), interpolation, in.get(), b)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->MinTime(1.0);
-  for (int resolution : {64, 128, 250})
-    for (Backend b : {Backend::cpu, Backend::opencl})
-      benchmark::RegisterBenchmark(("reconstruct/" + to_string(b) + "/" + std::to_string(resolution)).c_str(),
-                                   reconstruction, in.get(), b, resolution)
-          ->Unit(benchmark::kSecond)
-          ->UseRealTime()
-          ->Iterations(1);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

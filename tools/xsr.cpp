@@ -35,7 +35,7 @@ const std::pair<const char*, const char*> option_flags[] = {
     {"resolution", "--resolution"},       {"field", "--field"},
     {"gradient", "--gradient"},           {"interpolation", "--interpolation"},
     {"backend", "--backend"},             {"device", "--device"},
-    {"sampling", "--sampling"},
+    {"sampling", "--sampling"},           {"far_field_tolerance", "--far-field-tolerance"},
     {"threads", "--threads"},             {"spacing", "--spacing"},
     {"domain_scale", "--domain-scale"},   {"max_memory_mib", "--max-memory"},
     {"max_cells", "--max-cells"},         {"plane_tolerance", "--plane-tolerance"},
@@ -206,6 +206,9 @@ int main(int argc, char** argv) {
       ->envname("XSR_OPENCL_DEVICE");
   add_enum(rec, "--sampling", o.sampling, &parse_sampling,
            "sparse (evaluate near the surface only) or dense (every sample, the reference)");
+  rec->add_option("--far-field-tolerance", o.far_field_tolerance,
+                  "3D: triangles smaller than this times their distance are summed by the far-field rule (0: exact)")
+      ->capture_default_str();
   add_enum(rec, "--field", o.field, &parse_field, "sdf, chi or local");
   add_enum(rec, "--interpolation", o.interpolation, &parse_interpolation, "hermite or linear");
   add_enum(rec, "--gradient", o.gradient, &parse_gradient, "gradients at the face vertices: zero, distance or surface");

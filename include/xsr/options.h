@@ -37,6 +37,7 @@ struct Options {
   Interpolation interpolation = Interpolation::hermite;
   Backend backend = Backend::cpu;
   Sampling sampling = Sampling::sparse;  // evaluate near the surface only, or every sample
+  double far_field_tolerance = 0.7;      // 3D: triangles smaller than this times their distance take a quadrature rule; 0 = exact
   std::string device;                    // OpenCL "platform:device" (indices); "" = the first device
   int threads = 0;                       // CPU threads, 0 = every core (at most 1024)
   double spacing = 0.0;                  // face-mesh spacing in world units, 0 = automatic

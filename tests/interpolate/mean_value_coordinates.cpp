@@ -113,3 +113,50 @@ TEST_CASE("xsr_atan2_nonneg agrees with std::atan2 to the last bits on the close
   CHECK(std::isnan(element::xsr_atan2_nonneg(std::nan(""), 1.0)));
   MESSAGE("largest |xsr_atan2_nonneg - std::atan2| = " << worst);
 }
+
+// The far-field rules against the exact weights of random triangles seen from random directions,
+// at the distances where each rule takes over (mvc_element.h states these bounds).
+TEST_CASE("far-field triangle weights: within the stated error of the exact formula") {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(0, 1);
+  const double theta = 1.0;
+  // At d = r / 2 (just inside the 3-point rule's range) and d = r (the 7-point rule's).
+  for (double ratio : {0.499, 0.999}) {
+    double worst = 0.0, mean = 0.0;
+    int n = 0;
+    for (int t = 0; t < 5000; ++t) {
+      const Vec<3> a(0, 0, 0), b(1, 0, 0), c(u(rng), 0.3 + u(rng), 0);
+      const double d = std::max({(a - b).norm(), (b - c).norm(), (c - a).norm()});
+      const Vec<3> dir = Vec<3>(g(rng), g(rng), std::abs(g(rng)) + 0.05).normalized();
+      const Vec<3> x = (a + b + c) / 3 + dir * (d / (ratio * theta));
+      double s[9], w[3], f[3], r[XSR_FAR_RECORD];
+      const Vec<3> v[3] = {a, b, c};
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) s[3 * j + k] = v[j][k] - x[k];
+      if (mvc_element<3>(s, w, 1e-12) != XSR_ACCUMULATE) continue;
+      far_record(a, b, c, r);
+      const int tier = element::xsr_far_tier(r[0] - x[0], r[1] - x[1], r[2] - x[2], r[3], theta);
+      REQUIRE(tier == (ratio < 0.5 ? 1 : 2));
+      if (tier == 1) element::xsr_far_midpoint(r, x[0], x[1], x[2], f);
+      else element::xsr_far_rule7(s, f);
+      for (int j = 0; j < 3; ++j) {
+        const double e = std::abs(f[j] - w[j]) / std::abs(w[j]);
+        worst = std::max(worst, e);
+        mean += e;
+        ++n;
+      }
+    }
+    CAPTURE(ratio);
+    MESSAGE("d/r = " << ratio << ": worst " << worst << ", mean " << mean / n);
+    CHECK(n > 10000);
+    CHECK(worst < (ratio < 0.5 ? 0.14 : 0.07));
+    CHECK(mean / n < (ratio < 0.5 ? 0.035 : 0.002));
+  }
+  // Near triangles, and theta = 0, are left to the exact formula: d = sqrt(2), r = 1 / sqrt(3).
+  double r[XSR_FAR_RECORD];
+  far_record(Vec<3>(1, 0, 0), Vec<3>(0, 1, 0), Vec<3>(0, 0, 1), r);
+  CHECK(element::xsr_far_tier(r[0], r[1], r[2], r[3], 1.0) == 0);
+  CHECK(element::xsr_far_tier(10 * r[0], 10 * r[1], 10 * r[2], r[3], 1.0) == 1);
+  CHECK(element::xsr_far_tier(10 * r[0], 10 * r[1], 10 * r[2], r[3], 0.0) == 0);
+}

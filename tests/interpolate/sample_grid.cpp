@@ -1,6 +1,8 @@
-// Sparse sampling against dense sampling (the reference): the samples sparse sampling evaluates
-// have the dense values, the samples it only classifies have the dense sign, and the extracted
-// shapes agree (same components, symmetric Hausdorff distance under a quarter spacing).
+// Sparse sampling against dense sampling (the reference): with exact summation
+// (far_field_tolerance 0) the samples sparse sampling evaluates have the dense values to 1e-12
+// relative, the samples it only classifies have the dense sign, and the extracted shapes agree
+// (same components, symmetric Hausdorff distance under a quarter spacing). With the default
+// far-field tolerance the values stay within far_field_error of the exact ones.
 #include <doctest/doctest.h>
 
 #include <fstream>
@@ -15,6 +17,10 @@
 using namespace xsr;
 
 namespace {
+
+// The documented bound of the default far-field tolerance's field error, × the domain diagonal
+// (docs/performance.md).
+constexpr double far_field_error = 5e-5;
 
 struct Comparison {
   std::int64_t summed = 0, classified = 0, wrong_side = 0, different = 0;
@@ -64,10 +70,26 @@ int components(const TriangleMesh& m) {
   return n;
 }
 
-// Reconstructs S both ways and checks every property; returns sparse's share of samples summed.
+void check_same_shape(const Result<3>& dense, const Result<3>& sparse) {
+  const TriangleMesh md = test::mesh_of(dense), ms = test::mesh_of(sparse);
+  REQUIRE(md.F.rows() > 0);
+  REQUIRE(ms.F.rows() > 0);
+  CHECK(test::closed_oriented_manifold(ms));
+  CHECK(components(ms) == components(md));
+  Box<3> box;
+  for (int i = 0; i < md.V.rows(); ++i) box.extend(md.V.row(i).transpose());
+  const Metrics3 m = metrics_3(md, ms, [](const std::string&) {});
+  MESSAGE("Hausdorff(sparse, dense) = " << m.hausdorff * box.diagonal().norm() / dense.grid.spacing << " spacings");
+  CHECK(m.hausdorff * box.diagonal().norm() < 0.25 * dense.grid.spacing);
+}
+
+// Reconstructs S densely and exactly (the reference), sparsely and exactly, and sparsely with the
+// default far-field tolerance, and checks every property; returns the exact sparse run's share
+// of samples summed.
 double check_sparse_3(const Sections<3>& S, int resolution) {
   Options o;
   o.resolution = resolution;
+  o.far_field_tolerance = 0.0;
   o.sampling = Sampling::dense;
   const Result<3> dense = reconstruct<3>(S, o);
   o.sampling = Sampling::sparse;
@@ -79,16 +101,17 @@ double check_sparse_3(const Sections<3>& S, int resolution) {
   CHECK(c.different == 0);
   CHECK(c.wrong_side == 0);
   CHECK(sparse.timings.evaluate.points < dense.timings.evaluate.points);
+  check_same_shape(dense, sparse);
 
-  const TriangleMesh md = test::mesh_of(dense), ms = test::mesh_of(sparse);
-  REQUIRE(md.F.rows() > 0);
-  REQUIRE(ms.F.rows() > 0);
-  CHECK(test::closed_oriented_manifold(ms));
-  CHECK(components(ms) == components(md));
-  Box<3> box;
-  for (int i = 0; i < md.V.rows(); ++i) box.extend(md.V.row(i).transpose());
-  const Metrics3 m = metrics_3(md, ms, [](const std::string&) {});
-  CHECK(m.hausdorff * box.diagonal().norm() < 0.25 * dense.grid.spacing);
+  o.far_field_tolerance = Options().far_field_tolerance;
+  const Result<3> fast = reconstruct<3>(S, o);
+  const Comparison f = compare_fields<3>(dense.grid, fast.grid);
+  const double diagonal = dense.domain.diagonal().norm();
+  MESSAGE("far-field tolerance " << o.far_field_tolerance << ": max |F - exact| = " << f.worst / diagonal
+                                 << " diagonals, pairs " << fast.timings.evaluate.pairs << " (exact sparse "
+                                 << sparse.timings.evaluate.pairs << ")");
+  CHECK(f.worst <= far_field_error * diagonal);
+  check_same_shape(dense, fast);
   return double(sparse.timings.evaluate.points) / double(dense.grid.count());
 }
 
@@ -142,6 +165,7 @@ TEST_CASE("sparse sampling keeps a contour much smaller than a grid spacing") {
   S.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>(0, -0.05, 0), Vec<3>::UnitY()));
   Options o;
   o.resolution = 41;
+  o.far_field_tolerance = 0.0;
   o.warning = [](const std::string&) {};   // the tiny contour's warning
   o.sampling = Sampling::dense;
   const Result<3> dense = reconstruct<3>(S, o);

@@ -35,7 +35,8 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBat
     const CellBoundary<D>& cell = cells[batch.cell];
     thread_local Eigen::VectorXd lambda;
     for (std::int64_t i = task.begin; i < task.end; ++i)
-      batch.values[i] = hermite_mvc<D>(cell, grid.point(batch.points[i]), options.interpolation, eps, lambda);
+      batch.values[i] = hermite_mvc<D>(cell, grid.point(batch.points[i]), options.interpolation, eps, lambda,
+                                       options.far_field_tolerance);
     if (options.progress) {
       const std::int64_t d = done_pairs += (task.end - task.begin) * cell.F.rows();
       const int percent = int(100.0 * double(d) / double(std::max<std::int64_t>(1, stats.pairs)));

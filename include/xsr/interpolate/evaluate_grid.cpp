@@ -28,6 +28,7 @@ std::vector<CellBoundary<D>> cell_boundaries_with_field(const CellBoundaries<D>&
     for (std::size_t s = 0; s < B.cells[c].size(); ++s)
       for (int j = 0; j < D; ++j) cb.F(s, j) = local[B.cells[c][s][j]];
     for (int v : ids) local[v] = -1;
+    if constexpr (D == 3) cb.far = far_records(cb.V, cb.F);
   }
   return out;
 }

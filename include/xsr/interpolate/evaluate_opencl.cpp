@@ -226,6 +226,12 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
       cl::Buffer bF(dp->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(int) * nf * D, const_cast<int*>(c.F.data()));
       cl::Buffer bf(dp->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(double) * nv, const_cast<double*>(c.f.data()));
       cl::Buffer bG(dp->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(double) * nv * D, const_cast<double*>(c.G.data()));
+      // The far-field records (3D); without them (or in 2D) every simplex is exact, as on the CPU.
+      const bool has_far = D == 3 && c.far.size() == std::size_t(nf) * XSR_FAR_RECORD;
+      const double far_field = has_far ? options.far_field_tolerance : 0.0;
+      static double none = 0.0;
+      cl::Buffer bR(dp->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                    sizeof(double) * (has_far ? c.far.size() : 1), has_far ? const_cast<double*>(c.far.data()) : &none);
 
       // Points per launch: scratch of #V * P doubles within the budget.
       const std::int64_t n = std::int64_t(batch.points.size());
@@ -253,13 +259,15 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
         kernel.setArg(3, nf);
         kernel.setArg(4, bf);
         kernel.setArg(5, bG);
-        kernel.setArg(6, bX);
-        kernel.setArg(7, P);
-        kernel.setArg(8, eps);
-        kernel.setArg(9, int(options.interpolation == Interpolation::linear));
-        kernel.setArg(10, int(dp->point_major));
-        kernel.setArg(11, scratch);
-        kernel.setArg(12, bOut);
+        kernel.setArg(6, bR);
+        kernel.setArg(7, bX);
+        kernel.setArg(8, P);
+        kernel.setArg(9, eps);
+        kernel.setArg(10, far_field);
+        kernel.setArg(11, int(options.interpolation == Interpolation::linear));
+        kernel.setArg(12, int(dp->point_major));
+        kernel.setArg(13, scratch);
+        kernel.setArg(14, bOut);
         // Work groups of 64 where the kernel allows it (PoCL's own choice was slower here).
         const std::size_t global = (std::size_t(P) + dp->local - 1) / dp->local * dp->local;
         dp->queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(global),

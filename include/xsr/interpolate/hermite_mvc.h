@@ -15,7 +15,9 @@ struct CellBoundary {
   BoundarySimplices<D> F;    // #F by D boundary simplices, outward oriented
   Eigen::VectorXd f;         // #V values
   BoundaryVertices<D> G;     // #V by D gradients
+  std::vector<double> far;   // 3D: F's far-field records (far_records); empty: every simplex exact
 };
+
 
 // F(x) from coordinates lambda (#V) of x. Affine functions are reproduced exactly.
 template <int D>
@@ -32,11 +34,13 @@ double interpolate_from_coordinates(const CellBoundary<D>& c, const Vec<D>& x,
   return den > 0.0 ? num / den : lambda.dot(c.f);
 }
 
-// F(x) for one point; NaN if x has no coordinates.
+// F(x) for one point; NaN if x has no coordinates. far_field as in mean_value_coordinates.
 template <int D>
 double hermite_mvc(const CellBoundary<D>& c, const Vec<D>& x, Interpolation how, double eps,
-                   Eigen::VectorXd& scratch) {
-  if (!mean_value_coordinates<D>(c.V, c.F, x, scratch, eps)) return std::nan("");
+                   Eigen::VectorXd& scratch, double far_field = 0.0) {
+  const bool has_far = D == 3 && c.far.size() == std::size_t(c.F.rows()) * XSR_FAR_RECORD;
+  if (!mean_value_coordinates<D>(c.V, c.F, x, scratch, eps, far_field, has_far ? c.far.data() : nullptr))
+    return std::nan("");
   return interpolate_from_coordinates<D>(c, x, scratch, how);
 }
 

@@ -17,10 +17,12 @@
 #define XSR_FN inline
 #define XSR_PRIVATE __private
 #define XSR_CONSTANT __constant
+#define XSR_GLOBAL __global
 #else
 #define XSR_FN inline
 #define XSR_PRIVATE
 #define XSR_CONSTANT static const
+#define XSR_GLOBAL
 #endif
 
 #define XSR_ACCUMULATE 0
@@ -127,7 +129,82 @@ XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, 
   return XSR_ACCUMULATE;
 }
 
-/* Langer & Seidel's lift G of a coordinate: G(0) = 0, G(1) = 1, G'(0) = G'(1) = 0. */
-XSR_FN double xsr_hermite_lift(double t) { return 0.5 * (1.0 - cos(XSR_PI * t)); }
+/* The far field of a triangle (docs/performance.md). Mean value weights are surface integrals,
+ *   w_i(x) = 2 * integral over T of phi_i(y) h / |y - x|^4 dA,   h = n . (y - x),
+ * (phi_i: the hat function of vertex i, n: the unit normal; h is constant on T, and
+ * h A = det(s0, s1, s2) / 2). Away from x the integrand is smooth on T and a quadrature rule
+ * replaces the exact formula: with r the distance from x to T's centroid and d T's diameter,
+ *   d < theta r / 2:  the edge-midpoint rule (3 points, exact for quadratics);
+ *   d < theta r:      the 7-point rule exact for quintics (Dunavant's degree-5 rule);
+ * otherwise the exact formula. Measured on random triangles: the
+ * 3-point rule is within 14 % (mean 3.5 %) of the exact weight at d = r / 2, the 7-point rule
+ * within 7 % (mean 0.2 %) at d = r; a far triangle's weight is a small part of the sum, so the
+ * field moves far less (docs/performance.md). theta = 0 sums every triangle exactly. */
+XSR_CONSTANT double xsr_rule7[7][4] = {
+    {0.225, 1.0 / 3, 1.0 / 3, 1.0 / 3},
+    {0.13239415278850618, 0.059715871789769820, 0.47014206410511509, 0.47014206410511509},
+    {0.13239415278850618, 0.47014206410511509, 0.059715871789769820, 0.47014206410511509},
+    {0.13239415278850618, 0.47014206410511509, 0.47014206410511509, 0.059715871789769820},
+    {0.12593918054482715, 0.79742698535308732, 0.10128650732345634, 0.10128650732345634},
+    {0.12593918054482715, 0.10128650732345634, 0.79742698535308732, 0.10128650732345634},
+    {0.12593918054482715, 0.10128650732345634, 0.10128650732345634, 0.79742698535308732}};
+
+/* Which rule a triangle takes: 1 the midpoint rule, 2 the 7-point rule, 0 the exact formula,
+ * from its centroid c and squared diameter d2 (r = |c - x|). */
+XSR_FN int xsr_far_tier(double cx, double cy, double cz, double d2, double theta) {
+  if (!(theta > 0.0)) return 0;
+  const double t2 = theta * theta * (cx * cx + cy * cy + cz * cz);
+  return 4.0 * d2 < t2 ? 1 : d2 < t2 ? 2 : 0;
+}
+
+/* The 7-point rule from s (see above): w_i = 2 h A sum_q omega_q beta_qi K(y_q), 2 h A = det. */
+XSR_FN void xsr_far_rule7(const XSR_PRIVATE double* s, XSR_PRIVATE double* w) {
+  const double det = s[0] * (s[4] * s[8] - s[5] * s[7]) - s[1] * (s[3] * s[8] - s[5] * s[6]) +
+                     s[2] * (s[3] * s[7] - s[4] * s[6]);
+  int q;
+  w[0] = 0.0; w[1] = 0.0; w[2] = 0.0;
+  for (q = 0; q < 7; ++q) {
+    const double b0 = xsr_rule7[q][1], b1 = xsr_rule7[q][2], b2 = xsr_rule7[q][3];
+    const double yx = b0 * s[0] + b1 * s[3] + b2 * s[6], yy = b0 * s[1] + b1 * s[4] + b2 * s[7],
+                 yz = b0 * s[2] + b1 * s[5] + b2 * s[8];
+    const double r2 = yx * yx + yy * yy + yz * yz;
+    const double k = xsr_rule7[q][0] * det / (r2 * r2);
+    w[0] += k * b0; w[1] += k * b1; w[2] += k * b2;
+  }
+}
+
+/* A triangle's far-field record, XSR_FAR_RECORD doubles, so that the far test and the midpoint
+ * rule need neither its vertices nor any square root: centroid (3), squared diameter, the edge
+ * midpoints m01, m12, m20 (9), a = (area vector) / 3 (3) and a . v0. Then h A / 3 =
+ * a . v0 - a . x, and w_i = (h A / 3) (K(m_ij) + K(m_ik)). */
+#define XSR_FAR_RECORD 17
+
+/* Tier 1 from the record (x: the point). */
+XSR_FN void xsr_far_midpoint(const XSR_GLOBAL double* r, double x0, double x1, double x2, XSR_PRIVATE double* w) {
+  double k[3];
+  int i;
+  for (i = 0; i < 3; ++i) {
+    const double mx = r[4 + 3 * i] - x0, my = r[5 + 3 * i] - x1, mz = r[6 + 3 * i] - x2;
+    const double m2 = mx * mx + my * my + mz * mz;
+    k[i] = 1.0 / (m2 * m2);
+  }
+  const double c = r[16] - (r[13] * x0 + r[14] * x1 + r[15] * x2);
+  w[0] = c * (k[0] + k[2]);
+  w[1] = c * (k[0] + k[1]);
+  w[2] = c * (k[1] + k[2]);
+}
+
+/* G(t) = (1 - cos(pi t)) / 2 = sin^2(pi t / 2). Most coordinates are small (far vertices): there
+ * sin z, z = pi t / 2 <= pi / 16, is its series to z^11 (relative error below 1e-18), which is
+ * cheaper than cos and free of the cancellation in 1 - cos. */
+XSR_FN double xsr_hermite_lift(double t) {
+  if (t < 0.125 && t > -0.125) {
+    const double z = 0.5 * XSR_PI * t, z2 = z * z;
+    const double sn =
+        z * (1.0 - z2 / 6.0 * (1.0 - z2 / 20.0 * (1.0 - z2 / 42.0 * (1.0 - z2 / 72.0 * (1.0 - z2 / 110.0)))));
+    return sn * sn;
+  }
+  return 0.5 * (1.0 - cos(XSR_PI * t));
+}
 
 #endif

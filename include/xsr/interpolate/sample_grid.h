@@ -27,7 +27,7 @@
 
 namespace xsr {
 
-constexpr double sampling_lipschitz_factor = 2.0;
+constexpr double sampling_lipschitz_factor = 1.5;
 
 // Fills `grid` (made by make_grid) with the field of `cells` (each cell's boundary and data,
 // partition's cells in order): every sample (Sampling::dense) or the samples near the zero set
