@@ -10,12 +10,21 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# The library needs Eigen, CGAL, Boost and nlohmann-json; everything else is optional.
+# The library needs Eigen, CGAL, Boost, nlohmann-json and Clipper (polyclipping); everything
+# else is optional.
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(Boost REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_path(POLYCLIPPING_INCLUDE_DIR polyclipping/clipper.hpp)
+find_library(POLYCLIPPING_LIBRARY polyclipping)
+if(NOT POLYCLIPPING_INCLUDE_DIR OR NOT POLYCLIPPING_LIBRARY)
+  message(FATAL_ERROR "Clipper (polyclipping) not found: install libpolyclipping-dev (.ci/install-deps)")
+endif()
+add_library(polyclipping::polyclipping UNKNOWN IMPORTED)
+set_target_properties(polyclipping::polyclipping PROPERTIES IMPORTED_LOCATION ${POLYCLIPPING_LIBRARY}
+                      INTERFACE_INCLUDE_DIRECTORIES ${POLYCLIPPING_INCLUDE_DIR})
 find_package(OpenCL QUIET)
 find_package(CLI11 QUIET)
 find_package(doctest QUIET)
@@ -58,7 +67,7 @@ set_target_properties(xsr PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME xs
 target_include_directories(xsr PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(xsr PUBLIC Eigen3::Eigen Boost::boost Threads::Threads
-                          PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json)
+                          PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json polyclipping::polyclipping)
 if(XSR_WITH_OPENCL)
   target_link_libraries(xsr PRIVATE OpenCL::OpenCL)
   target_compile_definitions(xsr PRIVATE XSR_WITH_OPENCL CL_HPP_TARGET_OPENCL_VERSION=120

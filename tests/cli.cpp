@@ -156,6 +156,20 @@ TEST_CASE("2D bad input: exit 2 with file, section and problem") {
       {"--random", "at most 10000"});
 }
 
+TEST_CASE("3D contours that cross themselves or each other are repaired with a warning naming them") {
+  const std::string out = (scratch() / "repaired.off").string();
+  auto rec = [&](const std::string& file) { return "reconstruct " + file + " -o " + out + " --quiet --resolution 16"; };
+  Run r = xsr(rec(write("bowtie.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,1,0.5],[1,0,0.5],[0,1,0.5]]]})"))));
+  CHECK(r.status == 0);
+  CHECK(r.err.find("bowtie.json: section 1, contour 0 crosses or touches itself") != std::string::npos);
+  CHECK(r.err.find("the area changed by") != std::string::npos);
+  r = xsr(rec(write("cross.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [)" + square(0.5, 0.5) +
+                                                ", [[0,0,0.5],[1,0,0.5],[1,0.2,0.5],[0,0.2,0.5]]]}"))));
+  CHECK(r.status == 0);
+  CHECK(r.err.find("cross.json: section 1, contours 0 and 1 cross or touch") != std::string::npos);
+  CHECK(fs::file_size(out) > 100);
+}
+
 TEST_CASE("3D bad input: exit 2 with file, section and problem") {
   const std::string out = (scratch() / "o.off").string();
   auto rec = [&](const std::string& file) { return "reconstruct " + file + " -o " + out + " --quiet --resolution 16"; };
@@ -163,11 +177,9 @@ TEST_CASE("3D bad input: exit 2 with file, section and problem") {
       {"offplane.json", "section 1", "off the plane"});
   bad(rec(write("few.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,0,0.5],[0,0,0.5]]]})"))),
       {"few.json", "section 1", "fewer than 3"});
-  bad(rec(write("bowtie.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,1,0.5],[1,0,0.5],[0,1,0.5]]]})"))),
-      {"bowtie.json", "section 1", "intersect"});
-  bad(rec(write("cross.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [)" + square(0.5, 0.5) +
-                                          ", [[0,0,0.5],[1,0,0.5],[1,0.2,0.5],[0,0.2,0.5]]]}"))),
-      {"cross.json", "section 1", "cross"});
+  // a contour that crosses itself and encloses nothing: it cannot be repaired (see the repairs below)
+  bad(rec(write("line.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,0,0.5],[0.5,0,0.5]]]})"))),
+      {"line.json", "section 1, contour 0", "crosses itself", "cannot be repaired"});
   bad(rec(write("dup3.json", sections_3d(R"({"origin": [0,0,0], "normal": [0,0,-3], "contours": []})"))),
       {"dup3.json", "sections 0 and 1"});
   bad(rec(write("zero3.json", sections_3d(R"({"origin": [0,0,0], "normal": [0,0,0], "contours": []})"))),

@@ -28,7 +28,7 @@ if command -v flock > /dev/null; then LOCK=(flock /tmp/xsr-build.lock); fi
 SAN=(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 FLAGS=(-std=c++17 -O1 -g -Iinclude -I/usr/include/eigen3 -DCGAL_DISABLE_ROUNDING_MATH_CHECK
        -Wno-unused-command-line-argument)
-LIBS=(-lgmp -lmpfr -lpthread)
+LIBS=(-lgmp -lmpfr -lpolyclipping -lpthread)
 
 # The library: every source under include/xsr/ (the folders by stage) but the OpenCL evaluator;
 # XSR_WITH_OPENCL stays undefined, so the library's own stub refuses the opencl backend and no

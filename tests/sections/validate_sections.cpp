@@ -1,10 +1,15 @@
 #include <doctest/doctest.h>
 
+#include <xsr/xsr.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <regex>
 #include <string>
 #include <vector>
+#include "analytic_sections.h"
+#include "mesh_checks.h"
 #include "xsr/core/error.h"
 #include "xsr/sections/validate_sections.h"
 
@@ -12,8 +17,9 @@ using namespace xsr;
 
 namespace {
 
+// The message of the InputError validate_sections throws on (a copy of) s, "" if none.
 template <int D>
-std::string problem(const Sections<D>& s, const Options& o = {}, const WarningCallback& warn = print_warning) {
+std::string problem(Sections<D> s, const Options& o = {}, const WarningCallback& warn = print_warning) {
   try {
     validate_sections(s, "input.json", o, warn);
   } catch (const InputError& e) {
@@ -226,18 +232,31 @@ TEST_CASE("validate_sections: 3D contour with fewer than 3 distinct points") {
   CHECK(has(m, "fewer than 3 distinct points"));
 }
 
-TEST_CASE("validate_sections: self-intersecting 3D contour") {
+// Crossing contours are resolved to their even-odd region by repair_contours
+// (tests/sections/repair_contours.cpp); here: validate_sections finds every kind of meeting, warns
+// with the place, and leaves contours that pass every check.
+TEST_CASE("validate_sections: self-intersecting 3D contours are repaired with a warning naming them") {
+  const auto repaired = [](Sections<3> s, std::vector<std::string>& warnings) {
+    warnings.clear();
+    validate_sections(s, "input.json", {}, [&](const std::string& w) { warnings.push_back(w); });
+    return s;
+  };
+  std::vector<std::string> w;
   Sections<3> s = good_3d();
   s.sections[1].contours.push_back(ring({{0, 0, 5}, {1, 1, 5}, {1, 0, 5}, {0, 1, 5}}));   // a bow tie
-  std::string m = problem(s);
-  CHECK(has(m, "section 1, contour 0"));
-  CHECK(has(m, "intersects itself"));
-  // Folding back along a line: adjacent edges that overlap.
+  Sections<3> r = repaired(s, w);
+  REQUIRE(w.size() == 1);
+  CHECK(has(w[0], "input.json: section 1, contour 0 crosses or touches itself (edges from points 0 and 2)"));
+  CHECK(r.sections[1].contours.size() == 2);   // its two triangles
+  CHECK(problem(r, {}, [](const std::string& m) { FAIL(m); }) == "");   // the repair passes again, silently
+  // Folding back along a line: adjacent edges that overlap; what is left is a triangle.
   s = good_3d();
   s.sections[1].contours.push_back(ring({{0, 0, 5}, {2, 0, 5}, {1, 0, 5}, {1, 1, 5}}));
-  m = problem(s);
-  CHECK(has(m, "section 1, contour 0"));
-  CHECK(has(m, "intersects itself"));
+  r = repaired(s, w);
+  REQUIRE(w.size() == 1);
+  CHECK(has(w[0], "section 1, contour 0 crosses or touches itself"));
+  REQUIRE(r.sections[1].contours.size() == 1);
+  CHECK(r.sections[1].contours[0].rows() == 3);
   // A long contour crossing itself once, far from the start (the candidate grid must find it).
   s = good_3d();
   std::vector<Vec<3>> pts;
@@ -250,21 +269,32 @@ TEST_CASE("validate_sections: self-intersecting 3D contour") {
   CHECK(problem(s) == "");
   std::swap(pts[700], pts[1300]);
   s.sections[1].contours[0] = ring(pts);
-  m = problem(s);
-  CHECK(has(m, "section 1, contour 0"));
-  CHECK(has(m, "intersects itself"));
+  r = repaired(s, w);
+  REQUIRE(w.size() == 1);
+  CHECK(has(w[0], "section 1, contour 0 crosses or touches itself (edges from points "));
+  CHECK(problem(r, {}, [](const std::string& m) { FAIL(m); }) == "");
 }
 
-TEST_CASE("validate_sections: two contours of one section cross or touch") {
+TEST_CASE("validate_sections: two contours of one section that cross or touch are repaired with a warning") {
+  std::vector<std::string> w;
+  const auto warn = [&](const std::string& m) { w.push_back(m); };
   Sections<3> s = good_3d();
   s.sections[0].contours.push_back(square(1, 1, 0.3, 0));   // crosses the outer square's corner
-  std::string m = problem(s);
-  CHECK(has(m, "input.json: section 0"));
-  CHECK(has(m, "contours 0 and 3 cross"));
+  validate_sections(s, "input.json", {}, warn);
+  REQUIRE(w.size() == 1);
+  CHECK(has(w[0], "input.json: section 0, contours 0 and 3 cross or touch: resolved to the even-odd region"));
+  CHECK(has(w[0], "2 simple contour(s) (now contours 0 to 1)"));   // the two pieces, cut apart where they touched
+  // the other contours (the hole and the island) stay as they were, after them
+  REQUIRE(s.sections[0].contours.size() == 4);
+  CHECK(s.sections[0].contours[2] == good_3d().sections[0].contours[1]);
+  CHECK(s.sections[0].contours[3] == good_3d().sections[0].contours[2]);
+  w.clear();
   s = good_3d();
   s.sections[0].contours.push_back(ring({{1, 0, 0}, {1.5, -0.5, 0}, {1.5, 0.5, 0}}));   // touches at a point
-  m = problem(s);
-  CHECK(has(m, "contours 0 and 3 cross or touch"));
+  validate_sections(s, "input.json", {}, warn);
+  REQUIRE(w.size() == 1);
+  CHECK(has(w[0], "section 0, contours 0 and 3 cross or touch"));
+  CHECK(s.sections[0].contours.size() == 4);   // the square and the triangle, now apart
 }
 
 TEST_CASE("validate_sections: duplicate hyperplanes") {
@@ -343,5 +373,85 @@ TEST_CASE("merge_duplicate_sections: planes 1e-9 rad apart with equal contours m
     CHECK(m.find("g.json") != std::string::npos);
     CHECK(m.find("sections 0 and 1") != std::string::npos);
     CHECK(m.find("contours differ") != std::string::npos);
+  }
+}
+
+// The same circle of the unit sphere on the plane z = 0.1, sampled at other points, on a plane
+// 1e-9 rad from it: the same curves, not the same points. Merged with a warning, then
+// reconstructed. The sections of the unit sphere otherwise: the plane z = 0.1 and two more.
+namespace {
+Sections<3> sphere_with_tilted_copy(int copy_points, double copy_radius) {
+  Sections<3> S;
+  S.sections = {test::sphere_section(Vec<3>::Zero(), 1, Vec<3>(0, 0, 0.1), Vec<3>::UnitZ(), 64),
+                test::sphere_section(Vec<3>::Zero(), 1, Vec<3>(0.05, 0, 0), Vec<3>::UnitX(), 48),
+                test::sphere_section(Vec<3>::Zero(), 1, Vec<3>(0, -0.1, 0), Vec<3>::UnitY(), 48)};
+  const Vec<3> tilted = Eigen::AngleAxisd(1e-9, Vec<3>::UnitX()) * Vec<3>::UnitZ();
+  S.sections.push_back(test::sphere_section(Vec<3>::Zero(), copy_radius, Vec<3>(0, 0, 0.1), tilted, copy_points));
+  S.source = "copies.json";
+  return S;
+}
+}  // namespace
+
+TEST_CASE("merge_duplicate_sections: planes 1e-9 rad apart, the same circle sampled at other points, merge") {
+  Sections<3> S = sphere_with_tilted_copy(40, 1.0);   // 40 points against 64: few in common
+  std::vector<std::string> warnings;
+  CHECK(merge_duplicate_sections<3>(S, S.source, {}, [&](const std::string& m) { warnings.push_back(m); }) == 1);
+  REQUIRE(S.sections.size() == 3);
+  CHECK(S.sections[0].contours[0].rows() == 64);   // the first one is kept
+  REQUIRE(warnings.size() == 1);
+  const std::string& w = warnings[0];
+  CHECK(w.find("copies.json: sections 0 and 3 lie on the same plane and their contours describe the same curves") !=
+        std::string::npos);
+  CHECK(w.find("section 0 kept") != std::string::npos);
+  // the largest gap: the sagitta of the 40-gon's chords, r (1 - cos(pi / 40)), r = sqrt(0.99)
+  std::smatch m;
+  REQUIRE(std::regex_search(w, m, std::regex("the largest gap between them is ([0-9.eE+-]+)")));
+  CHECK(std::stod(m[1]) == doctest::Approx(std::sqrt(0.99) * (1 - std::cos(M_PI / 40))).epsilon(0.01));
+  CHECK_NOTHROW(validate_sections<3>(S, S.source));
+  // the copy in the other direction and from another start: the same curves, the same gap
+  Sections<3> T = sphere_with_tilted_copy(40, 1.0);
+  const Points<3> c = T.sections[3].contours[0];
+  for (Eigen::Index i = 0; i < c.rows(); ++i) T.sections[3].contours[0].row(i) = c.row((c.rows() + 7 - i) % c.rows());
+  warnings.clear();
+  CHECK(merge_duplicate_sections<3>(T, T.source, {}, [&](const std::string& m) { warnings.push_back(m); }) == 1);
+  REQUIRE(warnings.size() == 1);
+  std::smatch m2;
+  REQUIRE(std::regex_search(warnings[0], m2, std::regex("the largest gap between them is ([0-9.eE+-]+)")));
+  CHECK(m2[1].str() == m[1].str());
+
+  Options o;
+  o.resolution = 32;
+  const Result<3> r = reconstruct<3>(sphere_with_tilted_copy(40, 1.0), o);
+  CHECK(test::count_containing(r.warnings, "describe the same curves") == 1);
+  CHECK(test::closed_oriented_manifold(test::mesh_of(r)));
+  CHECK(test::mesh_volume(test::mesh_of(r)) > 0);
+}
+
+TEST_CASE("merge_duplicate_sections: nearly coincident planes whose contours truly differ are an error with the gap") {
+  // the copy's circle is 0.8 of the other: 0.2 × 0.995 apart everywhere
+  Sections<3> S = sphere_with_tilted_copy(40, std::sqrt(0.8 * 0.8 * 0.99 + 0.01));
+  try {
+    merge_duplicate_sections<3>(S, S.source);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.file == "copies.json");
+    CHECK(e.where == "sections 0 and 3");
+    const std::string m = e.what();
+    CHECK(m.find("lie on the same plane but their contours differ") != std::string::npos);
+    std::smatch g;
+    REQUIRE(std::regex_search(m, g, std::regex("the largest gap between them is ([0-9.eE+-]+)")));
+    CHECK(std::stod(g[1]) == doctest::Approx(0.2 * std::sqrt(0.99)).epsilon(0.03));
+    CHECK(m.find("a quarter of the face-mesh spacing") != std::string::npos);
+  }
+  // as many contours matter: the same circle plus a small island on the copy
+  S = sphere_with_tilted_copy(40, 1.0);
+  S.sections[3].contours.push_back(S.sections[3].contours[0] * 0.01);
+  S.sections[3].contours.back().col(2).setConstant(0.1);
+  try {
+    merge_duplicate_sections<3>(S, S.source);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.where == "sections 0 and 3");
+    CHECK(std::string(e.what()).find("1 against 2 contours") != std::string::npos);
   }
 }

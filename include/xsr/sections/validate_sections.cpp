@@ -1,18 +1,18 @@
 #include "xsr/sections/validate_sections.h"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/intersections.h>
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <utility>
 #include "xsr/core/error.h"
 #include "xsr/core/planar.h"
+#include "xsr/partition/cell_boundaries.h"
+#include "xsr/sections/contour_crossings.h"
+#include "xsr/sections/repair_contours.h"
 
 namespace xsr {
 namespace {
-
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 std::string sec(std::size_t k) { return "section " + std::to_string(k); }
 std::string con(std::size_t k, std::size_t c) { return sec(k) + ", contour " + std::to_string(c); }
@@ -102,23 +102,21 @@ void check_section(const Section<2>& S, std::size_t k, const std::string& file, 
   }
 }
 
-// One edge of a contour in the plane's 2D frame.
-struct Edge {
-  std::size_t contour;
-  std::size_t index;   // position in the contour's de-duplicated ring
-  K::Segment_2 seg;
-  int x0, y0, x1, y1;  // cells covered by its bounding box
+// A section's contours in its plane's 2D frame, each without consecutive points closer than
+// tol, and for each ring point the contour row it comes from. Checks that every point lies on
+// the plane and that every contour keeps at least 3 distinct points.
+struct PlaneRings {
+  std::vector<Points<2>> rings;
+  std::vector<std::vector<Eigen::Index>> source;
 };
-
-// Rings on one plane: on the plane, >= 3 distinct points, simple, mutually disjoint.
-void check_section(const Section<3>& S, std::size_t k, const std::string& file, double tol, std::size_t& repeats,
-                   std::string& first_repeat) {
+PlaneRings plane_rings(const Section<3>& S, std::size_t k, const std::string& file, double tol, std::size_t& repeats,
+                       std::string& first_repeat) {
   const Vec<3> n = S.normal.normalized();
   Vec<3> u, v;
   plane_frame(n, u, v);
-
-  std::vector<std::vector<K::Point_2>> rings(S.contours.size());
-  std::vector<std::vector<Eigen::Index>> source(S.contours.size());   // ring point -> contour row
+  PlaneRings R;
+  R.rings.resize(S.contours.size());
+  R.source.resize(S.contours.size());
   for (std::size_t c = 0; c < S.contours.size(); ++c) {
     const Points<3>& P = S.contours[c];
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
@@ -135,76 +133,86 @@ void check_section(const Section<3>& S, std::size_t k, const std::string& file, 
     if (Eigen::Index(keep.size()) < P.rows()) {
       if (repeats++ == 0) first_repeat = con(k, c);
     }
-    for (Eigen::Index i : keep) {
-      const Vec<3> p = P.row(i).transpose();
-      rings[c].emplace_back(p.dot(u), p.dot(v));
+    R.rings[c].resize(Eigen::Index(keep.size()), 2);
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      const Vec<3> p = P.row(keep[i]).transpose();
+      R.rings[c].row(Eigen::Index(i)) << p.dot(u), p.dot(v);
     }
-    source[c] = std::move(keep);
+    R.source[c] = std::move(keep);
+  }
+  return R;
+}
+
+// Contours on one plane: on the plane, >= 3 distinct points, each simple and all mutually
+// disjoint. Contours that cross or touch (themselves or each other) are resolved to their
+// even-odd region by repair_contours, with a warning for each group resolved together.
+void check_section(Section<3>& S, std::size_t k, const std::string& file, double tol, std::size_t& repeats,
+                   std::string& first_repeat, const WarningCallback& warn) {
+  const PlaneRings R = plane_rings(S, k, file, tol, repeats, first_repeat);
+  const std::vector<ContourCrossing> meets = contour_crossings(R.rings, true);
+  if (meets.empty()) return;
+
+  // Groups: the contours that meet, joined transitively (union-find); the first place where each
+  // contour meets itself, for the warning.
+  const std::size_t C = S.contours.size();
+  std::vector<std::size_t> parent(C);
+  for (std::size_t c = 0; c < C; ++c) parent[c] = c;
+  const auto root = [&](std::size_t c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  std::vector<char> involved(C, 0);
+  std::vector<std::string> self(C);
+  for (const ContourCrossing& m : meets) {
+    involved[m.ring_a] = involved[m.ring_b] = 1;
+    if (m.ring_a == m.ring_b) {
+      if (self[m.ring_a].empty())
+        self[m.ring_a] = "edges from points " + std::to_string(R.source[m.ring_a][m.edge_a]) + " and " +
+                         std::to_string(R.source[m.ring_a][m.edge_b]);
+    } else {
+      parent[root(m.ring_a)] = root(m.ring_b);
+    }
+  }
+  std::vector<std::vector<std::size_t>> groups;
+  std::vector<std::size_t> group_at(C, C);
+  for (std::size_t c = 0; c < C; ++c) {
+    if (!involved[c]) continue;
+    const std::size_t r = root(c);
+    if (group_at[r] == C) {
+      group_at[r] = groups.size();
+      groups.emplace_back();
+    }
+    groups[group_at[r]].push_back(c);
   }
 
-  // Candidate edge pairs from a uniform grid over the section, each pair tested once: in the
-  // first cell (lowest x, then y) that both edges' boxes cover.
-  std::vector<Edge> edges;
-  CGAL::Bbox_2 box;
-  for (const auto& r : rings)
-    for (const auto& p : r) box += p.bbox();
-  std::size_t total = 0;
-  for (const auto& r : rings) total += r.size();
-  if (total == 0) return;
-  const int G = std::clamp(int(std::sqrt(double(total))), 1, 256);
-  const double w = std::max(box.xmax() - box.xmin(), 1e-300), h = std::max(box.ymax() - box.ymin(), 1e-300);
-  auto cell = [&](double x, double lo, double ext) { return std::clamp(int((x - lo) / ext * G), 0, G - 1); };
-  for (std::size_t c = 0; c < rings.size(); ++c) {
-    const auto& r = rings[c];
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      K::Segment_2 s(r[i], r[(i + 1) % r.size()]);
-      const auto b = s.bbox();
-      edges.push_back({c, i, s, cell(b.xmin(), box.xmin(), w), cell(b.ymin(), box.ymin(), h),
-                       cell(b.xmax(), box.xmin(), w), cell(b.ymax(), box.ymin(), h)});
+  const std::vector<ContourRepair> repairs = repair_contours(S, groups, tol, file, k);
+  for (const ContourRepair& rep : repairs) {
+    std::ostringstream m;
+    if (!file.empty()) m << file << ": ";
+    m << sec(k) << ", ";
+    if (rep.contours.size() == 1) {
+      m << "contour " << rep.contours[0] << " crosses or touches itself (" << self[rep.contours[0]] << ")";
+    } else {
+      m << "contours ";
+      for (std::size_t i = 0; i < rep.contours.size(); ++i)
+        m << (i == 0 ? "" : i + 1 == rep.contours.size() ? " and " : ", ") << rep.contours[i];
+      m << " cross or touch";
+      for (std::size_t c : rep.contours)
+        if (!self[c].empty()) m << " (contour " << c << " also itself: " << self[c] << ")";
     }
+    m << ": resolved to the even-odd region, " << rep.count << " simple contour(s) (now contour"
+      << (rep.count == 1 ? " " + std::to_string(rep.first)
+                         : "s " + std::to_string(rep.first) + " to " + std::to_string(rep.first + rep.count - 1))
+      << "); area " << fmt(rep.area) << ", the area changed by " << fmt(rep.changed) << " (a fraction "
+      << fmt(rep.changed / rep.area) << ")";
+    warn(m.str());
   }
-  std::vector<std::vector<std::size_t>> grid(std::size_t(G) * G);
-  for (std::size_t e = 0; e < edges.size(); ++e)
-    for (int y = edges[e].y0; y <= edges[e].y1; ++y)
-      for (int x = edges[e].x0; x <= edges[e].x1; ++x) grid[std::size_t(y) * G + x].push_back(e);
-
-  for (int y = 0; y < G; ++y)
-    for (int x = 0; x < G; ++x) {
-      const auto& in = grid[std::size_t(y) * G + x];
-      for (std::size_t ia = 0; ia < in.size(); ++ia)
-        for (std::size_t ib = ia + 1; ib < in.size(); ++ib) {
-          const Edge& a = edges[in[ia]];
-          const Edge& b = edges[in[ib]];
-          if (std::max(a.x0, b.x0) != x || std::max(a.y0, b.y0) != y) continue;
-          if (a.contour != b.contour) {
-            if (CGAL::do_intersect(a.seg, b.seg))
-              throw InputError(file, sec(k), "contours " + std::to_string(std::min(a.contour, b.contour)) + " and " +
-                                                 std::to_string(std::max(a.contour, b.contour)) + " cross or touch");
-            continue;
-          }
-          const auto& r = rings[a.contour];
-          const std::size_t m = r.size();
-          // Edges sharing a vertex meet there; they overlap only if they fold back on a line.
-          bool bad;
-          if ((a.index + 1) % m == b.index || (b.index + 1) % m == a.index) {
-            const Edge& first = (a.index + 1) % m == b.index ? a : b;
-            const Edge& second = &first == &a ? b : a;
-            const auto& p = first.seg.source();
-            const auto& q = first.seg.target();
-            const auto& s = second.seg.target();
-            bad = CGAL::collinear(p, q, s) && (q - p) * (s - q) < 0;
-          } else {
-            bad = CGAL::do_intersect(a.seg, b.seg);
-          }
-          if (bad) {
-            const auto& src = source[a.contour];
-            throw InputError(file, con(k, a.contour),
-                             "the contour intersects itself (edges starting at points " +
-                                 std::to_string(src[std::min(a.index, b.index)]) + " and " +
-                                 std::to_string(src[std::max(a.index, b.index)]) + ")");
-          }
-        }
-    }
+  // repair_contours checked its result the way these checks read it; nothing unchecked goes on.
+  std::size_t again = 0;
+  std::string unused;
+  const PlaneRings after = plane_rings(S, k, file, tol, again, unused);
+  if (!contour_crossings(after.rings, true, 1).empty())
+    throw InputError(file, sec(k), "its crossing contours could not be resolved into contours that do not meet");
 }
 
 }  // namespace
@@ -225,34 +233,83 @@ bool same_hyperplane(const Section<D>& a, const Section<D>& b, const Box<D>& dom
   return true;
 }
 
-// Every point of each contour lies within tol of a point of the other one.
-template <int D>
-bool same_point_set(const Points<D>& p, const Points<D>& q, double tol) {
-  for (int i = 0; i < p.rows(); ++i) {
-    bool found = false;
-    for (int j = 0; j < q.rows() && !found; ++j) found = (p.row(i) - q.row(j)).norm() <= tol;
-    if (!found) return false;
-  }
-  return true;
-}
+namespace {
 
-// The same contours, in any order, starting point or direction.
+// The distance from p to the segment [a, b].
 template <int D>
-bool same_contours(const Section<D>& a, const Section<D>& b, double tol) {
-  if (a.contours.size() != b.contours.size()) return false;
-  std::vector<bool> used(b.contours.size(), false);
-  for (const auto& c : a.contours) {
-    bool found = false;
-    for (std::size_t j = 0; j < b.contours.size() && !found; ++j)
-      if (!used[j] && same_point_set<D>(c, b.contours[j], tol) && same_point_set<D>(b.contours[j], c, tol))
-        found = used[j] = true;
-    if (!found) return false;
-  }
-  return true;
+double point_segment_distance(const Vec<D>& p, const Vec<D>& a, const Vec<D>& b) {
+  const Vec<D> ab = b - a;
+  const double L = ab.squaredNorm();
+  const double t = L > 0.0 ? std::clamp((p - a).dot(ab) / L, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
 }
 
 template <int D>
-void validate_sections(const Sections<D>& s, const std::string& file, const Options& options, const WarningCallback& warn) {
+using Segments = std::vector<std::pair<Vec<D>, Vec<D>>>;
+
+// A section's contours as the segments of closed polylines (a 2D interval: its segment, twice).
+template <int D>
+Segments<D> contour_segments(const Section<D>& s) {
+  Segments<D> out;
+  for (const auto& c : s.contours)
+    for (Eigen::Index i = 0, m = c.rows(); i < m; ++i)
+      out.emplace_back(c.row(i).transpose(), c.row((i + 1) % m).transpose());
+  return out;
+}
+
+// The directed Hausdorff distance from the polylines A to the polylines B, point to segment: the
+// largest distance from a point of A to the nearest segment of B, over A's vertices and points
+// along its segments at most `step` apart, so that it is within step / 2 of the exact value (the
+// distance to B changes no faster than the point moves). A point nearer to B than the largest
+// distance so far cannot raise it, so the search over B stops there; it starts at the segment
+// nearest to the previous point, which is where a sampling of the same curve finds it.
+template <int D>
+double directed_hausdorff(const Segments<D>& A, const Segments<D>& B, double step) {
+  if (A.empty()) return 0.0;
+  if (B.empty()) return std::numeric_limits<double>::infinity();
+  double worst = 0.0;
+  std::size_t hint = 0;
+  for (const auto& [a, b] : A) {
+    const double pieces = std::ceil((b - a).norm() / step);
+    const long m = pieces >= 1.0 ? long(pieces) : 1L;   // step bounds the total, see below
+    for (long i = 0; i < m; ++i) {   // a up to b exclusive: b starts the ring's next segment
+      const Vec<D> p = a + (double(i) / double(m)) * (b - a);
+      double best = std::numeric_limits<double>::infinity();
+      const std::size_t start = hint;
+      for (std::size_t t = 0; t < B.size(); ++t) {
+        const std::size_t j = (start + t) % B.size();
+        const double d = point_segment_distance<D>(p, B[j].first, B[j].second);
+        if (d < best) {
+          best = d;
+          hint = j;
+          if (best <= worst) break;
+        }
+      }
+      worst = std::max(worst, best);
+    }
+  }
+  return worst;
+}
+
+// The symmetric Hausdorff distance between the contours of two sections, sampled at step
+// (raised so that neither side takes more than 200 000 points).
+template <int D>
+double contour_gap(const Section<D>& a, const Section<D>& b, double step) {
+  const Segments<D> A = contour_segments(a), B = contour_segments(b);
+  double length = 0.0;
+  for (const auto* S : {&A, &B}) {
+    double sum = 0.0;
+    for (const auto& [p, q] : *S) sum += (q - p).norm();
+    length = std::max(length, sum);
+  }
+  step = std::max({step, length / 2e5, std::numeric_limits<double>::min()});
+  return std::max(directed_hausdorff<D>(A, B, step), directed_hausdorff<D>(B, A, step));
+}
+
+}  // namespace
+
+template <int D>
+void validate_sections(Sections<D>& s, const std::string& file, const Options& options, const WarningCallback& warn) {
   if (s.sections.empty()) throw InputError(file, "", "no sections");
   check_numbers(s, file);
   const Box<D> dom = s.domain ? *s.domain : default_domain(s);
@@ -276,7 +333,7 @@ void validate_sections(const Sections<D>& s, const std::string& file, const Opti
   std::string first_repeat;
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
     if constexpr (D == 2) check_section(s.sections[k], k, file, tol);
-    else check_section(s.sections[k], k, file, tol, repeats, first_repeat);
+    else check_section(s.sections[k], k, file, tol, repeats, first_repeat, warn);
   }
   if (repeats)
     warn((file.empty() ? std::string() : file + ": ") + first_repeat +
@@ -297,18 +354,43 @@ int merge_duplicate_sections(Sections<D>& s, const std::string& file, const Opti
   check_numbers(s, file);
   const Box<D> dom = s.domain ? *s.domain : default_domain(s);
   const double tol = options.plane_tolerance * dom.diagonal().norm();
+  // Two samplings of one curve differ by the sagitta of their chords; the reconstruction sees the
+  // contours through face meshes of spacing h (Options::spacing, else default_face_spacing on the
+  // domain the reconstruction will use), and a difference under h / 4 stays below what they
+  // resolve. Contours further apart than that are different data, not a different sampling.
+  const Box<D> face_dom = s.domain ? *s.domain : default_domain(s, options.domain_scale);
+  const double spacing = options.spacing > 0.0 ? options.spacing : default_face_spacing<D>(s, face_dom);
+  const double same_curves = std::max(0.25 * spacing, tol);
+  const std::string what = D == 2 ? "line" : "plane";
   std::vector<std::size_t> index(s.sections.size());   // position in the file
   for (std::size_t i = 0; i < index.size(); ++i) index[i] = i;
   int merged = 0;
   for (std::size_t i = 0; i < s.sections.size(); ++i)
     for (std::size_t j = i + 1; j < s.sections.size();) {
       if (!same_hyperplane(s.sections[i], s.sections[j], dom, tol)) { ++j; continue; }
+      const Section<D>& a = s.sections[i];
+      const Section<D>& b = s.sections[j];
       const std::string both = "sections " + std::to_string(index[i]) + " and " + std::to_string(index[j]);
-      if (!same_contours(s.sections[i], s.sections[j], tol))
-        throw InputError(file, both, "lie on the same " + std::string(D == 2 ? "line" : "plane") +
-                                         " but their contours differ");
-      warn((file.empty() ? std::string() : file + ": ") + both + " lie on the same " +
-           (D == 2 ? "line" : "plane") + " with the same contours: merged into one");
+      const double gap = contour_gap<D>(a, b, same_curves / 8.0);
+      if (a.contours.size() != b.contours.size() || !(gap <= same_curves)) {
+        std::ostringstream m;
+        m << "lie on the same " << what << " but their contours differ: ";
+        if (a.contours.size() != b.contours.size())
+          m << a.contours.size() << " against " << b.contours.size() << " contours, ";
+        m << "the largest gap between them is " << fmt(gap) << " (they merge within a quarter of the face-mesh spacing, "
+          << fmt(same_curves) << ")";
+        throw InputError(file, both, m.str());
+      }
+      std::ostringstream m;
+      if (!file.empty()) m << file << ": ";
+      m << both << " lie on the same " << what;
+      if (gap <= tol)
+        m << " with the same contours: merged into one";
+      else
+        m << " and their contours describe the same curves (the largest gap between them is " << fmt(gap)
+          << ", within a quarter of the face-mesh spacing, " << fmt(same_curves) << "): merged into one, section "
+          << index[i] << " kept";
+      warn(m.str());
       s.sections.erase(s.sections.begin() + std::ptrdiff_t(j));
       index.erase(index.begin() + std::ptrdiff_t(j));
       ++merged;
@@ -316,8 +398,8 @@ int merge_duplicate_sections(Sections<D>& s, const std::string& file, const Opti
   return merged;
 }
 
-template void validate_sections<2>(const Sections<2>&, const std::string&, const Options&, const WarningCallback&);
-template void validate_sections<3>(const Sections<3>&, const std::string&, const Options&, const WarningCallback&);
+template void validate_sections<2>(Sections<2>&, const std::string&, const Options&, const WarningCallback&);
+template void validate_sections<3>(Sections<3>&, const std::string&, const Options&, const WarningCallback&);
 template int merge_duplicate_sections<2>(Sections<2>&, const std::string&, const Options&, const WarningCallback&);
 template int merge_duplicate_sections<3>(Sections<3>&, const std::string&, const Options&, const WarningCallback&);
 

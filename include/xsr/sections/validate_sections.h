@@ -1,5 +1,6 @@
 // The checks every reconstruction runs on its input before anything else, so that later stages
-// can rely on well-formed sections and the user learns which section is wrong and why.
+// can rely on well-formed sections and the user learns which section is wrong and why; and the
+// two repairs it makes instead of refusing: crossing contours, sections given twice.
 #pragma once
 #include <string>
 #include "xsr/core/error.h"
@@ -14,20 +15,29 @@ namespace xsr {
 //    a given domain that is empty or not finite;
 //  - D = 2: a contour that is not exactly 2 points, an interval end off its line, an interval of
 //    zero length, two intervals of one line that overlap or touch;
-//  - D = 3: a contour point off its plane, a contour with fewer than 3 distinct points, a
-//    self-intersecting contour, two contours of one section that cross or touch;
+//  - D = 3: a contour point off its plane, a contour with fewer than 3 distinct points;
 //  - two sections on the same hyperplane (either normal sign), for now always an error.
+// D = 3: contours that cross or touch themselves or each other are not refused but resolved, in
+// s, to the even-odd region they bound (repair_contours: simple contours that do not meet),
+// with a warning for each contour (or group of contours that meet) giving the area changed;
+// only what cannot be repaired (no area left) is an InputError naming the section and contour.
+// Later messages count the contours of a repaired section as they are after the repair.
 // Lengths are compared with options.plane_tolerance × the diagonal of the domain (s.domain, else
 // default_domain(s)). Consecutive repeated points of a 3D contour are tolerated with a warning.
 // s: sections, each contour #P by D.
 template <int D>
-void validate_sections(const Sections<D>& s, const std::string& file, const Options& options = {},
+void validate_sections(Sections<D>& s, const std::string& file, const Options& options = {},
                        const WarningCallback& warn = print_warning);
 
-// Sections given twice (the same hyperplane within the tolerance, either normal sign, e.g. planes
-// 1e-9 rad apart): with the same contours (any order, start or direction) the later one is
-// dropped with a warning; with different contours InputError names both. Returns how many were
-// merged. Run it before validate_sections, which refuses any duplicate left.
+// Sections given twice: the same hyperplane within the tolerance (either normal sign, e.g.
+// planes 1e-9 rad apart) with contours that describe the same curves, whatever their points
+// (any order, start, direction or sampling): as many contours, and a symmetric Hausdorff
+// distance between their polylines (point to segment) of at most a quarter of the face-mesh
+// spacing (Options::spacing, else default_face_spacing; and at least the tolerance). The later
+// one is dropped with a warning that names both (and the largest gap, unless it is within the
+// tolerance: the same contours); contours that differ more are an InputError naming both
+// sections and the largest gap. Returns how many were merged. Run it before
+// validate_sections, which refuses any duplicate left.
 template <int D>
 int merge_duplicate_sections(Sections<D>& s, const std::string& file, const Options& options = {},
                              const WarningCallback& warn = print_warning);
