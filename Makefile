@@ -37,7 +37,7 @@ test: build data
 	@cd $(SAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -R '^($(SAN_SET))$$'
 
 bench: build data
-	@$(BUILD)/bin/xsr_bench
+	@$(BUILD)/bin/xsr_bench --data=$(BUILD)/data
 
 clean:
 	rm -rf $(BUILD)

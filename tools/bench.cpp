@@ -92,7 +92,7 @@ double max_error(const Grid<3>& exact, const Grid<3>& g, double diagonal) {
 struct Row {
   std::string mode, backend;
   std::int64_t points = 0, pairs = 0;
-  double seconds = 0, mib = 0, error = 0;
+  double seconds = 0, mib = 0, error = -1;   // error < 0: no exact run to compare with
   bool estimated = false, failed = false;
   std::string why;
 };
@@ -119,9 +119,12 @@ void print(const Input& in, int resolution, const Row& r, double dense_seconds) 
     std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %s |||||\n", in.name.c_str(), resolution, r.mode.c_str(),
                   r.backend.c_str(), r.why.c_str());
   } else {
-    std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %lld | %.3g | %.3g%s | %.1f | %.1f%s | %.1e |\n", in.name.c_str(),
-                  resolution, r.mode.c_str(), r.backend.c_str(), (long long)r.points, double(r.pairs), r.seconds,
-                  r.estimated ? " est." : "", r.mib, dense_seconds / r.seconds, r.estimated ? " est." : "", r.error);
+    char error[32] = "n/a";
+    if (r.error >= 0) std::snprintf(error, sizeof error, "%.1e", r.error);
+    std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %s | %.3g | %.3g%s | %.1f | %.1f%s | %s |\n", in.name.c_str(),
+                  resolution, r.mode.c_str(), r.backend.c_str(), r.estimated ? "" : std::to_string(r.points).c_str(),
+                  double(r.pairs), r.seconds, r.estimated ? " est." : "", r.mib, dense_seconds / r.seconds,
+                  r.estimated ? " est." : "", error);
   }
   std::fputs(line, stdout);
   std::fflush(stdout);
@@ -151,6 +154,7 @@ int table(const std::string& dir, const std::vector<int>& resolutions, double de
       const std::int64_t pairs = dense_pairs(in.sections, res, dense_mib);
       if (double(pairs) <= dense_limit) {
         exact = run(in.sections, res, Sampling::dense, 0.0, Backend::cpu, dense);
+        dense.error = 0.0;
         dense_rate = double(dense.pairs) / dense.seconds;
         have_exact = true;
       } else {
@@ -159,6 +163,7 @@ int table(const std::string& dir, const std::vector<int>& resolutions, double de
         dense.seconds = double(pairs) / dense_rate;
         dense.estimated = true;
         dense.mib = dense_mib;
+        dense.error = 0.0;
       }
       print(in, res, dense, dense.seconds);
 
