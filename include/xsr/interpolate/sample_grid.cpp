@@ -77,8 +77,7 @@ ContourCubes<D> contour_cubes(const Sections<D>& S, const Grid<D>& g) {
   for (const auto& sec : S.sections)
     for (const auto& P : sec.contours) {
       const int m = int(P.rows());
-      const int edges = D == 2 ? m : m;   // 2D: each end once (a zero-length edge); 3D: closed polygon
-      for (int i = 0; i < edges; ++i) {
+      for (int i = 0; i < m; ++i) {   // 2D: each end as a zero-length edge; 3D: the closed polygon's edges
         const Vec<D> a = P.row(i).transpose();
         const Vec<D> b = D == 2 ? a : Vec<D>(P.row((i + 1) % m).transpose());
         const int steps = int(std::min(1e7, std::ceil((b - a).norm() / (0.25 * g.spacing)))) + 1;

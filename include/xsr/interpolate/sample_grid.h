@@ -13,8 +13,8 @@
 // L = sampling_lipschitz_factor * the field's largest slope on the face meshes (the largest
 // |gradient| at a face vertex and the largest |f_i - f_j| / |v_i - v_j| along a face-mesh
 // edge). The interpolant is a weighted mean of these data and their affine extensions, so its
-// slope is of the same order; the factor 2 is a safety margin whose misses tests and
-// benchmarks measure against dense sampling. Every other cube is settled: its samples keep its
+// slope is of the same order but not bounded by it; the factor 1.5 is a margin whose misses the
+// tests measure against dense sampling (none found, also with 1.0; docs/performance.md). Every other cube is settled: its samples keep its
 // corners' sign as ±inf without being evaluated. Cubes of side 1 that are refined have all
 // their corners evaluated, so marching squares/cubes sees every crossing that dense sampling
 // gives.
