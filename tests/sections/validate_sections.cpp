@@ -407,6 +407,7 @@ TEST_CASE("merge_duplicate_sections: planes 1e-9 rad apart, the same circle samp
   std::smatch m;
   REQUIRE(std::regex_search(w, m, std::regex("the largest gap between them is ([0-9.eE+-]+)")));
   CHECK(std::stod(m[1]) == doctest::Approx(std::sqrt(0.99) * (1 - std::cos(M_PI / 40))).epsilon(0.01));
+  const std::string gap = m[1].str();   // m points into warnings[0], which is cleared below
   CHECK_NOTHROW(validate_sections<3>(S, S.source));
   // the copy in the other direction and from another start: the same curves, the same gap
   Sections<3> T = sphere_with_tilted_copy(40, 1.0);
@@ -417,7 +418,7 @@ TEST_CASE("merge_duplicate_sections: planes 1e-9 rad apart, the same circle samp
   REQUIRE(warnings.size() == 1);
   std::smatch m2;
   REQUIRE(std::regex_search(warnings[0], m2, std::regex("the largest gap between them is ([0-9.eE+-]+)")));
-  CHECK(m2[1].str() == m[1].str());
+  CHECK(m2[1].str() == gap);
 
   Options o;
   o.resolution = 32;
