@@ -177,7 +177,7 @@ double sampling_memory(const Box<D>& domain, const Sections<D>& S, const Options
     blocks *= std::ceil(n / 8.0);
   }
   if (o.sampling == Sampling::dense)
-    return samples * 8.0 + blocks * 5.0 + samples * 12.0;   // values, block tables, batching
+    return samples * (8.0 + 20.0) + blocks * 5.0;   // values; batching (index, value, cell); block tables
   // The surface lies inside the contours' box: at most its boundary's measure (a convex shape's
   // area is below its box's; 2x for folds), three layers of blocks deep.
   const Box<D> box = default_domain(S, 1.0);
