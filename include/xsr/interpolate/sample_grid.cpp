@@ -29,6 +29,21 @@ double data_slope(const std::vector<CellBoundary<D>>& cells) {
   return std::isfinite(L) ? L : inf;
 }
 
+// Calls f(p) for every p with lo <= p <= hi (componentwise).
+template <int D, class F>
+void for_each_in_box(const Index<D>& lo, const Index<D>& hi, F f) {
+  Index<D> p = lo;
+  while (true) {
+    f(p);
+    int a = 0;
+    for (; a < D; ++a) {
+      if (++p[a] <= hi[a]) break;
+      p[a] = lo[a];
+    }
+    if (a == D) return;
+  }
+}
+
 // Cubes of side s (min corners at multiples of s) that contours pass through, as sorted keys.
 template <int D>
 struct ContourCubes {
@@ -63,16 +78,7 @@ ContourCubes<D> contour_cubes(const Sections<D>& S, const Grid<D>& g) {
       hi[a] = std::min(g.size[a] - 2, int(std::floor(t[a] + 0.25)));
       if (lo[a] > hi[a]) return;
     }
-    Index<D> c = lo;
-    while (true) {
-      unit.push_back(out.key(c, 1));
-      int a = 0;
-      for (; a < D; ++a) {
-        if (++c[a] <= hi[a]) break;
-        c[a] = lo[a];
-      }
-      if (a == D) break;
-    }
+    for_each_in_box<D>(lo, hi, [&](const Index<D>& c) { unit.push_back(out.key(c, 1)); });
   };
   for (const auto& sec : S.sections)
     for (const auto& P : sec.contours) {
@@ -131,6 +137,26 @@ struct Sampler {
       k = k * (std::int64_t(nb[a]) + 1) + c;
     }
     return k;
+  }
+  // The sample numbered k by coarse_index; false for numbers no sample has (an axis whose last
+  // sample is a multiple of 8 numbers it once).
+  bool coarse_point(std::int64_t k, Index<D>& p) const {
+    std::int64_t r = k;
+    for (int a = 0; a < D; ++a) {
+      const int c = int(r % (std::int64_t(nb[a]) + 1));
+      r /= std::int64_t(nb[a]) + 1;
+      p[a] = c == nb[a] ? g.size[a] - 1 : c * 8;
+    }
+    return coarse_index(p) == k;
+  }
+  // The first sample of block b.
+  Index<D> block_first(std::int64_t b) const {
+    Index<D> lo;
+    for (int a = 0; a < D; ++a) {
+      lo[a] = int(b % nb[a]) * 8;
+      b /= nb[a];
+    }
+    return lo;
   }
   double value(const Index<D>& p) const {
     const std::int64_t k = coarse_index(p);
@@ -216,17 +242,9 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
 
   // Cubes of side 8: one per block, min corner at the block's first sample.
   std::vector<Index<D>> cubes;
-  const Index<D> nb = run.nb;
   for (std::int64_t b = 0; b < g.block_count(); ++b) {
-    Index<D> lo;
-    std::int64_t r = b;
-    bool ok = true;
-    for (int a = 0; a < D; ++a) {
-      lo[a] = int(r % nb[a]) * 8;
-      r /= nb[a];
-      ok = ok && lo[a] < g.size[a] - 1;
-    }
-    if (ok) cubes.push_back(lo);
+    const Index<D> lo = run.block_first(b);
+    if ((lo.array() < g.size.array() - 1).all()) cubes.push_back(lo);
   }
 
   struct Settled { Index<D> lo; int side; std::int8_t sign; };
@@ -234,34 +252,17 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
   // The blocks' corners, kept apart so that a block far from the surface stores nothing.
   {
     std::int64_t n = 1;
-    for (int a = 0; a < D; ++a) n *= std::int64_t(nb[a]) + 1;
+    for (int a = 0; a < D; ++a) n *= std::int64_t(run.nb[a]) + 1;
     run.coarse.assign(std::size_t(n), std::nan(""));
     std::vector<std::int64_t> points;
-    for (std::int64_t k = 0; k < n; ++k) {
-      Index<D> p;
-      std::int64_t r = k;
-      bool ok = true;
-      for (int a = 0; a < D; ++a) {
-        const int c = int(r % (std::int64_t(nb[a]) + 1));
-        r /= std::int64_t(nb[a]) + 1;
-        p[a] = c == nb[a] ? g.size[a] - 1 : c * 8;
-        ok = ok && (c < nb[a] || (g.size[a] - 1) % 8 != 0) && p[a] < g.size[a];
-      }
-      if (ok) points.push_back(g.index(p));
-    }
+    Index<D> p;
+    for (std::int64_t k = 0; k < n; ++k)
+      if (run.coarse_point(k, p)) points.push_back(g.index(p));
     for (const auto& b : run.evaluate(points, false))
       for (std::size_t k = 0; k < b.points.size(); ++k)
         run.coarse[std::size_t(run.coarse_index(g.coords(b.points[k])))] = b.values[k];
     // A block left unstored has the sign of its first sample.
-    for (std::int64_t b = 0; b < g.block_count(); ++b) {
-      Index<D> lo;
-      std::int64_t r = b;
-      for (int a = 0; a < D; ++a) {
-        lo[a] = int(r % nb[a]) * 8;
-        r /= nb[a];
-      }
-      g.sign[std::size_t(b)] = run.value(lo) >= 0.0 ? 1 : -1;
-    }
+    for (std::int64_t b = 0; b < g.block_count(); ++b) g.sign[std::size_t(b)] = run.value(run.block_first(b)) >= 0.0 ? 1 : -1;
   }
 
   for (int side = 8; side >= 1; side /= 2) {
@@ -319,15 +320,7 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
   // cube evaluated take the sign of the settled cube they lie in.
   for (std::size_t k = 0; k < run.coarse.size(); ++k) {
     Index<D> p;
-    std::int64_t r = std::int64_t(k);
-    bool ok = true;
-    for (int a = 0; a < D; ++a) {
-      const int c = int(r % (std::int64_t(nb[a]) + 1));
-      r /= std::int64_t(nb[a]) + 1;
-      p[a] = c == nb[a] ? g.size[a] - 1 : c * 8;
-      ok = ok && p[a] < g.size[a];
-    }
-    if (ok && run.coarse_index(p) == std::int64_t(k) && g.slot[std::size_t(g.block_of(p))] >= 0) g.set(p, run.coarse[k]);
+    if (run.coarse_point(std::int64_t(k), p) && g.slot[std::size_t(g.block_of(p))] >= 0) g.set(p, run.coarse[k]);
   }
   for (const Settled& s : settled) {
     Index<D> lo = s.lo, hi;
@@ -335,21 +328,12 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
     bool touches_stored = false;   // most settled cubes lie in blocks that store nothing
     for (int c = 0; c < corners && !touches_stored; ++c) touches_stored = g.slot[std::size_t(g.block_of(corner<D>(g, lo, s.side, c)))] >= 0;
     if (!touches_stored) continue;
-    Index<D> p = lo;
-    while (true) {
-      const std::int64_t b = g.block_of(p);
-      const std::int32_t slot = g.slot[std::size_t(b)];
-      if (slot >= 0) {
-        double& v = g.values[std::size_t(slot) * Grid<D>::block_samples + std::size_t(Grid<D>::local(p))];
-        if (std::isinf(v)) v = s.sign * inf;
-      }
-      int a = 0;
-      for (; a < D; ++a) {
-        if (++p[a] <= hi[a]) break;
-        p[a] = lo[a];
-      }
-      if (a == D) break;
-    }
+    for_each_in_box<D>(lo, hi, [&](const Index<D>& p) {
+      const std::int32_t slot = g.slot[std::size_t(g.block_of(p))];
+      if (slot < 0) return;
+      double& v = g.values[std::size_t(slot) * Grid<D>::block_samples + std::size_t(Grid<D>::local(p))];
+      if (std::isinf(v)) v = s.sign * inf;
+    });
   }
 }
 
