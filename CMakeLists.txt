@@ -10,8 +10,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# The library needs Eigen, CGAL, Boost, nlohmann-json and Clipper (polyclipping); everything
-# else is optional.
+# The library needs Eigen, CGAL, Boost, nlohmann-json, Clipper (polyclipping), DCMTK (its
+# dcmdata module, for DICOM RT Structure Sets) and zlib (deflated DICOM); everything else is
+# optional.
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(Boost REQUIRED)
@@ -25,6 +26,12 @@ endif()
 add_library(polyclipping::polyclipping UNKNOWN IMPORTED)
 set_target_properties(polyclipping::polyclipping PROPERTIES IMPORTED_LOCATION ${POLYCLIPPING_LIBRARY}
                       INTERFACE_INCLUDE_DIRECTORIES ${POLYCLIPPING_INCLUDE_DIR})
+# Debian's libdcmtk-dev ships a CMake package (lib/cmake/dcmtk) with one imported target per module.
+find_package(DCMTK REQUIRED CONFIG)
+if(NOT TARGET DCMTK::dcmdata)
+  message(FATAL_ERROR "DCMTK's dcmdata module not found: install libdcmtk-dev (.ci/install-deps)")
+endif()
+find_package(ZLIB REQUIRED)
 find_package(OpenCL QUIET)
 find_package(CLI11 QUIET)
 find_package(doctest QUIET)
@@ -67,7 +74,7 @@ set_target_properties(xsr PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME xs
 target_include_directories(xsr PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(xsr PUBLIC Eigen3::Eigen Boost::boost Threads::Threads
-                          PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json polyclipping::polyclipping)
+                          PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json polyclipping::polyclipping DCMTK::dcmdata ZLIB::ZLIB)
 if(XSR_WITH_OPENCL)
   target_link_libraries(xsr PRIVATE OpenCL::OpenCL)
   target_compile_definitions(xsr PRIVATE XSR_WITH_OPENCL CL_HPP_TARGET_OPENCL_VERSION=120
@@ -132,7 +139,8 @@ if(XSR_BUILD_TESTS)
   endif()
   add_executable(xsr_tests ${XSR_TESTS})
   target_include_directories(xsr_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(xsr_tests PRIVATE xsr doctest::doctest CGAL::CGAL nlohmann_json::nlohmann_json)
+  # DCMTK: tests/io/sections_rtstruct.cpp writes the RT Structure Sets it reads back.
+  target_link_libraries(xsr_tests PRIVATE xsr doctest::doctest CGAL::CGAL nlohmann_json::nlohmann_json DCMTK::dcmdata)
   target_compile_definitions(xsr_tests PRIVATE
     XSR_BINARY="$<TARGET_FILE:xsr_cli>"
     XSR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

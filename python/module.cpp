@@ -27,13 +27,27 @@ namespace {
 
 // ---- File functions --------------------------------------------------------------------------
 
-py::object read_sections(py::handle path, py::handle warning) {
+py::object read_sections(py::handle path, py::handle warning, py::handle roi) {
   Callbacks cb;
   cb.warning = warning.is_none() ? python_warn() : callable_or_none(warning, "warning");
-  xsr::AnySections a = xsr::read_any_sections(path_of(path), cb.warning_callback());
+  // roi: an RT Structure Set's ROI Name (str) or ROI Number (int); None for the only one.
+  std::string r;
+  if (py::isinstance<py::str>(roi)) r = roi.cast<std::string>();
+  else if (py::isinstance<py::int_>(roi) && !py::isinstance<py::bool_>(roi)) r = py::str(roi).cast<std::string>();
+  else if (!roi.is_none())
+    throw py::type_error("read_sections(): roi: expected a str (ROI Name), an int (ROI Number) or None, got " +
+                         type_name(roi));
+  xsr::AnySections a = xsr::read_any_sections(path_of(path), cb.warning_callback(), r);
   cb.rethrow();
   if (a.dimension == 2) return py::cast(from_cpp<2>(a.s2));
   return py::cast(from_cpp<3>(a.s3));
+}
+
+py::list rtstruct_rois(py::handle path) {
+  py::list out;
+  for (const xsr::RtstructRoi& r : xsr::rtstruct_rois(path_of(path)))
+    out.append(py::dict("number"_a = r.number, "name"_a = r.name, "contours"_a = r.contours));
+  return out;
 }
 
 void write_sections(py::handle path, py::handle sections) {
@@ -91,7 +105,7 @@ void write_mesh(py::handle path, py::handle V, py::handle F, py::handle N, py::h
 const char* const kModuleDoc = R"doc(xsr: smooth closed curves (2D) and surfaces (3D) from cross sections.
 
     import numpy as np, xsr
-    s = xsr.read_sections("input.json")          # Sections2 or Sections3 (.json, or .csl for 3D)
+    s = xsr.read_sections("input.json")          # Sections2 or Sections3 (.json; 3D also .csl, .dcm)
     r = xsr.reconstruct(s, resolution=64)        # Result3: r.V (#V, 3), r.F (#F, 3)
     xsr.write_mesh("out.off", r.V, r.F)
     print(r.timings["total"], r.warnings)
@@ -114,7 +128,12 @@ Sections (the input)
   len(s), s[k] and iteration go through s.sections. Sections2/3.dimension is 2/3.
 
 Functions
-  read_sections(path, warning=None) -> Sections2 | Sections3
+  read_sections(path, warning=None, roi=None) -> Sections2 | Sections3
+                                                    .json, .csl (3D) or .dcm (a DICOM RT Structure
+                                                    Set, 3D): roi picks its ROI by name (str) or
+                                                    number (int); None: the only one
+  rtstruct_rois(path) -> list of dict               the ROIs of a DICOM RT Structure Set:
+                                                    {"number": int, "name": str, "contours": int}
   write_sections(path, sections)                    .json (2D, 3D) or .csl (3D), by extension
   reconstruct(sections, **options) -> Result2 | Result3   (see its docstring for the options)
   default_options() -> dict                         the keyword arguments of reconstruct and
@@ -161,9 +180,14 @@ PYBIND11_MODULE(xsr, m) {
   bind_result<2>(m);
   bind_result<3>(m);
 
-  m.def("read_sections", &read_sections, "path"_a, "warning"_a = py::none(),
-        "Reads a sections file: .json (2D or 3D) or .csl (3D). Returns Sections2 or Sections3 (source = path). "
+  m.def("read_sections", &read_sections, "path"_a, "warning"_a = py::none(), "roi"_a = py::none(),
+        "Reads a sections file: .json (2D or 3D), .csl (3D) or .dcm (a DICOM RT Structure Set, 3D). Returns "
+        "Sections2 or Sections3 (source = path). roi picks the RT Structure Set's ROI by name (str) or number "
+        "(int); None takes its only ROI (several are an error listing them); roi for another format is an error. "
         "Warnings go to warning(message), or to warnings.warn when it is None. Bad files raise xsr.InputError.");
+  m.def("rtstruct_rois", &rtstruct_rois, "path"_a,
+        "The ROIs of a DICOM RT Structure Set, in the file's order: a list of dicts {'number': ROI Number, "
+        "'name': ROI Name, 'contours': how many contours it has}. Bad files raise xsr.InputError.");
   m.def("write_sections", &write_sections, "path"_a, "sections"_a,
         "Writes Sections2 or Sections3 by the extension of path: .json (numbers read back bit for bit), or .csl "
         "for 3D (the domain is not stored in .csl).");

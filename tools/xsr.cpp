@@ -1,7 +1,7 @@
 // xsr: reconstruct shapes from cross sections (docs/cli.md).
-//   xsr reconstruct INPUT -o OUTPUT [options]
+//   xsr reconstruct INPUT -o OUTPUT [--roi NAME|NUMBER] [options]
 //   xsr slice SHAPE -o OUT (--random K | --spread K | --planes PLANES.json) [--seed S]
-//   xsr eval REFERENCE RECONSTRUCTION [--sections INPUT]
+//   xsr eval REFERENCE RECONSTRUCTION [--sections INPUT [--roi NAME|NUMBER]]
 //   xsr info --devices
 // Exit status: 0 success, 2 bad usage or invalid input, 1 any other failure.
 // The reconstruct flags are bound straight onto xsr::Options, so their defaults are the
@@ -30,8 +30,10 @@ using namespace xsr;
 
 namespace {
 
-// Options fields and their flags: library errors name the field, the user sees the flag.
+// Options fields (and the readers' `roi`) and their flags: library errors name the field, the
+// user sees the flag.
 const std::pair<const char*, const char*> option_flags[] = {
+    {"roi", "--roi"},
     {"resolution", "--resolution"},       {"field", "--field"},
     {"gradient", "--gradient"},           {"interpolation", "--interpolation"},
     {"backend", "--backend"},             {"device", "--device"},
@@ -57,7 +59,7 @@ using detail::extension;   // lower case, with its dot
 bool is_mesh(const std::string& e) { return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl"; }
 
 struct ReconstructArgs {
-  std::string input, output, save_field, reference;
+  std::string input, output, save_field, reference, roi;
   bool quiet = false, timings = false;
 };
 
@@ -110,7 +112,7 @@ int reconstruct_command(const ReconstructArgs& a, Options o) {
     o.progress = [](const std::string& stage, double fraction) {
       std::fprintf(stderr, "\r%s %3d%%%s", stage.c_str(), int(std::lround(100 * fraction)), fraction >= 1 ? "\n" : "");
     };
-  const AnySections s = read_any_sections(a.input, o.warning);
+  const AnySections s = read_any_sections(a.input, o.warning, a.roi);
   return s.dimension == 2 ? run_reconstruct<2>(s.s2, a, o) : run_reconstruct<3>(s.s3, a, o);
 }
 
@@ -170,12 +172,13 @@ auto named(const std::string& ref, F metrics) {
   }
 }
 
-int eval_command(const std::string& ref, const std::string& rec, const std::string& sections) {
+int eval_command(const std::string& ref, const std::string& rec, const std::string& sections, const std::string& roi) {
+  if (!roi.empty() && sections.empty()) throw InputError("", "--roi", "picks the ROI of --sections: give --sections too");
   if (extension(ref) == ".wkt") {
     const MultiPolygon2 A = read_wkt(ref), R = read_wkt(rec);
     const Metrics2 m = named(ref, [&] { return metrics_2(A, R); });
     std::cout << "{\"sym_diff\": " << number(m.sym_diff) << ", \"hausdorff\": " << number(m.hausdorff);
-    if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_2(R, read_sections<2>(sections)));
+    if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_2(R, read_sections<2>(sections, print_warning, roi)));
     std::cout << "}\n";
     return 0;
   }
@@ -184,7 +187,7 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
   std::cout << "{\"volume_ratio\": " << number(m.volume_ratio) << ", \"area_ratio\": " << number(m.area_ratio)
             << ", \"hausdorff\": " << number(m.hausdorff) << ", \"normal_angle\": " << number(m.normal_angle)
             << ", \"normal_consistency\": " << number(m.normal_consistency);
-  if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_3(R, read_sections<3>(sections)));
+  if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_3(R, read_sections<3>(sections, print_warning, roi)));
   std::cout << "}\n";
   return 0;
 }
@@ -198,7 +201,8 @@ int main(int argc, char** argv) {
   ReconstructArgs r;
   Options o;
   auto* rec = app.add_subcommand("reconstruct", "reconstruct a curve (2D) or surface (3D) from sections");
-  rec->add_option("input", r.input, "sections file (.json or .csl)")->required();
+  rec->add_option("input", r.input, "sections file (.json, .csl, or .dcm: a DICOM RT Structure Set)")->required();
+  rec->add_option("--roi", r.roi, "the ROI of a DICOM RT Structure Set, by name or number (needed when it has several)");
   rec->add_option("-o,--output", r.output, "2D: .wkt or .svg; 3D: .off .obj .ply .stl")->required();
   rec->add_option("--resolution", o.resolution, "grid samples along the domain's longest side")->capture_default_str();
   add_enum(rec, "--backend", o.backend, &parse_backend, "cpu or opencl")->envname("XSR_BACKEND");
@@ -237,11 +241,12 @@ int main(int argc, char** argv) {
   sl->add_option("--seed", s.seed, "random seed")->capture_default_str();
   sl->add_option("--planes", s.planes, "planes file {\"planes\": [{\"origin\": .., \"normal\": ..}]}");
 
-  std::string ref, recon, sections;
+  std::string ref, recon, sections, eval_roi;
   auto* ev = app.add_subcommand("eval", "compare a reconstruction with the original (docs/metrics.md)");
   ev->add_option("reference", ref, "original shape (.wkt or mesh)")->required();
   ev->add_option("reconstruction", recon, "reconstruction (.wkt or mesh)")->required();
   ev->add_option("--sections", sections, "the input sections: also report section_error");
+  ev->add_option("--roi", eval_roi, "the ROI of --sections when it is a DICOM RT Structure Set (name or number)");
 
   bool devices = false;
   auto* info = app.add_subcommand("info", "what this build can use");
@@ -260,7 +265,7 @@ int main(int argc, char** argv) {
     }
     if (*rec) return reconstruct_command(r, o);
     if (*sl) return slice_command(s);
-    if (*ev) return eval_command(ref, recon, sections);
+    if (*ev) return eval_command(ref, recon, sections, eval_roi);
     if (*info) {
       if (!built_with_opencl()) std::cout << "this build has no OpenCL (XSR_WITH_OPENCL=OFF)\n";
       const auto list = list_opencl_devices();

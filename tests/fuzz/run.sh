@@ -7,7 +7,7 @@
 # when it or a header is newer than its object (after a change of flags here, remove
 # build-fuzz/obj).
 #
-# Environment: FUZZ_SECONDS (per harness), FUZZ_HARNESSES (default "json csl wkt reconstruct"),
+# Environment: FUZZ_SECONDS (per harness), FUZZ_HARNESSES (default "json csl wkt rtstruct reconstruct"),
 # CXX (default clang++), FUZZ_BUILD (default build-fuzz), FUZZ_BUILD_ONLY=1 to only build,
 # FUZZ_KEEP_GOING=1 to keep fuzzing after a crash (libFuzzer's fork mode, one worker) so that a
 # known open finding does not end a harness's run early.
@@ -20,7 +20,7 @@ cd "$ROOT"
 CXX="${CXX:-clang++}"
 OUT="${FUZZ_BUILD:-build-fuzz}"
 SECONDS_EACH="${FUZZ_SECONDS:-150}"
-HARNESSES="${FUZZ_HARNESSES:-json csl wkt reconstruct}"
+HARNESSES="${FUZZ_HARNESSES:-json csl wkt rtstruct reconstruct}"
 
 LOCK=()
 if command -v flock > /dev/null; then LOCK=(flock /tmp/xsr-build.lock); fi
@@ -28,7 +28,9 @@ if command -v flock > /dev/null; then LOCK=(flock /tmp/xsr-build.lock); fi
 SAN=(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 FLAGS=(-std=c++17 -O1 -g -Iinclude -I/usr/include/eigen3 -DCGAL_DISABLE_ROUNDING_MATH_CHECK
        -Wno-unused-command-line-argument)
-LIBS=(-lgmp -lmpfr -lpolyclipping -lpthread)
+# DCMTK (dcmdata and what it needs) and zlib for the RT Structure Set reader
+# (io/sections_rtstruct.cpp), which every harness's archive member io/sections_io.o refers to.
+LIBS=(-lgmp -lmpfr -lpolyclipping -ldcmdata -loflog -lofstd -lz -lpthread)
 
 # The library: every source under include/xsr/ (the folders by stage) but the OpenCL evaluator;
 # XSR_WITH_OPENCL stays undefined, so the library's own stub refuses the opencl backend and no

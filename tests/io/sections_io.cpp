@@ -194,7 +194,7 @@ TEST_CASE("sections_io: JSON errors name the file, the section and the problem")
 TEST_CASE("sections_io: file-level errors") {
   CHECK(has(input_error([] { read_any_sections("/nonexistent/dir/x.json"); }), "/nonexistent/dir/x.json: cannot read"));
   CHECK(has(input_error([] { read_sections<3>("/nonexistent/dir/x.json"); }), "/nonexistent/dir/x.json: cannot read"));
-  CHECK(has(input_error([] { read_any_sections("sections.txt"); }), "expected .json or .csl"));
+  CHECK(has(input_error([] { read_any_sections("sections.txt"); }), "expected .json, .csl or .dcm"));
   Sections<2> s2;
   CHECK(has(input_error([&] { write_sections(temp_path("a.csl"), s2); }), "3D sections only"));
 }

@@ -334,6 +334,30 @@ class Files(unittest.TestCase):
         self.assertEqual(len(cube), 2)
         self.assertEqual(cube[0].contours[0].shape, (4, 3))
 
+    def test_rtstruct(self):
+        corpus = os.path.join(SOURCE_DIR, "tests", "fuzz", "corpus", "rtstruct")
+        ball = xsr.read_sections(os.path.join(corpus, "ball.dcm"))
+        self.assertIsInstance(ball, xsr.Sections3)
+        self.assertEqual(len(ball), 3)
+        two = os.path.join(corpus, "two_rois.dcm")
+        self.assertEqual(xsr.rtstruct_rois(two), [{"number": 1, "name": "Ring", "contours": 2},
+                                                  {"number": 2, "name": "Cut", "contours": 2}])
+        ring = xsr.read_sections(two, roi="Ring")
+        self.assertEqual(len(ring), 1)                     # two contours on one plane: ring and hole
+        self.assertEqual(len(ring[0].contours), 2)
+        np.testing.assert_allclose(np.abs(ring[0].normal), (0, 0, 1), atol=1e-15)
+        self.assertEqual(len(xsr.read_sections(two, roi=2)), 2)
+        with self.assertRaisesRegex(xsr.InputError, "2 ROIs .*1 'Ring'.*2 'Cut'"):
+            xsr.read_sections(two)
+        with self.assertRaisesRegex(xsr.InputError, "no ROI named or numbered 'Liver'"):
+            xsr.read_sections(two, roi="Liver")
+        with self.assertRaisesRegex(xsr.InputError, "ROI 'Bad' \\(number 5\\), contour 1: not closed"):
+            xsr.read_sections(os.path.join(corpus, "bad.dcm"))
+        with self.assertRaises(TypeError):
+            xsr.read_sections(two, roi=1.5)
+        with self.assertRaisesRegex(xsr.InputError, "roi: an ROI is picked"):
+            xsr.read_sections(os.path.join(SOURCE_DIR, "tests", "fuzz", "corpus", "csl", "cube.csl"), roi="Ring")
+
     def test_bad_files(self):
         with self.assertRaisesRegex(ValueError, "missing.json"):
             xsr.read_sections(self.path("missing.json"))

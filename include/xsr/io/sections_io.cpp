@@ -1,4 +1,5 @@
-// Sections files: the format by extension (sections_json.cpp, sections_csl.cpp), and the text
+// Sections files: the format by extension (sections_json.cpp, sections_csl.cpp,
+// sections_rtstruct.cpp), and the text
 // file helpers of io/text_io.h.
 #include "xsr/io/sections_io.h"
 
@@ -57,14 +58,32 @@ using detail::extension;
 using detail::read_text;
 using detail::write_text;
 
-AnySections read_any_sections(const std::string& path, const WarningCallback& warn) {
+namespace {
+
+// A DICOM file's bytes 128-131 (after its preamble) are "DICM".
+bool has_dicom_preamble(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[132];
+  return in.read(head, sizeof head) && std::string(head + 128, 4) == "DICM";
+}
+
+}  // namespace
+
+AnySections read_any_sections(const std::string& path, const WarningCallback& warn, const std::string& roi) {
   const std::string ext = extension(path);
-  if (ext != ".json" && ext != ".csl")
-    throw InputError(path, "", "unknown sections format '" + ext + "': expected .json or .csl");
+  const bool dicom = ext == ".dcm" || (ext != ".json" && ext != ".csl" && has_dicom_preamble(path));
+  if (ext != ".json" && ext != ".csl" && !dicom)
+    throw InputError(path, "", "unknown sections format '" + ext +
+                                   "': expected .json, .csl or .dcm (a DICOM RT Structure Set)");
+  if (!roi.empty() && !dicom)
+    throw InputError(path, "roi", "an ROI is picked in a DICOM RT Structure Set (.dcm) only, not in a " + ext + " file");
   const std::string text = read_text(path);
   AnySections out;
   if (ext == ".json") {
     out = parse_sections_json(text, path);
+  } else if (dicom) {
+    out.dimension = 3;
+    out.s3 = parse_rtstruct(text, path, roi, warn);
   } else {
     out.dimension = 3;
     out.s3 = parse_csl(text, path, warn);
@@ -74,8 +93,8 @@ AnySections read_any_sections(const std::string& path, const WarningCallback& wa
 }
 
 template <int D>
-Sections<D> read_sections(const std::string& path, const WarningCallback& warn) {
-  AnySections a = read_any_sections(path, warn);
+Sections<D> read_sections(const std::string& path, const WarningCallback& warn, const std::string& roi) {
+  AnySections a = read_any_sections(path, warn, roi);
   if (a.dimension != D)
     throw InputError(path, "", D == 2 ? "expected 2D sections (lines), but the file holds 3D sections"
                                       : "expected 3D sections (planes), but the file holds 2D sections");
@@ -96,7 +115,7 @@ void write_sections(const std::string& path, const Sections<D>& s) {
 
 template void write_sections<2>(const std::string&, const Sections<2>&);
 template void write_sections<3>(const std::string&, const Sections<3>&);
-template Sections<2> read_sections<2>(const std::string&, const WarningCallback&);
-template Sections<3> read_sections<3>(const std::string&, const WarningCallback&);
+template Sections<2> read_sections<2>(const std::string&, const WarningCallback&, const std::string&);
+template Sections<3> read_sections<3>(const std::string&, const WarningCallback&, const std::string&);
 
 }  // namespace xsr
