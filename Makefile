@@ -27,7 +27,7 @@ demo: build data
 # stages where memory errors would hide, and the command line) in a build without OpenCL, which
 # also shows that the library builds and refuses --backend opencl clearly without it.
 SAN      = build-sanitize
-SAN_SET  = partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/hermite_mvc|interpolate/evaluate_opencl|extract/marching_squares|extract/marching_cubes|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
+SAN_SET  = partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/evaluate_opencl|extract/marching_squares|extract/marching_cubes|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
 test: build data
 	@cd $(BUILD) && ctest --output-on-failure
 	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \

@@ -1,15 +1,20 @@
 // xsr_bench: how fast the field is sampled, and how that scales (docs/performance.md).
 //
 //   xsr_bench [--data=DIR] [--resolutions=64,128,250,512] [--dense-pairs=N] [--threads=N]
-//             [--backends=cpu,opencl] [--seed=S] [--throughput]
+//             [--backends=cpu,opencl] [--inputs=femur,elephant,hand] [--far-field-tolerance=T]
+//             [--seed=S] [--throughput]
 //
 // One Markdown table, one row per input, resolution and mode, every figure from this run:
 //   dense        every sample, every triangle exact (the reference);
 //   sparse       samples near the surface only (Options::sampling), every triangle exact;
-//   sparse+far   sparse, with the far-field rules (Options::far_field_tolerance, the default).
-// Columns: samples summed, (sample, simplex) pairs, interpolation seconds, grid storage (MiB),
-// the ratio of the dense interpolation time to this row's, and the largest |F - F_exact| (×
-// the domain's diagonal) over the samples both evaluated (against dense, else exact sparse).
+//   sparse+far   sparse, with the far-field rules (Options::far_field_tolerance: the default,
+//                or --far-field-tolerance).
+// Columns: samples summed, (sample, simplex) pairs, interpolation seconds (wall), processor
+// seconds of the whole call (every thread; steadier than wall time on a shared machine), grid
+// storage (MiB), the ratios of the dense run's times to this row's (wall, processor), and the
+// largest |F - F_exact| (× the domain's diagonal) over the samples both evaluated (against
+// dense, else exact sparse), and the samples sparse sampling settled on the other side than
+// dense's value (where dense ran).
 // Dense and exact sparse runs whose pair count exceeds --dense-pairs (default 2.5e9) are not
 // run: a dense time is then estimated from its count of pairs and the dense throughput
 // measured on the same input at the highest resolution run, and marked "est.".
@@ -28,6 +33,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "xsr/core/error.h"
 #include "xsr/eval/slice.h"
@@ -44,6 +50,7 @@ namespace {
 
 int cpu_threads = 0;   // --threads
 unsigned seed = 1;     // --seed
+double far_tolerance = Options().far_field_tolerance;   // --far-field-tolerance
 
 struct Input {
   std::string name;
@@ -80,19 +87,25 @@ double storage_mib(const Grid<3>& g) {
   return (double(g.values.size()) * sizeof(double) + double(g.slot.size()) * 5.0) / double(1 << 20);
 }
 
-double max_error(const Grid<3>& exact, const Grid<3>& g, double diagonal) {
+// The largest |F - F_exact| over the samples both evaluated (× the diagonal), and the number of
+// samples `g` settled (±inf) on the other side than exact's value.
+std::pair<double, std::int64_t> compare(const Grid<3>& exact, const Grid<3>& g, double diagonal) {
   double worst = 0.0;
+  std::int64_t wrong = 0;
   for (std::int64_t i = 0; i < g.count(); ++i) {
     const double a = exact.value(i), b = g.value(i);
     if (std::isfinite(a) && std::isfinite(b)) worst = std::max(worst, std::abs(a - b));
+    else if (std::isfinite(a) && std::isinf(b)) wrong += (b > 0) != (a >= 0);
   }
-  return worst / diagonal;
+  return {worst / diagonal, wrong};
 }
 
 struct Row {
   std::string mode, backend;
   std::int64_t points = 0, pairs = 0;
   double seconds = 0, mib = 0, error = -1;   // error < 0: no exact run to compare with
+  double cpu = 0;                             // processor seconds of the whole call, all threads
+  std::int64_t wrong = -1;                    // settled samples on the wrong side (< 0: not compared)
   bool estimated = false, failed = false;
   std::string why;
 };
@@ -105,7 +118,11 @@ Result<3> run(const Sections<3>& S, int resolution, Sampling sampling, double fa
   o.backend = backend;
   o.threads = cpu_threads;
   o.warning = [](const std::string&) {};
+  timespec t0{}, t1{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
   Result<3> r = sample_field<3>(S, o);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t1);
+  row.cpu = double(t1.tv_sec - t0.tv_sec) + 1e-9 * double(t1.tv_nsec - t0.tv_nsec);
   row.points = r.timings.evaluate.points;
   row.pairs = r.timings.evaluate.pairs;
   row.seconds = r.timings.interpolation;
@@ -113,38 +130,43 @@ Result<3> run(const Sections<3>& S, int resolution, Sampling sampling, double fa
   return r;
 }
 
-void print(const Input& in, int resolution, const Row& r, double dense_seconds) {
+void print(const Input& in, int resolution, const Row& r, const Row& dense) {
   char line[512];
   if (r.failed) {
-    std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %s |||||\n", in.name.c_str(), resolution, r.mode.c_str(),
+    std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %s |||||||||\n", in.name.c_str(), resolution, r.mode.c_str(),
                   r.backend.c_str(), r.why.c_str());
   } else {
-    char error[32] = "n/a";
+    char error[32] = "n/a", wrong[32] = "n/a";
     if (r.error >= 0) std::snprintf(error, sizeof error, "%.1e", r.error);
-    std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %s | %.3g | %.3g%s | %.1f | %.1f%s | %s |\n", in.name.c_str(),
-                  resolution, r.mode.c_str(), r.backend.c_str(), r.estimated ? "" : std::to_string(r.points).c_str(),
-                  double(r.pairs), r.seconds, r.estimated ? " est." : "", r.mib, dense_seconds / r.seconds,
-                  r.estimated ? " est." : "", error);
+    if (r.wrong >= 0) std::snprintf(wrong, sizeof wrong, "%lld", static_cast<long long>(r.wrong));
+    const char* est = r.estimated || dense.estimated ? " est." : "";
+    std::snprintf(line, sizeof line, "| %s | %d | %s | %s | %s | %.3g | %.3g%s | %.3g%s | %.1f | %.1f%s | %.1f%s | %s | %s |\n",
+                  in.name.c_str(), resolution, r.mode.c_str(), r.backend.c_str(),
+                  r.estimated ? "" : std::to_string(r.points).c_str(), double(r.pairs), r.seconds,
+                  r.estimated ? " est." : "", r.cpu, r.estimated ? " est." : "", r.mib, dense.seconds / r.seconds, est,
+                  dense.cpu / r.cpu, est, error, wrong);
   }
   std::fputs(line, stdout);
   std::fflush(stdout);
 }
 
 int table(const std::string& dir, const std::vector<int>& resolutions, double dense_limit,
-          const std::vector<Backend>& backends) {
+          const std::vector<Backend>& backends, const std::string& names) {
   std::vector<Input> inputs;
+  const auto wanted = [&](const char* name) { return ("," + names + ",").find(std::string(",") + name + ",") != std::string::npos; };
   try {
-    inputs.push_back(cut(dir, "femur.off", 7, false));
-    inputs.push_back(cut(dir, "elephant.off", 20, false));
-    inputs.push_back(cut(dir, "hand.off", 60, true));
+    if (wanted("femur")) inputs.push_back(cut(dir, "femur.off", 7, false));
+    if (wanted("elephant")) inputs.push_back(cut(dir, "elephant.off", 20, false));
+    if (wanted("hand")) inputs.push_back(cut(dir, "hand.off", 60, true));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "xsr_bench: %s (run make data)\n", e.what());
     return 2;
   }
-  std::printf("| input | resolution | mode | backend | samples summed | pairs | interpolation s | storage MiB | "
-              "dense / this | max abs(F - exact) / diagonal |\n|---|---:|---|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| input | resolution | mode | backend | samples summed | pairs | interpolation s | cpu s | storage MiB | "
+              "dense / this | dense / this, cpu | max abs(F - exact) / diagonal | wrong sides |\n"
+              "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Input& in : inputs) {
-    double dense_rate = 0.0;   // exact pairs per second, dense, on this input
+    double dense_rate = 0.0, dense_cpu_rate = 0.0;   // exact pairs per second (wall, cpu), dense, on this input
     const double diagonal = default_domain(in.sections, Options().domain_scale).diagonal().norm();
     for (int res : resolutions) {
       Row dense{"dense", "cpu"};
@@ -155,17 +177,20 @@ int table(const std::string& dir, const std::vector<int>& resolutions, double de
       if (double(pairs) <= dense_limit) {
         exact = run(in.sections, res, Sampling::dense, 0.0, Backend::cpu, dense);
         dense.error = 0.0;
+        dense.wrong = 0;
         dense_rate = double(dense.pairs) / dense.seconds;
+        dense_cpu_rate = double(dense.pairs) / dense.cpu;
         have_exact = true;
       } else {
         dense.points = 0;
         dense.pairs = pairs;
         dense.seconds = double(pairs) / dense_rate;
+        dense.cpu = double(pairs) / dense_cpu_rate;
         dense.estimated = true;
         dense.mib = dense_mib;
         dense.error = 0.0;
       }
-      print(in, res, dense, dense.seconds);
+      print(in, res, dense, dense);
 
       // The default (sparse + far field) on each backend, then exact sparse where affordable.
       std::vector<Row> fast_rows;
@@ -173,8 +198,8 @@ int table(const std::string& dir, const std::vector<int>& resolutions, double de
       for (Backend b : backends) {
         Row fast{"sparse+far", to_string(b)};
         try {
-          Result<3> r = run(in.sections, res, Sampling::sparse, Options().far_field_tolerance, b, fast);
-          if (have_exact) fast.error = max_error(exact.grid, r.grid, diagonal);
+          Result<3> r = run(in.sections, res, Sampling::sparse, far_tolerance, b, fast);
+          if (have_exact) std::tie(fast.error, fast.wrong) = compare(exact.grid, r.grid, diagonal);
           if (b == Backend::cpu) fast_cpu = std::move(r);
         } catch (const std::exception& e) {
           fast.failed = true;
@@ -185,13 +210,13 @@ int table(const std::string& dir, const std::vector<int>& resolutions, double de
       Row sparse{"sparse", "cpu"};
       if (!fast_rows.empty() && double(fast_rows[0].pairs) <= dense_limit) {
         const Result<3> sparse_exact = run(in.sections, res, Sampling::sparse, 0.0, Backend::cpu, sparse);
-        if (have_exact) sparse.error = max_error(exact.grid, sparse_exact.grid, diagonal);
+        if (have_exact) std::tie(sparse.error, sparse.wrong) = compare(exact.grid, sparse_exact.grid, diagonal);
         else
           for (Row& f : fast_rows)
-            if (!f.failed && f.backend == "cpu") f.error = max_error(sparse_exact.grid, fast_cpu.grid, diagonal);
-        print(in, res, sparse, dense.seconds);
+            if (!f.failed && f.backend == "cpu") f.error = compare(sparse_exact.grid, fast_cpu.grid, diagonal).first;
+        print(in, res, sparse, dense);
       }
-      for (const Row& f : fast_rows) print(in, res, f, dense.seconds);
+      for (const Row& f : fast_rows) print(in, res, f, dense);
     }
   }
   rusage u{};
@@ -271,6 +296,7 @@ int main(int argc, char** argv) {
   std::vector<Backend> backends = {Backend::cpu, Backend::opencl};
   double dense_limit = 2.5e9;
   bool throughput = false;
+  std::string inputs = "femur,elephant,hand";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     try {
@@ -281,6 +307,8 @@ int main(int argc, char** argv) {
       else if (a.rfind("--dense-pairs=", 0) == 0) dense_limit = std::stod(a.substr(14));
       else if (a == "--backends=cpu") backends = {Backend::cpu};
       else if (a == "--throughput") throughput = true;
+      else if (a.rfind("--inputs=", 0) == 0) inputs = a.substr(9);
+      else if (a.rfind("--far-field-tolerance=", 0) == 0) far_tolerance = std::stod(a.substr(22));
       else {
         std::fprintf(stderr, "xsr_bench: unknown argument %s\n", a.c_str());
         return 2;
@@ -290,7 +318,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (!throughput) return table(dir, resolutions, dense_limit, backends);
+  if (!throughput) return table(dir, resolutions, dense_limit, backends, inputs);
 
   std::unique_ptr<Throughput> in;
   try {

@@ -1,9 +1,10 @@
 // The CPU evaluator: slices of at most 256 points of one cell, the costliest cells first, on
-// Options::threads threads.
+// Options::threads threads; in 3D through each cell's tables (cell_tables_3.h).
 #include <algorithm>
 #include <atomic>
 #include <mutex>
 
+#include "xsr/interpolate/cell_tables_3.h"
 #include "xsr/interpolate/evaluate_grid.h"
 
 namespace xsr {
@@ -25,6 +26,15 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBat
       tasks.push_back({b, s, std::min<std::int64_t>(s + 256, batches[b].points.size())});
   }
 
+  std::vector<CellTables3> tables;
+  if constexpr (D == 3) {
+    std::vector<char> used(cells.size());
+    for (const auto& b : batches) used[std::size_t(b.cell)] = !b.points.empty();
+    tables.resize(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      if (used[c]) tables[c] = cell_tables_3(cells[c]);
+  }
+
   const int threads = thread_count(options.threads);
   std::atomic<std::int64_t> done_pairs{0};
   std::mutex report;
@@ -33,10 +43,18 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBat
     const Task& task = tasks[t];
     CellBatch& batch = batches[task.batch];
     const CellBoundary<D>& cell = cells[batch.cell];
-    thread_local Eigen::VectorXd lambda;
-    for (std::int64_t i = task.begin; i < task.end; ++i)
-      batch.values[i] = hermite_mvc<D>(cell, grid.point(batch.points[i]), options.interpolation, eps, lambda,
-                                       options.far_field_tolerance);
+    if constexpr (D == 3) {
+      thread_local Scratch3 scratch;
+      scratch.tables = nullptr;   // the tables of an earlier call may share this address
+      for (std::int64_t i = task.begin; i < task.end; ++i)
+        batch.values[i] = hermite_mvc_3(cell, tables[std::size_t(batch.cell)], grid.point(batch.points[i]),
+                                        options.interpolation, eps, options.far_field_tolerance, scratch);
+    } else {
+      thread_local Eigen::VectorXd lambda;
+      for (std::int64_t i = task.begin; i < task.end; ++i)
+        batch.values[i] = hermite_mvc<D>(cell, grid.point(batch.points[i]), options.interpolation, eps, lambda,
+                                         options.far_field_tolerance);
+    }
     if (options.progress) {
       const std::int64_t d = done_pairs += (task.end - task.begin) * cell.F.rows();
       const int percent = int(100.0 * double(d) / double(std::max<std::int64_t>(1, stats.pairs)));

@@ -73,27 +73,29 @@ XSR_FN double xsr_atan2_nonneg(double y, double x) {
   return swap ? 0.5 * XSR_PI - a : a;
 }
 
-/* Ju, Schaefer & Warren's mean value weights of a triangle (robust form). */
-XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, double eps) {
-  double d[3], u[9], theta[3], c[3], sn[3], sth[3];
+/* The half angle phi of the edge between unit vectors a and b seen from x, with l = |a - b| and
+ * m = |a + b| (l^2 + m^2 = 4): the angle is theta = 2 phi, phi = atan2(l, m),
+ * (cos phi, sin phi) = (m, l) / 2. Symmetric in a and b, bit for bit. */
+XSR_FN void xsr_mvc_edge(const XSR_PRIVATE double* a, const XSR_PRIVATE double* b, XSR_PRIVATE double* lmphi) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  const double px = a[0] + b[0], py = a[1] + b[1], pz = a[2] + b[2];
+  lmphi[0] = sqrt(dx * dx + dy * dy + dz * dz);
+  lmphi[1] = sqrt(px * px + py * py + pz * pz);
+  lmphi[2] = xsr_atan2_nonneg(lmphi[0], lmphi[1]);
+}
+
+/* Ju, Schaefer & Warren's weights of a triangle from its vertices' distances d[i] and unit
+ * vectors u[3i..3i+2] (seen from x) and its edges' xsr_mvc_edge values e[3i..3i+2] for the edge
+ * opposite vertex i, so that callers summing many triangles can compute each vertex's and each
+ * edge's share once. sin theta = l m / 2, cos theta = (m^2 - l^2) / 4; h = sum of the phi_i,
+ * and (cos h, sin h) is the product of the (cos phi_i, sin phi_i) -- one arctangent per angle
+ * and no other transcendental function. */
+XSR_FN int xsr_mvc_triangle_from(const XSR_PRIVATE double* d, const XSR_PRIVATE double* u,
+                                 const XSR_PRIVATE double* e, XSR_PRIVATE double* w) {
+  double theta[3], c[3], sn[3], sth[3], cth[3], h = 0.0, ch = 1.0, sh = 0.0;
   int i;
   for (i = 0; i < 3; ++i) {
-    d[i] = sqrt(s[3 * i] * s[3 * i] + s[3 * i + 1] * s[3 * i + 1] + s[3 * i + 2] * s[3 * i + 2]);
-    if (d[i] <= eps) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; w[i] = 1.0; return XSR_ON_ELEMENT; }
-    u[3 * i] = s[3 * i] / d[i]; u[3 * i + 1] = s[3 * i + 1] / d[i]; u[3 * i + 2] = s[3 * i + 2] / d[i];
-  }
-  /* theta_i: the angle between u_{i+1} and u_{i-1}. With l = |a - b|, m = |a + b| for unit a, b
-   * (so l^2 + m^2 = 4): theta = 2 phi, phi = atan2(l, m), (cos phi, sin phi) = (m, l) / 2,
-   * sin theta = l m / 2, cos theta = (m^2 - l^2) / 4. h = sum of the phi_i, and
-   * (cos h, sin h) is the product of the (cos phi_i, sin phi_i) -- one arctangent per angle and
-   * no other transcendental function. */
-  double cth[3], h = 0.0, ch = 1.0, sh = 0.0;
-  for (i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3;
-    const double dx = u[3 * a] - u[3 * b], dy = u[3 * a + 1] - u[3 * b + 1], dz = u[3 * a + 2] - u[3 * b + 2];
-    const double px = u[3 * a] + u[3 * b], py = u[3 * a + 1] + u[3 * b + 1], pz = u[3 * a + 2] + u[3 * b + 2];
-    const double l = sqrt(dx * dx + dy * dy + dz * dz), m = sqrt(px * px + py * py + pz * pz);
-    const double phi = xsr_atan2_nonneg(l, m), cphi = 0.5 * m, sphi = 0.5 * l, cprev = ch;
+    const double l = e[3 * i], m = e[3 * i + 1], phi = e[3 * i + 2], cphi = 0.5 * m, sphi = 0.5 * l, cprev = ch;
     theta[i] = 2.0 * phi;
     sth[i] = 0.5 * l * m;
     cth[i] = 0.25 * (m * m - l * l);
@@ -127,6 +129,19 @@ XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, 
     w[i] = (theta[i] - c[a] * theta[b] - c[b] * theta[a]) / (d[i] * sth[a] * sn[b]);
   }
   return XSR_ACCUMULATE;
+}
+
+/* Ju, Schaefer & Warren's mean value weights of a triangle (robust form), from s alone. */
+XSR_FN int xsr_mvc_triangle(const XSR_PRIVATE double* s, XSR_PRIVATE double* w, double eps) {
+  double d[3], u[9], e[9];
+  int i;
+  for (i = 0; i < 3; ++i) {
+    d[i] = sqrt(s[3 * i] * s[3 * i] + s[3 * i + 1] * s[3 * i + 1] + s[3 * i + 2] * s[3 * i + 2]);
+    if (d[i] <= eps) { w[0] = 0.0; w[1] = 0.0; w[2] = 0.0; w[i] = 1.0; return XSR_ON_ELEMENT; }
+    u[3 * i] = s[3 * i] / d[i]; u[3 * i + 1] = s[3 * i + 1] / d[i]; u[3 * i + 2] = s[3 * i + 2] / d[i];
+  }
+  for (i = 0; i < 3; ++i) xsr_mvc_edge(u + 3 * ((i + 1) % 3), u + 3 * ((i + 2) % 3), e + 3 * i);
+  return xsr_mvc_triangle_from(d, u, e, w);
 }
 
 /* The far field of a triangle (docs/performance.md). Mean value weights are surface integrals,

@@ -277,7 +277,9 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
     need.erase(std::unique(need.begin(), need.end()), need.end());
     run.evaluate(need, true);
 
-    // Decide each cube.
+    // Decide each cube: settle it, refine it (its corners agree in sign) or refine it (they
+    // disagree, or one has no value).
+    enum : char { settle, refine_near, refine_mixed };
     std::vector<char> refine(cubes.size());
     const double reach = L * 0.5 * std::sqrt(double(D)) * side * g.spacing;
     parallel_for(std::int64_t(cubes.size()), thread_count(o.threads), [&](std::int64_t i) {
@@ -291,16 +293,23 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
         inside += v >= 0.0;
         lowest = std::min(lowest, std::abs(v));
       }
-      refine[std::size_t(i)] = nan || (inside != 0 && inside != corners) || !(lowest > reach) || marked.contains(lo, side);
+      refine[std::size_t(i)] = nan || (inside != 0 && inside != corners)             ? refine_mixed
+                               : !(lowest > reach) || marked.contains(lo, side) ? refine_near
+                                                                                : settle;
     });
     std::vector<Index<D>> next;
     for (std::size_t i = 0; i < cubes.size(); ++i) {
       const Index<D>& lo = cubes[i];
-      if (!refine[i]) {
+      if (refine[i] == settle) {
         settled.push_back({lo, side, std::int8_t(run.value(lo) >= 0.0 ? 1 : -1)});
         continue;
       }
       if (side == 1) continue;   // every corner evaluated
+      // Child c shares corner c with its parent, and every point of the child lies within the
+      // child's diagonal (= the parent's half diagonal) of it: a value there beyond `reach`
+      // settles the child before any of its other corners is evaluated -- but only where the
+      // parent's corners agree in sign: beside a sign change the field was measured to climb
+      // up to 9 times faster than the data's slope (docs/performance.md).
       const int half = side / 2;
       for (int c = 0; c < corners; ++c) {
         Index<D> child;
@@ -309,7 +318,12 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
           child[a] = lo[a] + ((c >> a) & 1) * half;
           ok = ok && child[a] < g.size[a] - 1;
         }
-        if (ok) next.push_back(child);
+        if (!ok) continue;
+        const double v = run.value(corner<D>(g, lo, side, c));
+        if (refine[i] == refine_near && std::abs(v) > reach && !marked.contains(child, half))
+          settled.push_back({child, half, std::int8_t(v >= 0.0 ? 1 : -1)});
+        else
+          next.push_back(child);
       }
     }
     cubes.swap(next);

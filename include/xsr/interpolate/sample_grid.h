@@ -13,8 +13,13 @@
 // L = sampling_lipschitz_factor * the field's largest slope on the face meshes (the largest
 // |gradient| at a face vertex and the largest |f_i - f_j| / |v_i - v_j| along a face-mesh
 // edge). The interpolant is a weighted mean of these data and their affine extensions, so its
-// slope is of the same order but not bounded by it; the factor 1.5 is a margin whose misses the
-// tests measure against dense sampling (none found, also with 1.0; docs/performance.md). Every other cube is settled: its samples keep its
+// slope is of the same order but not bounded by it (beside a sign change it was measured 9
+// times steeper). The factor 1.0 is what the measurements support: against dense sampling, no
+// sample of any test or benchmark input is settled on the wrong side with 1.0, the first
+// appear at 0.6 (docs/performance.md).
+// A refined cube whose corners agree in sign settles its child c at once, before the child's
+// other corners are evaluated, when |F| at corner c (the parent's corner c) exceeds the same
+// L * (sqrt(D)/2) * side: the child's diagonal is the parent's half diagonal. Every other cube is settled: its samples keep its
 // corners' sign as ±inf without being evaluated. Cubes of side 1 that are refined have all
 // their corners evaluated, so marching squares/cubes sees every crossing that dense sampling
 // gives.
@@ -27,7 +32,7 @@
 
 namespace xsr {
 
-constexpr double sampling_lipschitz_factor = 1.5;
+constexpr double sampling_lipschitz_factor = 1.0;
 
 // Fills `grid` (made by make_grid) with the field of `cells` (each cell's boundary and data,
 // partition's cells in order): every sample (Sampling::dense) or the samples near the zero set

@@ -215,33 +215,61 @@ Partition<D> partition_domain(const Box<D>& domain, const std::vector<Hyperplane
                                            " (max_cells); use fewer sections");
   }
 
+  std::vector<std::pair<std::vector<std::uint64_t>, int>> sorted;
   for (int c = 0; c < int(P.cells.size()); ++c) {
-    std::vector<std::uint64_t> key((P.cut_count() + 63) / 64, 0);
+    std::vector<std::uint64_t> key(std::size_t(P.key_words()), 0);
     for (int k = 0; k < P.cut_count(); ++k)
       if (P.cells[c].signs[k] > 0) key[k / 64] |= std::uint64_t(1) << (k % 64);
-    P.sorted_keys.push_back({key, c});
+    sorted.push_back({key, c});
   }
-  std::sort(P.sorted_keys.begin(), P.sorted_keys.end());
+  std::sort(sorted.begin(), sorted.end());
+  for (const auto& [key, c] : sorted) {
+    P.keys.insert(P.keys.end(), key.begin(), key.end());
+    P.key_cells.push_back(c);
+  }
   return P;
 }
 
 template <int D>
 std::vector<std::uint64_t> Partition<D>::key_of(const Vec<D>& x) const {
-  std::vector<std::uint64_t> key((cut_count() + 63) / 64, 0);
+  std::vector<std::uint64_t> key(std::size_t(key_words()), 0);
   for (int k = 0; k < cut_count(); ++k)
     if (hyperplanes[first_cut + k].signedDistance(x) >= 0) key[k / 64] |= std::uint64_t(1) << (k % 64);
   return key;
 }
 
 template <int D>
+int Partition<D>::find(const std::uint64_t* key) const {
+  const int w = key_words();
+  int lo = 0, hi = int(key_cells.size());   // binary search over the sorted rows of `keys`
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    const std::uint64_t* row = keys.data() + std::size_t(mid) * std::size_t(w);
+    if (std::lexicographical_compare(row, row + w, key, key + w)) lo = mid + 1;
+    else hi = mid;
+  }
+  if (lo < int(key_cells.size()) && std::equal(key, key + w, keys.data() + std::size_t(lo) * std::size_t(w)))
+    return key_cells[std::size_t(lo)];
+  return -1;
+}
+
+template <int D>
 int Partition<D>::find(const std::vector<std::uint64_t>& key) const {
-  auto it = std::lower_bound(sorted_keys.begin(), sorted_keys.end(), std::make_pair(key, -1));
-  return (it != sorted_keys.end() && it->first == key) ? it->second : -1;
+  return int(key.size()) == key_words() ? find(key.data()) : -1;
 }
 
 template <int D>
 int Partition<D>::locate(const Vec<D>& x) const {
-  const int c = find(key_of(x));
+  // Without allocating for up to 256 cuts: samplers locate every point.
+  int c = -1;
+  if (key_words() <= 4) {
+    std::uint64_t key[4] = {0, 0, 0, 0};
+    for (int k = 0; k < cut_count(); ++k)
+      if (hyperplanes[first_cut + k].signedDistance(x) >= 0) key[k / 64] |= std::uint64_t(1) << (k % 64);
+    c = find(key);
+  } else {
+    c = find(key_of(x));
+  }
   if (c >= 0) return c;
   // Rounding (a sliver cell thinner than the tolerance was not created): the least violated cell.
   int best = 0;

@@ -43,17 +43,21 @@ struct Partition {
   // The cell containing x, found from x's signs against the cutting hyperplanes (x on a
   // hyperplane counts as on its positive side); the nearest cell if rounding left x outside all.
   int locate(const Vec<D>& x) const;
-  // Cell index by sign vector (packed bits), -1 if no such cell.
+  // Cell index by sign vector (packed bits, key_words() words), -1 if no such cell.
   int find(const std::vector<std::uint64_t>& key) const;
+  int find(const std::uint64_t* key) const;
   std::vector<std::uint64_t> key_of(const Vec<D>& x) const;
+  int key_words() const { return (cut_count() + 63) / 64; }
 
   // Volume (D = 3) or area (D = 2) of a cell.
   double cell_measure(int cell) const;
   // The cell's vertex ids (each once).
   std::vector<int> cell_vertices(int cell) const;
 
-  // filled by partition_domain
-  std::vector<std::pair<std::vector<std::uint64_t>, int>> sorted_keys;
+  // filled by partition_domain: every cell's sign vector, key_words() words per row, rows sorted
+  // (one flat array: locating a point reads no pointer), and the cell of each row
+  std::vector<std::uint64_t> keys;
+  std::vector<int> key_cells;
 };
 
 // Uses options.partition_tolerance and refuses more than options.max_cells cells (InputError).

@@ -1,0 +1,56 @@
+// Hermite mean value interpolation of one 3D cell at many points, arranged for the CPU: the same
+// formulas as hermite_mvc (mvc_element.h) with the work shared between the boundary's triangles
+// (docs/performance.md).
+//
+//   - Far triangles (the midpoint rule) are one pass over the edges (each midpoint's kernel once,
+//     not once per triangle), one over the triangles and one gather per vertex over its incident
+//     triangles, all over arrays of one field each, so the compiler vectorises them (AVX2 where
+//     the processor has it, chosen at run time).
+//   - Near triangles (the 7-point rule and the exact formula) take their vertices' unit vectors
+//     and their edges' angles from per-point caches: each is computed once per point although
+//     about six triangles share a vertex and two an edge.
+// The weights are summed in another order than hermite_mvc's, so results agree to rounding.
+#pragma once
+#include <cstdint>
+#include <utility>
+#include <vector>
+#include "xsr/interpolate/hermite_mvc.h"
+
+namespace xsr {
+
+// One cell's boundary in the layout the passes read; made once per cell.
+struct CellTables3 {
+  int nv = 0, nf = 0, ne = 0;
+  std::vector<double> cx, cy, cz, d2, ax, ay, az, av;   // #F: centroid, squared diameter, (area vector) / 3, a . v0
+  std::vector<double> mx, my, mz;                       // #E edge midpoints
+  std::vector<int> edges;                               // #F by 3: edges v0v1, v1v2, v2v0
+  std::vector<int> ends;                                // #E by 2 vertex ids
+  std::vector<int> f1, f2;                              // #E: the edge's two triangles (#F: none)
+  std::vector<std::pair<int, int>> extra;               // (edge, triangle) beyond two per edge
+  // Each vertex's edges, vertices 4g .. 4g+3 side by side: edge k of vertex 4g+l at
+  // vertex_edges[start[g] + 4k + l], k < count[g]; padding names edge #E.
+  int slices = 0;
+  std::vector<int> start, count, vertex_edges;
+  std::vector<double> qx, qy, qz;                       // 7 #F: the 7-point rule's points, point q of triangle f at q #F + f
+  std::vector<double> vx, vy, vz, gx, gy, gz;           // #V positions and gradients
+};
+
+CellTables3 cell_tables_3(const CellBoundary<3>& cell);
+
+// Per-thread working memory of hermite_mvc_3; sized on first use for a cell.
+struct Scratch3 {
+  const CellTables3* tables = nullptr;
+  std::vector<double> Q, T, lambda, mu, h, w;
+  std::vector<double> tier;   // per triangle: 1, 2 or 0 (xsr_far_tier), as doubles so the pass stays one width
+  std::vector<int> near, rule7;
+  std::vector<double> vd, vu, edge;   // caches: distance, unit vector (3), edge (l, m, phi)
+  std::vector<std::uint32_t> vstamp, estamp;
+  std::uint32_t stamp = 0;
+};
+
+// F(x) as hermite_mvc<3>(cell, x, how, eps, ..., far_field), to rounding; NaN where x has no
+// coordinates. `tables` = cell_tables_3(cell).
+double hermite_mvc_3(const CellBoundary<3>& cell, const CellTables3& tables, const Vec<3>& x, Interpolation how,
+                     double eps, double far_field, Scratch3& scratch);
+
+}  // namespace xsr

@@ -1,0 +1,114 @@
+#include <doctest/doctest.h>
+
+#include <random>
+#include "analytic_sections.h"
+#include "test_meshes.h"
+#include "xsr/interpolate/cell_tables_3.h"
+#include "xsr/interpolate/evaluate_grid.h"
+#include "xsr/partition/cell_boundaries.h"
+#include "xsr/partition/partition_domain.h"
+
+using namespace xsr;
+
+namespace {
+
+// The pipeline's cells for sphere sections on k random planes.
+std::vector<CellBoundary<3>> sphere_cells(int k, unsigned seed, Box<3>& domain) {
+  Sections<3> S;
+  for (const auto& h : test::random_hyperplanes<3>(k, seed, 0.5))
+    S.sections.push_back(test::sphere_section(Vec<3>(0.05, -0.1, 0.02), 1.0, Vec<3>(-h.offset() * h.normal()), h.normal(), 48));
+  const Options o;
+  domain = default_domain(S, o.domain_scale);
+  std::vector<Hyperplane<3>> cuts;
+  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
+  const Partition<3> P = partition_domain<3>(domain, cuts, o);
+  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o, [](const std::string&) {});
+  return cell_boundaries_with_field<3>(B, boundary_field<3>(P, B, S, o));
+}
+
+// hermite_mvc_3 against hermite_mvc at x, relative to the cell's largest |f|.
+struct Agreement {
+  double worst = 0.0;
+  int points = 0, nan_mismatch = 0;
+  void add(const CellBoundary<3>& c, const CellTables3& t, const Vec<3>& x, Interpolation how, double far,
+           Scratch3& s) {
+    Eigen::VectorXd lambda;
+    const double ref = hermite_mvc<3>(c, x, how, 1e-12, lambda, far);
+    const double fast = hermite_mvc_3(c, t, x, how, 1e-12, far, s);
+    ++points;
+    if (std::isnan(ref) || std::isnan(fast)) {
+      nan_mismatch += std::isnan(ref) != std::isnan(fast);
+      return;
+    }
+    worst = std::max(worst, std::abs(ref - fast) / (1.0 + c.f.cwiseAbs().maxCoeff()));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("cell_tables_3: the CPU passes give hermite_mvc's field, exact and with the far field") {
+  Box<3> domain;
+  const std::vector<CellBoundary<3>> cells = sphere_cells(5, 11, domain);
+  std::vector<CellBoundary<3>> with_far = cells;
+  for (auto& c : with_far) c.far = far_records(c.V, c.F);
+  std::vector<CellTables3> tables;
+  for (const auto& c : with_far) tables.push_back(cell_tables_3(c));
+  std::mt19937 rng(5);
+  for (Interpolation how : {Interpolation::hermite, Interpolation::linear})
+    for (double far : {0.0, 0.7, 1.0}) {
+      CAPTURE(int(how));
+      CAPTURE(far);
+      Agreement a;
+      Scratch3 s;
+      for (std::size_t ci = 0; ci < with_far.size(); ++ci) {
+        const CellBoundary<3>& c = with_far[ci];
+        // Points on the boundary (vertices, edge points, face points) and inside (convex
+        // combinations of boundary points: the cells are convex).
+        std::uniform_int_distribution<int> vertex(0, int(c.V.rows()) - 1), face(0, int(c.F.rows()) - 1);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        for (int k = 0; k < 40; ++k) {
+          const int f = face(rng);
+          const Vec<3> p0 = c.V.row(c.F(f, 0)), p1 = c.V.row(c.F(f, 1)), p2 = c.V.row(c.F(f, 2));
+          const double b1 = u(rng), b2 = u(rng) * (1.0 - b1);
+          a.add(c, tables[ci], p0 + b1 * (p1 - p0) + b2 * (p2 - p0), how, far, s);           // on a face
+          a.add(c, tables[ci], p0 + b1 * (p1 - p0), how, far, s);                            // on an edge
+          a.add(c, tables[ci], c.V.row(vertex(rng)).transpose(), how, far, s);               // on a vertex
+          const Vec<3> q = c.V.row(vertex(rng)).transpose();
+          for (double t : {1e-9, 1e-4, 0.1, 0.5, 0.9})
+            a.add(c, tables[ci], (1.0 - t) * q + t * Vec<3>(p0 + b1 * (p1 - p0) + b2 * (p2 - p0)), how, far, s);
+        }
+      }
+      MESSAGE(a.points << " points, max |fast - reference| / (1 + max |f|) = " << a.worst);
+      CHECK(a.points > 1000);
+      CHECK(a.nan_mismatch == 0);
+      CHECK(a.worst <= 1e-12);
+    }
+}
+
+TEST_CASE("cell_tables_3: a cube's corners, edges and faces give their boundary values") {
+  CellBoundary<3> c;
+  test::cube(c.V, c.F);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  c.f.resize(8);
+  c.G.resize(8, 3);
+  for (int i = 0; i < 8; ++i) {
+    c.f[i] = u(rng);
+    c.G.row(i) << u(rng), u(rng), u(rng);
+  }
+  c.far = far_records(c.V, c.F);
+  const CellTables3 t = cell_tables_3(c);
+  CHECK(t.ne == 18);   // 12 cube edges and 6 face diagonals
+  Scratch3 s;
+  Eigen::VectorXd lambda;
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j)
+      for (int k = 0; k <= 4; ++k) {
+        const Vec<3> x(i / 4.0, j / 4.0, k / 4.0);
+        const double ref = hermite_mvc<3>(c, x, Interpolation::hermite, 1e-12, lambda, 0.7);
+        CHECK(hermite_mvc_3(c, t, x, Interpolation::hermite, 1e-12, 0.7, s) == doctest::Approx(ref).epsilon(1e-12));
+      }
+  for (int m = 0; m < 8; ++m)
+    CHECK(hermite_mvc_3(c, t, c.V.row(m).transpose(), Interpolation::hermite, 1e-12, 0.7, s) ==
+          doctest::Approx(c.f[m]).epsilon(1e-12));
+}
