@@ -261,11 +261,11 @@ double hermite_mvc_3(const CellBoundary<3>& c, const CellTables3& t, const Vec<3
     if (on_element) break;
     static const int opposite[3] = {1, 2, 0};   // the edge opposite vertex i: v1v2, v2v0, v0v1
     for (int i = 0; i < 3; ++i) {
-      const int k = t.edges[std::size_t(3 * f + opposite[i])];
-      double* ek = s.edge.data() + 3 * std::size_t(k);
-      if (s.estamp[std::size_t(k)] != s.stamp) {
+      const int edge = t.edges[std::size_t(3 * f + opposite[i])];
+      double* ek = s.edge.data() + 3 * std::size_t(edge);
+      if (s.estamp[std::size_t(edge)] != s.stamp) {
         element::xsr_mvc_edge(u + 3 * ((i + 1) % 3), u + 3 * ((i + 2) % 3), ek);
-        s.estamp[std::size_t(k)] = s.stamp;
+        s.estamp[std::size_t(edge)] = s.stamp;
       }
       e[3 * i] = ek[0]; e[3 * i + 1] = ek[1]; e[3 * i + 2] = ek[2];
     }
