@@ -5,35 +5,18 @@
 #include <functional>
 #include <string>
 #include <vector>
+#include "sections_checks.h"
 #include "xsr/core/error.h"
 #include "xsr/io/sections_io.h"
 
 using namespace xsr;
+using test::has;
+using test::input_error;
+using test::ring;
+using test::square;
 
 namespace {
 
-// The message of the InputError that f throws ("" if it throws none).
-std::string input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-Points<3> ring(std::vector<Vec<3>> pts) {
-  Points<3> P(Eigen::Index(pts.size()), 3);
-  for (std::size_t i = 0; i < pts.size(); ++i) P.row(Eigen::Index(i)) = pts[i].transpose();
-  return P;
-}
-
-// An axis square of half side r around (cx, cy) at height z, counter-clockwise seen from +z.
-Points<3> square(double cx, double cy, double r, double z) {
-  return ring({{cx - r, cy - r, z}, {cx + r, cy - r, z}, {cx + r, cy + r, z}, {cx - r, cy + r, z}});
-}
 
 Points<3> reversed(const Points<3>& P) { return P.colwise().reverse(); }
 

@@ -24,6 +24,7 @@
 #include "dcmtk/oflog/oflog.h"
 
 #include "mesh_checks.h"
+#include "sections_checks.h"
 #include "test_meshes.h"
 #include "xsr/core/error.h"
 #include "xsr/eval/slice.h"
@@ -31,6 +32,10 @@
 #include "xsr/reconstruct.h"
 
 using namespace xsr;
+using test::has;
+using test::input_error;
+using test::ring;
+using test::square;
 namespace fs = std::filesystem;
 
 namespace {
@@ -135,24 +140,6 @@ std::string bytes_of(const std::string& path) {
 
 // ---- Sections to compare ---------------------------------------------------------------------
 
-Points<3> ring(std::vector<Vec<3>> pts) {
-  Points<3> P(Eigen::Index(pts.size()), 3);
-  for (std::size_t i = 0; i < pts.size(); ++i) P.row(Eigen::Index(i)) = pts[i].transpose();
-  return P;
-}
-Points<3> square(double cx, double cy, double r, double z) {
-  return ring({{cx - r, cy - r, z}, {cx + r, cy - r, z}, {cx + r, cy + r, z}, {cx - r, cy + r, z}});
-}
-
-std::string input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 Section<3> plane(const Vec<3>& o, const Vec<3>& n) {
   Section<3> s;
