@@ -7,12 +7,15 @@
 #include "xsr/core/error.h"
 #include "xsr/core/planar.h"
 #include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/marching_simplices.h"
 #include "xsr/extract/marching_squares.h"
 #include "xsr/field/boundary_field.h"
 #include "xsr/interpolate/evaluate_grid.h"
 #include "xsr/interpolate/sample_grid.h"
+#include "xsr/interpolate/sample_labels.h"
 #include "xsr/partition/cell_boundaries.h"
 #include "xsr/partition/partition_domain.h"
+#include "xsr/sections/label_regions.h"
 #include "xsr/sections/validate_sections.h"
 
 namespace xsr {
@@ -93,11 +96,20 @@ std::string Timings::to_json() const {
   return o.str();
 }
 
+namespace {
+
+// What the field of every label is built on: the sections as the face meshes see them, the
+// partition and the face meshes.
 template <int D>
-Result<D> sample_field(const Sections<D>& input, const Options& o) {
-  const auto t_start = std::chrono::steady_clock::now();
-  Result<D> R;
-  const WarningCallback warn = collect(R.warnings, o.warning);
+struct Stage {
+  Sections<D> S;
+  Partition<D> P;
+  CellBoundaries<D> B;
+};
+
+// The domain, the memory check, the partition and the face meshes, into R's domain and timings.
+template <int D>
+Stage<D> partition_and_mesh(const Sections<D>& input, const Options& o, Result<D>& R, const WarningCallback& warn) {
   check_options(o);
   R.domain = input.domain ? *input.domain : default_domain(input, o.domain_scale);
   // A finer face mesh has over 1e4 vertices along each side of a face: hours, not a better shape.
@@ -109,11 +121,11 @@ Result<D> sample_field(const Sections<D>& input, const Options& o) {
   }
   // Consecutive contour points closer than the plane tolerance count once (validate_sections
   // warns about them): the face meshes never see two coincident vertices.
-  Sections<D> S = input;
+  Stage<D> st{input, {}, {}};
   if constexpr (D == 3)
-    for (auto& sec : S.sections)
+    for (auto& sec : st.S.sections)
       for (auto& c : sec.contours) c = without_repeated_points(c, o.plane_tolerance * diagonal);
-  const double bytes = sampling_memory<D>(R.domain, S, o);
+  const double bytes = sampling_memory<D>(R.domain, st.S, o);
   if (!(bytes <= o.max_memory_mib * double(1 << 20))) {
     std::ostringstream m;
     m << "a " << to_string(o.sampling) << " grid of resolution " << o.resolution << " would need about "
@@ -123,26 +135,90 @@ Result<D> sample_field(const Sections<D>& input, const Options& o) {
 
   auto t = std::chrono::steady_clock::now();
   std::vector<Hyperplane<D>> cuts;
-  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
-  const Partition<D> P = partition_domain<D>(R.domain, cuts, o);
+  for (const auto& s : st.S.sections) cuts.push_back(s.hyperplane());
+  st.P = partition_domain<D>(R.domain, cuts, o);
   R.timings.partition = seconds_since(t);
-  R.timings.cells = int(P.cells.size());
+  R.timings.cells = int(st.P.cells.size());
 
   t = std::chrono::steady_clock::now();
-  const CellBoundaries<D> B = mesh_cell_boundaries<D>(P, S, o, warn);
+  st.B = mesh_cell_boundaries<D>(st.P, st.S, o, warn);
   R.timings.face_meshes = seconds_since(t);
-  R.timings.boundary_vertices = std::int64_t(B.vertices.size());
-  for (const auto& c : B.cells) R.timings.boundary_simplices += std::int64_t(c.size());
+  R.timings.boundary_vertices = std::int64_t(st.B.vertices.size());
+  for (const auto& c : st.B.cells) R.timings.boundary_simplices += std::int64_t(c.size());
+  return st;
+}
 
-  t = std::chrono::steady_clock::now();
-  const BoundaryField<D> field = boundary_field<D>(P, B, S, o, warn);
-  const std::vector<CellBoundary<D>> cells = cell_boundaries_with_field<D>(B, field);
+// Several labels: every label's field and every sample's label, the shapes of every label and
+// of all of them together.
+template <int D>
+void reconstruct_labels(const Sections<D>& input, const Options& o, Result<D>& R, const WarningCallback& warn) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const Stage<D> st = partition_and_mesh<D>(input, o, R, warn);
+  const double diagonal = R.domain.diagonal().norm();
+
+  auto t = std::chrono::steady_clock::now();
+  const LabelRegions<D> regions = label_regions<D>(st.S, input.source, o.plane_tolerance * diagonal, warn);
   R.timings.field = seconds_since(t);
 
   t = std::chrono::steady_clock::now();
   R.grid = make_grid<D>(R.domain, o.resolution);
-  warn_small_contours<D>(S, R.grid.spacing, warn);
-  sample_grid<D>(P, cells, S, R.grid, 1e-12 * diagonal, o, &R.timings.evaluate);
+  warn_small_contours<D>(st.S, R.grid.spacing, warn);
+  const LabelGrid<D> lg = sample_labels<D>(st.P, st.B, regions, R.grid, 1e-12 * diagonal, o, warn, &R.timings.evaluate);
+  R.grid = lg.fields[0];   // minus the outside's field: the occupied region's
+  for (double& v : R.grid.values) v = -v;
+  for (auto& s : R.grid.sign) s = std::int8_t(-s);
+  R.timings.interpolation = seconds_since(t);
+
+  t = std::chrono::steady_clock::now();
+  R.materials.resize(regions.labels.size());
+  if constexpr (D == 2) {
+    const std::vector<MultiPolygon2> shapes = marching_triangles(lg, &R.polygons, warn);
+    curves_of(R);
+    for (std::size_t l = 0; l < shapes.size(); ++l) {
+      R.materials[l].polygons = shapes[l];
+      curves_of(R.materials[l]);
+    }
+  } else {
+    TriangleMesh all;
+    const std::vector<TriangleMesh> shapes = marching_tetrahedra(lg, &all);
+    R.V = all.V;
+    R.F = all.F;
+    R.N = all.N;
+    for (std::size_t l = 0; l < shapes.size(); ++l) {
+      R.materials[l].V = shapes[l].V;
+      R.materials[l].F = shapes[l].F;
+      R.materials[l].N = shapes[l].N;
+    }
+  }
+  for (std::size_t l = 0; l < regions.labels.size(); ++l) {
+    R.materials[l].label = regions.labels[l];
+    if (R.materials[l].V.rows() == 0)
+      warn("label " + std::to_string(regions.labels[l]) + " has contours but its reconstruction is empty: the grid (spacing " +
+           std::to_string(R.grid.spacing) + ") is too coarse for it; raise the resolution");
+  }
+  R.timings.extraction = seconds_since(t);
+  R.timings.total = seconds_since(t_start);
+}
+
+}  // namespace
+
+template <int D>
+Result<D> sample_field(const Sections<D>& input, const Options& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  Result<D> R;
+  const WarningCallback warn = collect(R.warnings, o.warning);
+  const Stage<D> st = partition_and_mesh<D>(input, o, R, warn);
+  const double diagonal = R.domain.diagonal().norm();
+
+  auto t = std::chrono::steady_clock::now();
+  const BoundaryField<D> field = boundary_field<D>(st.P, st.B, st.S, o, warn);
+  const std::vector<CellBoundary<D>> cells = cell_boundaries_with_field<D>(st.B, field);
+  R.timings.field = seconds_since(t);
+
+  t = std::chrono::steady_clock::now();
+  R.grid = make_grid<D>(R.domain, o.resolution);
+  warn_small_contours<D>(st.S, R.grid.spacing, warn);
+  sample_grid<D>(st.P, cells, st.S, R.grid, 1e-12 * diagonal, o, &R.timings.evaluate);
   R.timings.interpolation = seconds_since(t);
   R.timings.total = seconds_since(t_start);
   return R;
@@ -156,6 +232,12 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
   Sections<D> S = input;
   merge_duplicate_sections<D>(S, S.source, o, warn);
   validate_sections<D>(S, S.source, o, warn);
+  if (several_labels(S)) {
+    Result<D> R;
+    R.warnings = early;
+    reconstruct_labels<D>(S, o, R, collect(R.warnings, o.warning));
+    return R;
+  }
   Result<D> R = sample_field<D>(S, o);
   R.warnings.insert(R.warnings.begin(), early.begin(), early.end());
   const WarningCallback later = collect(R.warnings, o.warning);

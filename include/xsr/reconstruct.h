@@ -43,10 +43,20 @@ template <> struct Extracted<2> {
   MultiPolygon2 polygons;    // the same curves as valid polygons with holes
 };
 
+// One label's shape, when the sections use several labels (materials, docs/method.md).
+template <int D>
+struct Material : Extracted<D> {
+  int label = 0;
+};
+
 template <int D>
 struct Result : Extracted<D> {
   Box<D> domain;                      // Ω, the box that was partitioned and sampled
-  Grid<D> grid;                       // the sampled field F (F >= 0 inside; ±inf: side only, see grid.h)
+  Grid<D> grid;                       // the sampled field F (F >= 0 inside; ±inf: side only, see grid.h); several labels: the occupied region's
+  // Several labels: one closed shape per label, in increasing label order; two that touch share
+  // their interface (the same vertices), none overlaps another, and the Extracted part above is
+  // the boundary of all of them together. Empty for a single label.
+  std::vector<Material<D>> materials;
   Timings timings;
   std::vector<std::string> warnings;  // every warning of the run, in order
 };

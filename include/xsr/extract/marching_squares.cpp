@@ -100,7 +100,7 @@ MultiPolygon2 marching_squares(const Grid<2>& g, double iso, const WarningCallba
 
   // Every crossing has one segment in and one out (the two cells beside its edge traverse
   // it in opposite senses), so following `next` closes rings.
-  std::vector<Ring> rings;
+  std::vector<Points<2>> rings;
   for (std::int64_t start = 0; start < std::int64_t(next.size()); ++start) {
     if (next[start] < 0) continue;
     std::vector<Point2> points;
@@ -112,12 +112,19 @@ MultiPolygon2 marching_squares(const Grid<2>& g, double iso, const WarningCallba
       next[k] = -1;
       k = n;
     } while (k != start);
+    Points<2> r(Eigen::Index(points.size()), 2);
+    for (std::size_t a = 0; a < points.size(); ++a) r.row(Eigen::Index(a)) << points[a].x(), points[a].y();
+    rings.push_back(std::move(r));
+  }
+  return polygons_from_rings(rings, warn);
+}
+
+MultiPolygon2 polygons_from_rings(const std::vector<Points<2>>& input, const WarningCallback& warn) {
+  std::vector<Ring> rings;
+  for (const Points<2>& p : input) {
     Ring r;
-    r.points.resize(Eigen::Index(points.size()), 2);
-    for (std::size_t a = 0; a < points.size(); ++a) {
-      r.points.row(Eigen::Index(a)) << points[a].x(), points[a].y();
-      r.box.extend(Vec<2>(points[a].x(), points[a].y()));
-    }
+    r.points = p;
+    for (Eigen::Index a = 0; a < p.rows(); ++a) r.box.extend(p.row(a).transpose());
     r.area = signed_area(r.points);   // relative to the first point: tiny rings keep their sign
     rings.push_back(std::move(r));
   }
@@ -148,7 +155,7 @@ MultiPolygon2 marching_squares(const Grid<2>& g, double iso, const WarningCallba
     }
     out[best].inners().push_back(closed(h));
   }
-  if (orphans) warn("marching_squares: dropped " + std::to_string(orphans) + " hole(s) outside every outer ring");
+  if (orphans) warn("dropped " + std::to_string(orphans) + " hole(s) outside every outer ring");
   return out;
 }
 

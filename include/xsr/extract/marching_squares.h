@@ -22,6 +22,12 @@ namespace xsr {
 // Holes outside every outer ring (possible only on NaN samples) are dropped with a warning.
 MultiPolygon2 marching_squares(const Grid<2>& g, double iso = 0.0, const WarningCallback& warn = print_warning);
 
+// Closed rings (each #P by 2, first point not repeated, the inside on its left) that neither
+// cross nor touch, as polygons: counter-clockwise rings are outer rings, each clockwise ring a
+// hole of the smallest outer ring around it (closed rings, as marching_squares returns them).
+// A hole outside every outer ring is dropped with a warning.
+MultiPolygon2 polygons_from_rings(const std::vector<Points<2>>& rings, const WarningCallback& warn = print_warning);
+
 // Crossings never sit on a sample: the parameter along a grid edge is kept in
 // [crossing_margin, 1 - crossing_margin], so distinct grid edges give distinct points and
 // the polygons can never touch themselves or each other.

@@ -27,7 +27,12 @@ int Builder<D>::contour_vertex(int s, int c, int j) {
   if constexpr (D == 3) j %= int(S.sections[s].contours[c].rows());
   auto it = contour_vertex_id.find({s, c, j});
   if (it != contour_vertex_id.end()) return it->second;
-  const int id = add_vertex(contour_point(s, c, j), {P.first_cut + s});
+  const Vec<D> x = contour_point(s, c, j);
+  std::array<double, D> key;
+  for (int a = 0; a < D; ++a) key[std::size_t(a)] = x[a];
+  const auto [at, fresh] = contour_point_id.emplace(std::make_pair(s, key), -1);
+  if (fresh) at->second = add_vertex(x, {P.first_cut + s});
+  const int id = at->second;
   mark_contour(id, vertex_normal(s, c, j));
   contour_vertex_id[{s, c, j}] = id;
   return id;

@@ -330,11 +330,14 @@ std::vector<ContourRepair> repair_contours(Section<3>& S, const std::vector<std:
 
         std::vector<ContourRepair> out(groups.size());
         std::vector<Points<3>> contours;
+        std::vector<int> labels;   // a group's contours share one label (validate_sections groups by label)
         for (std::size_t c = 0; c < C; ++c) {
           const int g = group_of[c];
           if (g < 0) {
             contours.push_back(S.contours[c]);
+            labels.push_back(S.label(c));
           } else if (c == *std::min_element(groups[g].begin(), groups[g].end())) {
+            labels.insert(labels.end(), made[g].size(), S.label(c));
             ContourRepair& R = out[std::size_t(g)];
             R.contours = groups[g];
             R.first = contours.size();
@@ -350,6 +353,7 @@ std::vector<ContourRepair> repair_contours(Section<3>& S, const std::vector<std:
           }
         }
         S.contours = std::move(contours);
+        if (!S.labels.empty()) S.labels = std::move(labels);
         return out;
       }
     }

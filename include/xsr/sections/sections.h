@@ -7,6 +7,8 @@
 
 namespace xsr {
 
+constexpr int max_label = 65535;   // labels are 0 (the outside) to this
+
 // One cutting hyperplane and what it cuts.
 //  D = 3: contours are closed polygons (#P by 3, first point not repeated) on the plane; the
 //         section's region is their even-odd fill.

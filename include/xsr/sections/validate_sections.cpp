@@ -42,6 +42,13 @@ void check_numbers(const Sections<D>& s, const std::string& file) {
     if (too_large(S.origin)) throw InputError(file, sec(k), "the origin " + limit);
     if (!finite<D>(S.normal)) throw InputError(file, sec(k), "the normal is not finite");
     if (!(S.normal.norm() > 0)) throw InputError(file, sec(k), "the normal is zero");
+    if (!S.labels.empty() && S.labels.size() != S.contours.size())
+      throw InputError(file, sec(k), std::to_string(S.labels.size()) + " labels for " +
+                                         std::to_string(S.contours.size()) + " contours (one each, or none)");
+    for (std::size_t c = 0; c < S.labels.size(); ++c)
+      if (S.labels[c] < 0 || S.labels[c] > max_label)
+        throw InputError(file, con(k, c), "label " + std::to_string(S.labels[c]) + " is out of range (0 to " +
+                                              std::to_string(max_label) + ")");
     for (std::size_t c = 0; c < S.contours.size(); ++c) {
       const Points<D>& P = S.contours[c];
       for (Eigen::Index i = 0; i < P.rows(); ++i) {
@@ -92,11 +99,15 @@ void check_section(const Section<2>& S, std::size_t k, const std::string& file, 
     iv.push_back({std::min(a, b), std::max(a, b), c});
   }
   std::sort(iv.begin(), iv.end(), [](const Interval& x, const Interval& y) { return x.lo < y.lo; });
+  // Intervals of different labels may share an end (touching materials), nothing more.
   for (std::size_t i = 1, last = 0; i < iv.size(); ++i) {
-    if (iv[i].lo <= iv[last].hi + tol) {
+    const bool touch = S.label(iv[i].c) != S.label(iv[last].c) && iv[i].lo >= iv[last].hi - tol;
+    if (iv[i].lo <= iv[last].hi + tol && !touch) {
       const std::size_t a = std::min(iv[i].c, iv[last].c), b = std::max(iv[i].c, iv[last].c);
       throw InputError(file, sec(k), "contours " + std::to_string(a) + " and " + std::to_string(b) +
-                                         " overlap or touch (the intervals of a line must be disjoint)");
+                                         (S.label(a) == S.label(b)
+                                              ? " overlap or touch (the intervals of a line must be disjoint)"
+                                              : " overlap (intervals of different labels may share an end, no more)"));
     }
     if (iv[i].hi > iv[last].hi) last = i;
   }
@@ -143,13 +154,40 @@ PlaneRings plane_rings(const Section<3>& S, std::size_t k, const std::string& fi
   return R;
 }
 
+// contour_crossings among the rings of each label apart (contours of different labels may
+// touch: label_regions reads how they lie), indices into all rings.
+std::vector<ContourCrossing> same_label_crossings(const Section<3>& S, const std::vector<Points<2>>& rings,
+                                                  std::size_t limit = std::numeric_limits<std::size_t>::max()) {
+  if (S.labels.empty()) return contour_crossings(rings, true, limit);
+  std::vector<int> labels(S.labels);
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  std::vector<ContourCrossing> out;
+  for (int l : labels) {
+    std::vector<std::size_t> index;
+    std::vector<Points<2>> sub;
+    for (std::size_t c = 0; c < rings.size(); ++c)
+      if (S.label(c) == l) {
+        index.push_back(c);
+        sub.push_back(rings[c]);
+      }
+    for (ContourCrossing m : contour_crossings(sub, true, limit - out.size())) {
+      m.ring_a = index[m.ring_a];
+      m.ring_b = index[m.ring_b];
+      out.push_back(m);
+    }
+    if (out.size() >= limit) break;
+  }
+  return out;
+}
+
 // Contours on one plane: on the plane, >= 3 distinct points, each simple and all mutually
 // disjoint. Contours that cross or touch (themselves or each other) are resolved to their
 // even-odd region by repair_contours, with a warning for each group resolved together.
 void check_section(Section<3>& S, std::size_t k, const std::string& file, double tol, std::size_t& repeats,
                    std::string& first_repeat, const WarningCallback& warn) {
   const PlaneRings R = plane_rings(S, k, file, tol, repeats, first_repeat);
-  const std::vector<ContourCrossing> meets = contour_crossings(R.rings, true);
+  const std::vector<ContourCrossing> meets = same_label_crossings(S, R.rings);
   if (meets.empty()) return;
 
   // Groups: the contours that meet, joined transitively (union-find); the first place where each
@@ -211,7 +249,7 @@ void check_section(Section<3>& S, std::size_t k, const std::string& file, double
   std::size_t again = 0;
   std::string unused;
   const PlaneRings after = plane_rings(S, k, file, tol, again, unused);
-  if (!contour_crossings(after.rings, true, 1).empty())
+  if (!same_label_crossings(S, after.rings, 1).empty())
     throw InputError(file, sec(k), "its crossing contours could not be resolved into contours that do not meet");
 }
 
@@ -372,6 +410,13 @@ int merge_duplicate_sections(Sections<D>& s, const std::string& file, const Opti
       const Section<D>& b = s.sections[j];
       const std::string both = "sections " + std::to_string(index[i]) + " and " + std::to_string(index[j]);
       const double gap = contour_gap<D>(a, b, same_curves / 8.0);
+      std::vector<int> la, lb;   // the labels, as sets of contours in any order
+      for (std::size_t c = 0; c < a.contours.size(); ++c) la.push_back(a.label(c));
+      for (std::size_t c = 0; c < b.contours.size(); ++c) lb.push_back(b.label(c));
+      std::sort(la.begin(), la.end());
+      std::sort(lb.begin(), lb.end());
+      if (a.contours.size() == b.contours.size() && la != lb)
+        throw InputError(file, both, "lie on the same " + what + " with the same number of contours but other labels");
       if (a.contours.size() != b.contours.size() || !(gap <= same_curves)) {
         std::ostringstream m;
         m << "lie on the same " << what << " but their contours differ: ";

@@ -21,6 +21,9 @@ namespace xsr {
 // s, to the even-odd region they bound (repair_contours: simple contours that do not meet),
 // with a warning for each contour (or group of contours that meet) giving the area changed;
 // only what cannot be repaired (no area left) is an InputError naming the section and contour.
+// Labels: as many as contours (or none), each 0 to max_label; the repairs and the checks above
+// look at the contours of one label at a time (contours of different labels may touch or nest,
+// label_regions reads them); 2D intervals of different labels may share an end.
 // Later messages count the contours of a repaired section as they are after the repair.
 // Lengths are compared with options.plane_tolerance × the diagonal of the domain (s.domain, else
 // default_domain(s)). Consecutive repeated points of a 3D contour are tolerated with a warning.

@@ -1,0 +1,151 @@
+// Several labels end to end: labelled sections of solids the tests build (a sphere in a shell,
+// two spheres, three touching boxes; discs in 2D) -> reconstruct -> one closed shape per label.
+#include <doctest/doctest.h>
+
+#include <map>
+#include <set>
+
+#include "analytic_sections.h"
+#include "mesh_checks.h"
+#include "xsr/reconstruct.h"
+
+using namespace xsr;
+using namespace xsr::test;
+
+namespace {
+
+// The sections of several solids on the same planes, each solid's contours with its label.
+Sections<3> labelled(const std::vector<std::pair<int, std::vector<Section<3>>>>& solids) {
+  Sections<3> S;
+  for (std::size_t k = 0; k < solids[0].second.size(); ++k) {
+    Section<3> s = solids[0].second[k];
+    s.contours.clear();
+    for (const auto& [label, secs] : solids)
+      for (const auto& c : secs[k].contours) {
+        s.contours.push_back(c);
+        s.labels.push_back(label);
+      }
+    S.sections.push_back(s);
+  }
+  return S;
+}
+
+std::vector<Section<3>> sphere_cuts(const Vec<3>& c, double r, const std::vector<std::pair<Vec<3>, Vec<3>>>& planes) {
+  std::vector<Section<3>> out;
+  for (const auto& [o, n] : planes) out.push_back(sphere_section(c, r, o, n, 96));
+  return out;
+}
+
+using Tri = std::array<std::array<double, 3>, 3>;
+// A mesh's triangles by their corners' coordinates, each rotated to start at its smallest corner.
+std::set<Tri> triangles(const TriangleMesh& m, bool reversed) {
+  std::set<Tri> out;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    Tri t;
+    for (int k = 0; k < 3; ++k) {
+      const int v = m.F(f, reversed ? 2 - k : k);
+      t[std::size_t(k)] = {m.V(v, 0), m.V(v, 1), m.V(v, 2)};
+    }
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    out.insert(t);
+  }
+  return out;
+}
+// How many triangles of a appear reversed in b: their shared interface.
+template <class MA, class MB>
+std::size_t shared(const MA& ma, const MB& mb) {
+  const TriangleMesh a = mesh_of(ma), b = mesh_of(mb);
+  const std::set<Tri> A = triangles(a, false), B = triangles(b, true);
+  std::size_t n = 0;
+  for (const Tri& t : A) n += B.count(t);
+  return n;
+}
+
+struct Checked {
+  std::vector<double> volume;   // per material
+  double occupied = 0;          // the volume of their union's boundary mesh
+};
+Checked check_materials(const Result<3>& R, const std::vector<int>& labels) {
+  Checked out;
+  REQUIRE(R.materials.size() == labels.size());
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    CAPTURE(l);
+    CHECK(R.materials[l].label == labels[l]);
+    const TriangleMesh m = mesh_of(R.materials[l]);
+    REQUIRE(m.F.rows() > 0);
+    CHECK(closed_oriented_manifold(m));
+    out.volume.push_back(mesh_volume(m));
+  }
+  const TriangleMesh all = mesh_of(R);
+  CHECK(closed_oriented_manifold(all));
+  out.occupied = mesh_volume(all);
+  // No overlap and no gap: the materials fill exactly what their union's boundary holds.
+  double sum = 0;
+  for (double v : out.volume) sum += v;
+  CHECK(sum == doctest::Approx(out.occupied).epsilon(1e-9));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("materials: a sphere in a shell share the sphere's surface") {
+  std::vector<std::pair<Vec<3>, Vec<3>>> planes;
+  for (double z : {-0.7, -0.35, 0.0, 0.35, 0.7}) planes.push_back({Vec<3>(0, 0, z), Vec<3>::UnitZ()});
+  planes.push_back({Vec<3>(0.1, 0, 0), Vec<3>(1, 0.2, 0.1)});
+  planes.push_back({Vec<3>(0, -0.1, 0), Vec<3>(0.1, 1, -0.3)});
+  const Sections<3> S = labelled({{1, sphere_cuts(Vec<3>::Zero(), 1.0, planes)}, {2, sphere_cuts(Vec<3>::Zero(), 0.5, planes)}});
+  Options o;
+  o.resolution = 40;
+  const Result<3> R = reconstruct<3>(S, o);
+  const Checked c = check_materials(R, {1, 2});
+  const double shell = 4.0 / 3.0 * M_PI * (1.0 - 0.125), core = 4.0 / 3.0 * M_PI * 0.125;
+  MESSAGE("shell " << c.volume[0] / shell << ", core " << c.volume[1] / core);
+  CHECK(c.volume[0] / shell == doctest::Approx(1.0).epsilon(0.1));
+  CHECK(c.volume[1] / core == doctest::Approx(1.0).epsilon(0.15));
+  // The core's whole surface is the shell's inner surface, triangle for triangle.
+  CHECK(shared(R.materials[1], R.materials[0]) == std::size_t(R.materials[1].F.rows()));
+}
+
+TEST_CASE("materials: three touching boxes") {
+  // Boxes [k, k+1] x [0, 1] x [0, 1], labels 1, 2, 3, cut by planes across all three and
+  // through each alone.
+  auto rect = [](double x0, double x1, double z) {
+    Points<3> P(4, 3);
+    P << x0, 0, z, x1, 0, z, x1, 1, z, x0, 1, z;
+    return P;
+  };
+  Sections<3> S;
+  for (double z : {0.2, 0.5, 0.8}) {
+    Section<3> s;
+    s.origin = Vec<3>(0, 0, z);
+    s.normal = Vec<3>::UnitZ();
+    for (int k = 0; k < 3; ++k) {
+      s.contours.push_back(rect(k, k + 1, z));
+      s.labels.push_back(k + 1);
+    }
+    S.sections.push_back(s);
+  }
+  for (double y : {0.3, 0.7}) {
+    Section<3> s;
+    s.origin = Vec<3>(0, y, 0);
+    s.normal = Vec<3>::UnitY();
+    for (int k = 0; k < 3; ++k) {
+      Points<3> P(4, 3);
+      P << k, y, 0, k, y, 1, k + 1, y, 1, k + 1, y, 0;
+      s.contours.push_back(P);
+      s.labels.push_back(k + 1);
+    }
+    S.sections.push_back(s);
+  }
+  Options o;
+  o.resolution = 48;
+  const Result<3> R = reconstruct<3>(S, o);
+  const Checked c = check_materials(R, {1, 2, 3});
+  for (std::size_t l = 0; l < 3; ++l) {
+    MESSAGE("box " << l + 1 << ": volume " << c.volume[l]);
+    CHECK(c.volume[l] == doctest::Approx(1.0).epsilon(0.2));
+  }
+  CHECK(shared(R.materials[0], R.materials[1]) > 0);
+  CHECK(shared(R.materials[1], R.materials[2]) > 0);
+  CHECK(shared(R.materials[0], R.materials[2]) == 0);
+}
