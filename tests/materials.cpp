@@ -149,3 +149,74 @@ TEST_CASE("materials: three touching boxes") {
   CHECK(shared(R.materials[1], R.materials[2]) > 0);
   CHECK(shared(R.materials[0], R.materials[2]) == 0);
 }
+
+TEST_CASE("materials: two spheres side by side stay apart") {
+  std::vector<std::pair<Vec<3>, Vec<3>>> planes;
+  for (double z : {-0.45, -0.15, 0.15, 0.45}) planes.push_back({Vec<3>(0, 0, z), Vec<3>::UnitZ()});
+  planes.push_back({Vec<3>(0, 0.05, 0), Vec<3>(0.05, 1, 0.1)});
+  planes.push_back({Vec<3>(-0.6, 0, 0), Vec<3>(1, 0, 0.2)});
+  planes.push_back({Vec<3>(0.5, 0, 0), Vec<3>(1, 0.1, -0.1)});
+  const Vec<3> a(-0.6, 0, 0), b(0.5, 0, 0);
+  const Sections<3> S = labelled({{1, sphere_cuts(a, 0.6, planes)}, {2, sphere_cuts(b, 0.4, planes)}});
+  Options o;
+  o.resolution = 48;
+  const Result<3> R = reconstruct<3>(S, o);
+  const Checked c = check_materials(R, {1, 2});
+  const double va = 4.0 / 3.0 * M_PI * 0.216, vb = 4.0 / 3.0 * M_PI * 0.064;
+  MESSAGE("big " << c.volume[0] / va << ", small " << c.volume[1] / vb);
+  CHECK(c.volume[0] / va == doctest::Approx(1.0).epsilon(0.1));
+  CHECK(c.volume[1] / vb == doctest::Approx(1.0).epsilon(0.15));
+  CHECK(shared(R.materials[0], R.materials[1]) == 0);
+  for (const auto& m : R.materials) CHECK(euler_characteristic(mesh_of(m)) == 2);   // one sphere each
+}
+
+TEST_CASE("materials: 2D, a disc in a ring from touching intervals") {
+  // Lines through the ring (r = 1, label 1) around the disc (r = 0.5, label 2): where a line
+  // meets the disc its interval of the ring is split around the disc's, end to end.
+  Sections<2> S;
+  for (int i = 0; i < 7; ++i) {
+    const double angle = M_PI * i / 7 + 0.1;
+    const Vec<2> n(-std::sin(angle), std::cos(angle));
+    const Vec<2> o = (0.12 * (i % 3) - 0.1) * n, dir(-n.y(), n.x());
+    Section<2> s;
+    s.origin = o;
+    s.normal = n;
+    const double d = n.dot(-o), outer = std::sqrt(1 - d * d);
+    const Vec<2> foot = -d * n;   // the point of the line nearest the centre
+    auto interval = [&](double t0, double t1, int label) {
+      Points<2> P(2, 2);
+      P.row(0) = (foot + t0 * dir).transpose();
+      P.row(1) = (foot + t1 * dir).transpose();
+      s.contours.push_back(P);
+      s.labels.push_back(label);
+    };
+    if (std::abs(d) < 0.5) {
+      const double inner = std::sqrt(0.25 - d * d);
+      interval(-outer, -inner, 1);
+      interval(-inner, inner, 2);
+      interval(inner, outer, 1);
+    } else {
+      interval(-outer, outer, 1);
+    }
+    S.sections.push_back(s);
+  }
+  Options o;
+  o.resolution = 128;
+  const Result<2> R = reconstruct<2>(S, o);
+  REQUIRE(R.materials.size() == 2);
+  CHECK(R.materials[0].label == 1);
+  CHECK(R.materials[1].label == 2);
+  double sum = 0;
+  for (const auto& m : R.materials) {
+    CHECK(bg::is_valid(m.polygons));
+    sum += bg::area(m.polygons);
+  }
+  CHECK(bg::is_valid(R.polygons));
+  CHECK(sum == doctest::Approx(bg::area(R.polygons)).epsilon(1e-9));
+  const double ring = bg::area(R.materials[0].polygons), disc = bg::area(R.materials[1].polygons);
+  MESSAGE("ring " << ring / (0.75 * M_PI) << ", disc " << disc / (0.25 * M_PI));
+  CHECK(ring / (0.75 * M_PI) == doctest::Approx(1.0).epsilon(0.1));
+  CHECK(disc / (0.25 * M_PI) == doctest::Approx(1.0).epsilon(0.15));
+  CHECK(R.materials[0].polygons.size() == 1);
+  CHECK(R.materials[0].polygons[0].inners().size() == 1);   // the ring has the disc as its hole
+}
