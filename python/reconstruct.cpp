@@ -131,7 +131,7 @@ py::dict default_options() {
 
 template <int D>
 struct PyResult {
-  py::object V, F, N, E, field, origin, domain, timings, warnings;
+  py::object V, F, N, E, field, origin, domain, timings, warnings, materials;
   double spacing = 0;
 };
 
@@ -183,6 +183,21 @@ PyResult<D> make_result(xsr::Result<D>&& r) {
   py::list w;
   for (const std::string& m : r.warnings) w.append(py::str(m));
   p.warnings = w;
+  py::list materials;
+  for (const xsr::Material<D>& mat : r.materials) {
+    py::dict d;
+    d["label"] = mat.label;
+    if constexpr (D == 3) {
+      d["V"] = from_matrix<double>(mat.V, 3);
+      d["F"] = from_matrix<int>(mat.F, 3);
+      d["N"] = from_matrix<double>(mat.N, 3);
+    } else {
+      d["V"] = from_matrix<double>(mat.V, 2);
+      d["E"] = from_matrix<int>(mat.E, 2);
+    }
+    materials.append(d);
+  }
+  p.materials = materials;
   return p;
 }
 
@@ -215,6 +230,13 @@ void bind_result(py::module_& m) {
                     "the sizes that explain them (cells, boundary_vertices, boundary_simplices, grid_points, pairs, "
                     "pairs_per_second, threads, device)")
       .def_readonly("warnings", &PyResult<D>::warnings, "list of str: every warning of the run, in order")
+      .def_readonly("materials", &PyResult<D>::materials,
+                    D == 3 ? "list of dict, one per label when the sections use several (else empty), in increasing "
+                             "label order: label (int), V, F, N as above; the result's own V, F are then the boundary "
+                             "of all of them together"
+                           : "list of dict, one per label when the sections use several (else empty), in increasing "
+                             "label order: label (int), V, E as above; the result's own V, E are then the boundary "
+                             "of all of them together")
       .def("__repr__", [name](const PyResult<D>& r) {
         const std::string parts = D == 3 ? std::to_string(py::len(r.V)) + " vertices, " +
                                                std::to_string(py::len(r.F)) + " triangles"

@@ -83,16 +83,31 @@ int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Option
     reference = read_wkt(a.reference);
   }
   const Result<D> R = reconstruct<D>(S, o);
+  // Several labels: OUTPUT holds them all (3D and .wkt: the boundary of their union; .svg: every
+  // label in its colour) and OUTPUT_label<K>.<ext> each label's own shape.
+  std::vector<std::string> written;
+  const std::string stem = a.output.substr(0, a.output.size() - ext.size());
   if constexpr (D == 2) {
-    if (ext == ".wkt") {
-      write_wkt(a.output, R.polygons);
-    } else {
-      SvgOptions svg;
-      if (!a.reference.empty()) svg.reference = &reference;
-      write_svg(a.output, R.polygons, S, R.domain, svg);
+    SvgOptions svg;
+    if (!a.reference.empty()) svg.reference = &reference;
+    for (const auto& m : R.materials) svg.materials.emplace_back(m.label, m.polygons);
+    auto write = [&](const std::string& path, const MultiPolygon2& shape, const SvgOptions& opt) {
+      if (ext == ".wkt") write_wkt(path, shape);
+      else write_svg(path, shape, S, R.domain, opt);
+    };
+    write(a.output, R.polygons, svg);
+    for (const auto& m : R.materials) {
+      SvgOptions one = svg;
+      one.materials = {{m.label, m.polygons}};
+      written.push_back(stem + "_label" + std::to_string(m.label) + ext);
+      write(written.back(), m.polygons, one);
     }
   } else {
     write_mesh(a.output, R.V, R.F, R.N, o.warning);
+    for (const auto& m : R.materials) {
+      written.push_back(stem + "_label" + std::to_string(m.label) + ext);
+      write_mesh(written.back(), m.V, m.F, m.N, o.warning);
+    }
   }
   if (!a.save_field.empty()) write_nrrd<D>(a.save_field, R.grid);
   if (a.timings) {
@@ -100,9 +115,12 @@ int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Option
     json.insert(json.size() - 1, ", \"backend\": \"" + to_string(o.backend) + "\"");
     std::cerr << json << "\n";
   }
-  if (!a.quiet)
+  if (!a.quiet) {
     std::cerr << "wrote " << a.output << " (" << R.grid.size.transpose() << " grid, " << R.timings.cells
               << " cells, " << R.timings.total << " s)\n";
+    for (std::size_t l = 0; l < written.size(); ++l)
+      std::cerr << "wrote " << written[l] << " (label " << R.materials[l].label << ")\n";
+  }
   return 0;
 }
 
@@ -203,7 +221,7 @@ int main(int argc, char** argv) {
   auto* rec = app.add_subcommand("reconstruct", "reconstruct a curve (2D) or surface (3D) from sections");
   rec->add_option("input", r.input, "sections file (.json, .csl, or .dcm: a DICOM RT Structure Set)")->required();
   rec->add_option("--roi", r.roi, "the ROI of a DICOM RT Structure Set, by name or number (needed when it has several)");
-  rec->add_option("-o,--output", r.output, "2D: .wkt or .svg; 3D: .off .obj .ply .stl")->required();
+  rec->add_option("-o,--output", r.output, "2D: .wkt or .svg; 3D: .off .obj .ply .stl (several labels: also OUTPUT_label<K> per label)")->required();
   rec->add_option("--resolution", o.resolution, "grid samples along the domain's longest side")->capture_default_str();
   add_enum(rec, "--backend", o.backend, &parse_backend, "cpu or opencl")->envname("XSR_BACKEND");
   rec->add_option("--device", o.device, "OpenCL device platform:device (default: the first with doubles)")

@@ -101,6 +101,24 @@ std::string svg_figure(const MultiPolygon2& reconstruction, const Sections<2>& s
     o += "<path id=\"reconstruction\" d=\"" + rec + "\" fill=\"#c6dbef\" fill-rule=\"evenodd\" stroke=\"#08519c\" "
          "stroke-width=\"" + f(outline) + "\" stroke-linejoin=\"round\"/>\n";
 
+  // A palette that stays apart in print and for the common colour blindnesses: strong for
+  // outlines and intervals, light for fills; by the label's place among the materials.
+  static const char* strong[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+  static const char* light[] = {"#aec7e8", "#ff9896", "#98df8a", "#c5b0d5", "#ffbb78", "#c49c94", "#f7b6d2", "#9edae5"};
+  auto place = [&](int label) {
+    for (std::size_t i = 0; i < opt.materials.size(); ++i)
+      if (opt.materials[i].first == label) return int(i % 8);
+    return -1;
+  };
+  for (const auto& [label, region] : opt.materials) {
+    const std::string d = shape_path(region, v);
+    if (d.empty()) continue;
+    const int k = place(label);
+    o += "<path id=\"label-" + std::to_string(label) + "\" d=\"" + d + "\" fill=\"" + light[k] +
+         "\" fill-rule=\"evenodd\" stroke=\"" + strong[k] + "\" stroke-width=\"" + f(outline) +
+         "\" stroke-linejoin=\"round\"/>\n";
+  }
+
   if (opt.show_lines) {
     o += "<g id=\"cutting-lines\" stroke=\"#999999\" stroke-width=\"" + f(thin) + "\">\n";
     for (const auto& s : sections.sections) {
@@ -122,13 +140,18 @@ std::string svg_figure(const MultiPolygon2& reconstruction, const Sections<2>& s
 
   o += "<g id=\"intervals\" stroke=\"#d62728\" stroke-width=\"" + f(thick) + "\" stroke-linecap=\"round\" fill=\"#d62728\">\n";
   for (const auto& s : sections.sections)
-    for (const auto& c : s.contours) {
+    for (std::size_t ci = 0; ci < s.contours.size(); ++ci) {
+      const auto& c = s.contours[ci];
       if (c.rows() != 2) continue;
+      const int k = place(s.label(ci));
+      const std::string colour = k >= 0 ? std::string(" stroke=\"") + strong[k] + "\" fill=\"" + strong[k] + "\"" : "";
+      if (k >= 0) o += "<g" + colour + ">\n";
       o += "<line x1=\"" + f(v.x(c(0, 0))) + "\" y1=\"" + f(v.y(c(0, 1))) + "\" x2=\"" + f(v.x(c(1, 0))) +
            "\" y2=\"" + f(v.y(c(1, 1))) + "\"/>\n";
       for (int e = 0; e < 2; ++e)
         o += "<circle cx=\"" + f(v.x(c(e, 0))) + "\" cy=\"" + f(v.y(c(e, 1))) + "\" r=\"" + f(thick) +
              "\" stroke=\"none\"/>\n";
+      if (k >= 0) o += "</g>\n";
     }
   o += "</g>\n";
 

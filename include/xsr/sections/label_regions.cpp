@@ -127,7 +127,7 @@ std::vector<MultiPolygon2> plane_regions(const Section<3>& S, std::size_t k, con
     const int beyond = parent[c] >= 0 && parent[std::size_t(parent[c])] >= 0
                            ? inside[std::size_t(parent[std::size_t(parent[c])])]
                            : 0;
-    inside[c] = S.label(c) == around || S.label(c) == 0 ? (parent[c] >= 0 ? beyond : 0) : S.label(c);
+    inside[c] = S.label(c) == 0 ? 0 : S.label(c) == around ? beyond : S.label(c);
   }
 
   std::vector<MultiPolygon2> region(labels.size());

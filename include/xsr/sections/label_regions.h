@@ -27,7 +27,7 @@ template <int D>
 bool several_labels(const Sections<D>& sections);
 
 // Labels are read by the rule of Section (the innermost contour around a point gives its label;
-// a contour with the label around it, or 0, is a hole). Validated sections only (contours of
+// a contour with the label around it is a hole; inside a contour of label 0 is the outside). Validated sections only (contours of
 // one label do not meet; validate_sections). Contours of different labels may share stretches
 // of boundary (touching materials) or nest; where two of them overlap without one lying inside
 // the other, the overlap takes the label of the smaller, with a warning naming the section, both

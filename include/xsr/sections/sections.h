@@ -15,10 +15,11 @@ constexpr int max_label = 65535;   // labels are 0 (the outside) to this
 //  D = 2: each contour is one inside interval of the line (2 by 2: its two ends).
 // A section with no contours is a hyperplane that misses the shape.
 // Labels (materials, docs/method.md): each contour carries one, 1 unless given. A point of the
-// hyperplane has the label of the innermost contour around it; a contour whose label is that of
-// the region around it (or 0, the outside) is a hole: inside it the label around its parent
-// returns. With one label this is the even-odd fill. D = 2: an interval's label is the label
-// of its inside (never 0); intervals of different labels may share an end.
+// hyperplane has the label of the innermost contour around it, 0 (the outside) if none; a
+// contour whose label is that of the region around it is a hole: inside it the label around its
+// parent returns (with one label this is the even-odd fill); inside a contour of label 0 is the
+// outside. D = 2: an interval's label is the label of its inside (never 0); intervals of
+// different labels may share an end.
 template <int D>
 struct Section {
   Vec<D> origin = Vec<D>::Zero();      // a point on the hyperplane
