@@ -106,7 +106,7 @@ endif()
 # Examples are programs a user can copy.
 if(XSR_BUILD_EXAMPLES)
   foreach(example examples2d/thesis_2d examples3d/thesis_3d examples3d/gradients_3d examples2d/reconstruct_lines
-                  examples3d/reconstruct_file)
+                  examples3d/reconstruct_file examples3d/sphere_in_shell)
     get_filename_component(name ${example} NAME)
     add_executable(${name} ${example}.cpp)
     target_link_libraries(${name} PRIVATE xsr)
@@ -165,6 +165,9 @@ if(XSR_BUILD_TESTS)
     add_test(NAME examples/reconstruct_file COMMAND reconstruct_file ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/json/cube3d.json
                                                    ${CMAKE_BINARY_DIR}/cube3d.off 24)
     set_tests_properties(examples/reconstruct_file PROPERTIES PASS_REGULAR_EXPRESSION "vertices, [1-9][0-9]* triangles")
+    add_test(NAME examples/sphere_in_shell COMMAND sphere_in_shell 40)
+    set_tests_properties(examples/sphere_in_shell PROPERTIES PASS_REGULAR_EXPRESSION
+                         "label 1: [1-9][0-9]* triangles, volume 3\\.[5-8].*label 2: [1-9][0-9]* triangles, volume 0\\.(4[6-9]|5|6[0-2])")
   endif()
   if(XSR_BUILD_PYTHON)
     add_test(NAME python COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/python/test_xsr.py)
