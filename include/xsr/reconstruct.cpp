@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "xsr/core/error.h"
@@ -108,8 +109,11 @@ struct Stage {
 };
 
 // The domain, the memory check, the partition and the face meshes, into R's domain and timings.
+// fields: how many fields share the grid (several labels: one per label and the outside's, and
+// a byte per sample for the labels).
 template <int D>
-Stage<D> partition_and_mesh(const Sections<D>& input, const Options& o, Result<D>& R, const WarningCallback& warn) {
+Stage<D> partition_and_mesh(const Sections<D>& input, const Options& o, Result<D>& R, const WarningCallback& warn,
+                            int fields = 1) {
   check_options(o);
   R.domain = input.domain ? *input.domain : default_domain(input, o.domain_scale);
   // A finer face mesh has over 1e4 vertices along each side of a face: hours, not a better shape.
@@ -125,7 +129,8 @@ Stage<D> partition_and_mesh(const Sections<D>& input, const Options& o, Result<D
   if constexpr (D == 3)
     for (auto& sec : st.S.sections)
       for (auto& c : sec.contours) c = without_repeated_points(c, o.plane_tolerance * diagonal);
-  const double bytes = sampling_memory<D>(R.domain, st.S, o);
+  double bytes = fields * sampling_memory<D>(R.domain, st.S, o);
+  if (fields > 1) bytes += double(make_grid<D>(R.domain, o.resolution).count());
   if (!(bytes <= o.max_memory_mib * double(1 << 20))) {
     std::ostringstream m;
     m << "a " << to_string(o.sampling) << " grid of resolution " << o.resolution << " would need about "
@@ -153,7 +158,11 @@ Stage<D> partition_and_mesh(const Sections<D>& input, const Options& o, Result<D
 template <int D>
 void reconstruct_labels(const Sections<D>& input, const Options& o, Result<D>& R, const WarningCallback& warn) {
   const auto t_start = std::chrono::steady_clock::now();
-  const Stage<D> st = partition_and_mesh<D>(input, o, R, warn);
+  std::set<int> labels;
+  for (const auto& s : input.sections)
+    for (std::size_t c = 0; c < s.contours.size(); ++c) labels.insert(s.label(c));
+  labels.erase(0);
+  const Stage<D> st = partition_and_mesh<D>(input, o, R, warn, int(labels.size()) + 1);
   const double diagonal = R.domain.diagonal().norm();
 
   auto t = std::chrono::steady_clock::now();
