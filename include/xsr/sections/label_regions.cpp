@@ -162,13 +162,18 @@ LabelRegions<3> label_regions<3>(const Sections<3>& s, const std::string& file, 
     const Vec<3> n = S.normal.normalized();
     plane_frame(n, u, v);
     const double offset = n.dot(S.origin);
-    const std::vector<MultiPolygon2> region = plane_regions(S, k, out.labels, file, tol, warn);
-    MultiPolygon2 all;
-    for (std::size_t l = 0; l < L; ++l) {
-      out.regions[l].sections[k].contours = contours_of(region[l], n, offset, u, v);
-      all = plus(all, region[l]);
+    try {
+      const std::vector<MultiPolygon2> region = plane_regions(S, k, out.labels, file, tol, warn);
+      MultiPolygon2 all;
+      for (std::size_t l = 0; l < L; ++l) {
+        out.regions[l].sections[k].contours = contours_of(region[l], n, offset, u, v);
+        all = plus(all, region[l]);
+      }
+      out.occupied.sections[k].contours = contours_of(all, n, offset, u, v);
+    } catch (const bg::exception& e) {   // validated contours are simple: not expected, but never a crash
+      throw InputError(file, "section " + std::to_string(k),
+                       std::string("the polygon library (Boost.Geometry) could not combine its labelled contours: ") + e.what());
     }
-    out.occupied.sections[k].contours = contours_of(all, n, offset, u, v);
   }
   return out;
 }
