@@ -294,10 +294,8 @@ TEST_CASE("sections_io: CSL errors name the file, the section and the problem") 
   CHECK(has(m, "section 0 (plane 1)"));
   CHECK(has(m, "normal (A, B, C) is zero"));
 
-  m = err("CSLC\n1 3\n" + plane0);
-  CHECK(has(m, "bad.csl"));
-  CHECK(has(m, "materials"));
-  CHECK(has(m, "not supported"));
+  m = err("CSLC\n1 3\n1 3 1 0 0 1 0\n0 0 0\n1 0 0\n0 1 0\n3 -1 0 1 2\n");
+  CHECK(has(m, "bad.csl: section 0 (plane 1), contour 0: line 7: label -1 is negative"));
 
   m = err("CSLC\n1 2\n1 3 1 0 0 1 0\n0 0 0\n1 0 0\n0 1 0\n3h4 1 0 1 2\n");
   CHECK(has(m, "section 0 (plane 1), contour 0"));
@@ -314,4 +312,259 @@ TEST_CASE("sections_io: CSL errors name the file, the section and the problem") 
   m = err("CSLC\n1 2\n1 3 1 0 0 1 1e999\n");
   CHECK(has(m, "section 0 (plane 1)"));
   CHECK(has(m, "not a finite number"));
+}
+
+// ---- Labels (materials) --------------------------------------------------------------------
+
+namespace {
+
+// A plane z = 0.5: a body (label 1) holding an organ (2) with a cavity (a hole: label 2 again)
+// and a separate lesion (3); a plane that misses; a plane of label 1 only.
+Sections<3> labelled_3d() {
+  Sections<3> s;
+  Section<3> a;
+  a.origin = Vec<3>(0, 0, 0.5);
+  a.normal = Vec<3>(0, 0, 1);
+  a.contours = {square(0, 0, 10, 0.5), square(-2, 0, 4, 0.5), reversed(square(-2, 0, 1, 0.5)), square(6, 6, 1.0 / 3, 0.5)};
+  a.labels = {1, 2, 2, 3};
+  s.sections.push_back(a);
+  Section<3> b;
+  b.origin = Vec<3>(0.2, 0, 0);
+  b.normal = Vec<3>(1, 2, -2).normalized();
+  s.sections.push_back(b);
+  Section<3> c;
+  c.origin = Vec<3>(0, 0, 1.5);
+  c.normal = Vec<3>(0, 0, 1);
+  c.contours = {square(0, 0, 9, 1.5)};
+  c.labels = {1};
+  s.sections.push_back(c);
+  return s;
+}
+
+std::string with_contours(const std::string& contours) {
+  return json3("{\"origin\": [0, 0, 0], \"normal\": [0, 0, 1], \"contours\": [" + contours + "]}");
+}
+const std::string kTriangle = "[[0,0,0],[1,0,0],[0,1,0]]";
+
+}  // namespace
+
+TEST_CASE("sections_io: JSON labels round trip in 3D, as objects, bit for bit") {
+  const Sections<3> s = labelled_3d();
+  const std::string text = to_json(s);
+  CHECK(has(text, "{\"label\": 3, \"points\": [["));
+  const AnySections r = parse_sections_json(text, "l.json");
+  REQUIRE(r.s3.sections.size() == 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    INFO("section ", k);
+    CHECK(r.s3.sections[k].labels == s.sections[k].labels);
+    REQUIRE(r.s3.sections[k].contours.size() == s.sections[k].contours.size());
+    for (std::size_t c = 0; c < s.sections[k].contours.size(); ++c)
+      CHECK(r.s3.sections[k].contours[c] == s.sections[k].contours[c]);
+  }
+  // Through the file system, and the writer's refusals.
+  const std::string path = temp_path("labels.json");
+  write_sections(path, s);
+  CHECK(read_sections<3>(path).sections[0].labels == std::vector<int>{1, 2, 2, 3});
+  Sections<3> bad = s;
+  bad.sections[0].labels.pop_back();
+  CHECK(has(input_error([&] { to_json(bad); }), "section 0: 3 labels for 4 contours"));
+  bad.sections[0].labels = {1, -1, 2, 3};
+  CHECK(has(input_error([&] { to_json(bad); }), "section 0, contour 1: label -1 cannot be written"));
+}
+
+TEST_CASE("sections_io: JSON labels round trip in 2D; label 0 is refused there") {
+  Sections<2> s;
+  Section<2> a;
+  a.origin = Vec<2>(0, 0.5);
+  a.normal = Vec<2>(0, 1);
+  Points<2> i1(2, 2), i2(2, 2), i3(2, 2);
+  i1 << -1, 0.5, 0, 0.5;   // intervals of labels 1 and 4 sharing an end, then 1 again
+  i2 << 0, 0.5, 0.25, 0.5;
+  i3 << 2, 0.5, 3, 0.5;
+  a.contours = {i1, i2, i3};
+  a.labels = {1, 4, 1};
+  s.sections.push_back(a);
+  const AnySections r = parse_sections_json(to_json(s), "l2.json");
+  REQUIRE(r.dimension == 2);
+  CHECK(r.s2.sections.at(0).labels == std::vector<int>{1, 4, 1});
+  CHECK(r.s2.sections[0].contours.at(1) == i2);
+  s.sections[0].labels = {1, 0, 1};
+  CHECK(has(input_error([&] { to_json(s); }), "section 0, contour 1: label 0 cannot be written"));
+  const std::string m = input_error([] {
+    parse_sections_json("{\"dimension\": 2, \"sections\": [{\"origin\": [0, 0], \"normal\": [0, 1], \"contours\": "
+                        "[[[0, 0], [1, 0]], {\"points\": [[2, 0], [3, 0]], \"label\": 0}]}]}", "z.json");
+  });
+  CHECK(has(m, "z.json: section 0, contour 1"));
+  CHECK(has(m, "label 0: must be an integer of at least 1"));
+}
+
+TEST_CASE("sections_io: JSON label 1, given or not, reads as no labels; one other label fills every section") {
+  // Objects without "label" and with "label": 1, beside arrays: as a file without labels.
+  AnySections r = parse_sections_json(
+      with_contours(kTriangle + ", {\"points\": " + kTriangle + "}, {\"label\": 1, \"points\": " + kTriangle + "}"), "d.json");
+  REQUIRE(r.s3.sections.at(0).contours.size() == 3);
+  CHECK(r.s3.sections[0].labels.empty());
+  CHECK(r.s3.sections[0].contours[1] == r.s3.sections[0].contours[0]);
+  // A written Sections whose labels are all 1 reads back without them.
+  Sections<3> ones = labelled_3d();
+  ones.sections[0].labels = {1, 1, 1, 1};
+  r = parse_sections_json(to_json(ones), "ones.json");
+  for (const Section<3>& sec : r.s3.sections) CHECK(sec.labels.empty());
+  // Label 0 (a hole of the outside) is a label: the file has labels, every section gets them.
+  const std::string two = json3("{\"origin\": [0, 0, 0], \"normal\": [0, 0, 1], \"contours\": [" + kTriangle +
+                                "]}, {\"origin\": [0, 0, 1], \"normal\": [0, 0, 1], \"contours\": [{\"label\": 0, "
+                                "\"points\": [[0,0,1],[1,0,1],[0,1,1]]}]}");
+  r = parse_sections_json(two, "two.json");
+  CHECK(r.s3.sections.at(0).labels == std::vector<int>{1});
+  CHECK(r.s3.sections.at(1).labels == std::vector<int>{0});
+}
+
+TEST_CASE("sections_io: bad JSON labels name the file, the section, the contour and the problem") {
+  auto err = [](const std::string& contours) { return input_error([&] { parse_sections_json(with_contours(contours), "in.json"); }); };
+  const std::string second = kTriangle + ", {\"points\": " + kTriangle + ", \"label\": ";
+  std::string m;
+  m = err(second + "-1}");
+  CHECK(has(m, "in.json: section 0, contour 1: label -1: must be an integer of at least 0"));
+  m = err(second + "1.5}");
+  CHECK(has(m, "section 0, contour 1: label must be an integer of at least 0, not 1.5"));
+  m = err(second + "2.0}");
+  CHECK(has(m, "contour 1: label must be an integer"));
+  m = err(second + "\"2\"}");
+  CHECK(has(m, "contour 1: label must be an integer of at least 0, not string"));
+  m = err(second + "true}");
+  CHECK(has(m, "not boolean"));
+  m = err(second + "null}");
+  CHECK(has(m, "not null"));
+  m = err(second + "3000000000}");
+  CHECK(has(m, "contour 1: label 3000000000 is too large"));
+  m = err(second + "1e999}");
+  CHECK(has(m, "contour 1: label is not a finite number (1e999)"));
+  m = err(kTriangle + ", {\"label\": 2}");
+  CHECK(has(m, "section 0, contour 1: missing field \"points\""));
+  m = err(kTriangle + ", {\"label\": 2, \"points\": 7}");
+  CHECK(has(m, "section 0, contour 1: \"points\" must be an array of points, not number"));
+  m = err(kTriangle + ", 5");
+  CHECK(has(m, "section 0, contour 1: a contour must be an array of points or an object"));
+  m = err(kTriangle + ", {\"label\": 2, \"points\": [[0,0,0],[1,0],[0,1,0]]}");
+  CHECK(has(m, "section 0, contour 1"));
+  CHECK(has(m, "point 1 has 2 numbers"));
+}
+
+TEST_CASE("sections_io: CSL with 3 labels: materials, their holes and a plane of one label") {
+  // Plane 1: a body (label 1) around an organ (2) with a hole (written with label 7: a hole takes
+  // its parent's label), and a lesion (3) beside the organ; plane 2: label 1 only. The header
+  // declares 5 labels: an upper bound.
+  const std::string csl =
+      "CSLC\n2 5\n\n"
+      "1 16 4 0 0 1 0\n"
+      "0 0 0\n10 0 0\n10 10 0\n0 10 0\n"
+      "1 1 0\n5 1 0\n5 5 0\n1 5 0\n"
+      "2 2 0\n2 3 0\n3 3 0\n3 2 0\n"
+      "7 7 0\n8 7 0\n8 8 0\n7 8 0\n"
+      "4 1 0 1 2 3\n4 2 4 5 6 7\n4h1 7 8 9 10 11\n4 3 12 13 14 15\n\n"
+      "2 3 1 0 0 1 -1\n0 0 1\n1 0 1\n0 1 1\n3 1 0 1 2\n";
+  std::vector<std::string> warnings;
+  const Sections<3> s = parse_csl(csl, "m.csl", [&](const std::string& w) { warnings.push_back(w); });
+  CHECK(warnings.empty());
+  REQUIRE(s.sections.size() == 2);
+  CHECK(s.sections[0].labels == std::vector<int>{1, 2, 2, 3});
+  CHECK(s.sections[1].labels == std::vector<int>{1});   // filled for every section
+  const Section<3>& a = s.sections[0];
+  CHECK(test::label_at(a, Vec<3>(0.5, 9, 0)) == 1);
+  CHECK(test::label_at(a, Vec<3>(4, 4, 0)) == 2);
+  CHECK(test::label_at(a, Vec<3>(2.5, 2.5, 0)) == 1);   // in the organ's hole: the body
+  CHECK(test::label_at(a, Vec<3>(7.5, 7.5, 0)) == 3);
+  CHECK(test::label_at(a, Vec<3>(11, 5, 0)) == 0);
+}
+
+TEST_CASE("sections_io: a CSL header with 20 labels whose components use label 1 reads as binary") {
+  const std::string csl =
+      "CSLC\n1 20\n1 8 2 0 0 1 0\n0 0 0\n4 0 0\n4 4 0\n0 4 0\n1 1 0\n1 3 0\n3 3 0\n3 1 0\n4 1 0 1 2 3\n4h0 1 4 5 6 7\n";
+  std::vector<std::string> warnings;
+  const Sections<3> s = parse_csl(csl, "b.csl", [&](const std::string& w) { warnings.push_back(w); });
+  CHECK(warnings.empty());
+  REQUIRE(s.sections.size() == 1);
+  CHECK(s.sections[0].contours.size() == 2);
+  CHECK(s.sections[0].labels.empty());
+  // A hole whose written label is not 1 takes its parent's: still binary.
+  const Sections<3> h = parse_csl("CSLC\n1 3\n1 8 2 0 0 1 0\n0 0 0\n4 0 0\n4 4 0\n0 4 0\n1 1 0\n1 3 0\n3 3 0\n3 1 0\n"
+                                  "4 1 0 1 2 3\n4h0 2 4 5 6 7\n", "h.csl");
+  CHECK(h.sections.at(0).labels.empty());
+}
+
+TEST_CASE("sections_io: CSL label 0 components are holes (one warning), labels beyond the header warn, negative ones are refused") {
+  const std::string head = "1 12 3 0 0 1 0\n0 0 0\n4 0 0\n4 4 0\n0 4 0\n1 1 0\n1 3 0\n3 3 0\n3 1 0\n"
+                           "6 6 0\n7 6 0\n7 7 0\n6 7 0\n";
+  std::vector<std::string> warnings;
+  auto warn = [&](const std::string& w) { warnings.push_back(w); };
+  Sections<3> s = parse_csl("CSLC\n1 2\n" + head + "4 1 0 1 2 3\n4 0 4 5 6 7\n4 0 8 9 10 11\n", "z.csl", warn);
+  REQUIRE(warnings.size() == 1);
+  CHECK(warnings[0] == "z.csl: 2 components have label 0, the outside: they are read as holes");
+  CHECK(s.sections.at(0).labels == std::vector<int>{1, 0, 0});
+  CHECK(test::label_at(s.sections[0], Vec<3>(2, 2, 0)) == 0);     // the label-0 square inside: a hole
+  CHECK(test::label_at(s.sections[0], Vec<3>(0.5, 0.5, 0)) == 1);
+  CHECK(test::label_at(s.sections[0], Vec<3>(6.5, 6.5, 0)) == 0);   // alone: nothing
+  warnings.clear();
+  s = parse_csl("CSLC\n1 3\n" + head + "4 1 0 1 2 3\n4 2 4 5 6 7\n4 9 8 9 10 11\n", "big.csl", warn);
+  REQUIRE(warnings.size() == 1);
+  CHECK(has(warnings[0], "big.csl: 1 component has a label beyond the header's 3 labels (0 to 2), up to 9"));
+  CHECK(s.sections.at(0).labels == std::vector<int>{1, 2, 9});
+  const std::string m = input_error([&] { parse_csl("CSLC\n1 3\n" + head + "4 1 0 1 2 3\n4 -2 4 5 6 7\n4 1 8 9 10 11\n", "n.csl"); });
+  CHECK(has(m, "n.csl: section 0 (plane 1), contour 1"));
+  CHECK(has(m, "label -2 is negative"));
+}
+
+TEST_CASE("sections_io: writing CSL with labels: each contour's label, holes of the ring around them; read back the same") {
+  // A body (1) > an organ (2) > a cavity (label 2: a hole, the body returns) > a core (label 1:
+  // a hole of the cavity, so the organ returns) > a zero (label 0: a hole, the body returns);
+  // a lesion (3) beside the organ, and a label 0 square where the outside is.
+  Section<3> sec;
+  sec.normal = Vec<3>(0, 0, 1);
+  sec.origin = Vec<3>(0, 0, 0);
+  sec.contours = {square(0, 0, 10, 0), square(-3, 0, 6, 0), square(-3, 0, 4, 0), reversed(square(-3, 0, 2, 0)),
+                  square(-3, 0, 1, 0), square(7, 7, 1, 0), square(20, 0, 1, 0)};
+  sec.labels = {1, 2, 2, 1, 0, 3, 0};
+  Sections<3> s;
+  s.sections.push_back(sec);
+  const std::string text = to_csl(s);
+  CHECK(has(text, "CSLC\n1 4\n"));
+  // The cavity is a hole of the organ; the core (inside the cavity, label 1) a hole of the body;
+  // the zero, where the organ is, a hole of the organ; the outside's zero stays 0.
+  CHECK(has(text, "\n4 1 0 1 2 3\n4 2 4 5 6 7\n4h1 2 8 9 10 11\n4h0 1 12 13 14 15\n4h1 2 16 17 18 19\n"
+                  "4 3 20 21 22 23\n4 0 24 25 26 27\n"));
+  std::vector<std::string> warnings;
+  const Sections<3> r = parse_csl(text, "w.csl", [&](const std::string& w) { warnings.push_back(w); });
+  CHECK(warnings.size() == 1);   // the outside's zero
+  REQUIRE(r.sections.size() == 1);
+  REQUIRE(r.sections[0].contours.size() == 7);
+  for (std::size_t c = 0; c < 7; ++c) CHECK(same_ring(r.sections[0].contours[c], sec.contours[c], 1e-12));
+  for (double x = -10.75; x < 22; x += 0.5)
+    for (double y = -10.75; y < 10; y += 0.5) {
+      INFO("at ", x, ", ", y);
+      CHECK(test::label_at(r.sections[0], Vec<3>(x, y, 0)) == test::label_at(sec, Vec<3>(x, y, 0)));
+    }
+  // Holes clockwise, components counter-clockwise.
+  const bool hole[7] = {false, false, true, true, true, false, false};
+  for (std::size_t c = 0; c < 7; ++c) CHECK((area_vector(r.sections[0].contours[c]).z() < 0) == hole[c]);
+  // Labels whose count is not the contours', or negative, are refused.
+  s.sections[0].labels.pop_back();
+  CHECK(has(input_error([&] { to_csl(s); }), "section 0: 6 labels for 7 contours"));
+  s.sections[0].labels = {1, 2, 2, 1, 0, 3, -4};
+  CHECK(has(input_error([&] { to_csl(s); }), "section 0, contour 6: label -4 cannot be written"));
+}
+
+TEST_CASE("sections_io: CSL write then read keeps the labels of materials side by side") {
+  const Sections<3> s = labelled_3d();
+  const Sections<3> r = parse_csl(to_csl(s), "r.csl");
+  REQUIRE(r.sections.size() == 3);
+  CHECK(r.sections[0].labels == std::vector<int>{1, 2, 2, 3});
+  CHECK(r.sections[1].labels.empty());
+  CHECK(r.sections[2].labels == std::vector<int>{1});
+  // A Sections whose labels are all 1 writes a binary file.
+  Sections<3> ones = labelled_3d();
+  ones.sections[0].labels = {1, 1, 1, 1};
+  const std::string text = to_csl(ones);
+  CHECK(has(text, "CSLC\n3 2\n"));
+  const Sections<3> b = parse_csl(text, "b.csl");
+  for (const Section<3>& sec : b.sections) CHECK(sec.labels.empty());
 }

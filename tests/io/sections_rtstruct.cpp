@@ -314,7 +314,7 @@ TEST_CASE("rtstruct: data in millimetres with 16-character decimal strings, far 
   check_same(got, want, 1e-9 * 80 * std::sqrt(3.0) * 10);
 }
 
-TEST_CASE("rtstruct: two ROIs: --roi by name or number, none is an error listing them") {
+TEST_CASE("rtstruct: two ROIs: --roi by name or number; without it each ROI is a label, its number") {
   const TriangleMesh big = test::icosphere(3), small = test::icosphere(2, 0.4);
   const Sections<3> a = cut(big, mixed_planes(big, 3, 2, 1)), b = cut(small, mixed_planes(small, 2, 1, 2));
   RtFile f;
@@ -337,18 +337,102 @@ TEST_CASE("rtstruct: two ROIs: --roi by name or number, none is an error listing
   check_same(read_rtstruct(path, "1"), a, 1e-9);
   check_same(read_rtstruct(path, "Lesion"), b, 1e-9);
   check_same(read_rtstruct(path, " 7 "), b, 1e-9);
+  CHECK(read_rtstruct(path, "Lesion").sections.at(0).labels.empty());   // one ROI: no labels
 
-  std::string m = input_error([&] { read_rtstruct(path); });
-  CHECK(has(m, path + ": the RT Structure Set holds 3 ROIs"));
-  CHECK(has(m, "1 'Body' (" + std::to_string(a.sections.size()) + " contours)"));
-  CHECK(has(m, "7 'Lesion'"));
-  CHECK(has(m, "9 'Empty' (0 contours)"));
-  CHECK(has(m, "--roi"));
+  // No ROI: both, each contour labelled with its ROI's number (the planes differ here: the
+  // Body's sections, then the Lesion's); the ROI without contours is left out with a warning.
+  Warnings w;
+  const Sections<3> both = read_rtstruct(path, "", w.callback());
+  REQUIRE(w.list.size() == 1);
+  CHECK(w.list[0] == path + ": 1 ROI bounds no region and is left out: ROI 'Empty' (number 9) (no contours)");
+  Sections<3> want = a;
+  for (const Section<3>& sec : b.sections) want.sections.push_back(sec);
+  check_same(both, want, 1e-9);
+  for (std::size_t k = 0; k < both.sections.size(); ++k)
+    CHECK(test::labels_of(both.sections[k]) == std::vector<int>(both.sections[k].contours.size(), k < a.sections.size() ? 1 : 7));
+  std::string m = input_error([&] { read_rtstruct(write_rt("empty.dcm", RtFile{UID_RTStructureSetStorage, "RTSTRUCT",
+                                                                              {RtRoi{9, "Empty", {}}, RtRoi{3, "", {}}}})); });
+  CHECK(has(m, "empty.dcm: none of the RT Structure Set's 2 ROIs bounds a region: ROI 'Empty' (number 9) (no contours), "
+               "ROI number 3 (no contours)"));
   m = input_error([&] { read_rtstruct(path, "Liver"); });
   CHECK(has(m, "no ROI named or numbered 'Liver'"));
   CHECK(has(m, "7 'Lesion'"));
   CHECK(has(input_error([&] { read_rtstruct(path, "4"); }), "no ROI named or numbered '4'"));
   CHECK(has(input_error([&] { read_rtstruct(path, "Empty"); }), "ROI 'Empty' (number 9): the ROI has no contours"));
+}
+
+// A body and an organ inside it cut by the same axial planes: the organ's contours join the
+// body's sections, labelled with the ROI numbers, and the organ is its own material there.
+TEST_CASE("rtstruct: ROIs on the same planes share sections, each contour labelled with its ROI number") {
+  TriangleMesh organ = test::icosphere(2, 0.35);
+  organ.V.rowwise() += Eigen::RowVector3d(0.2, -0.1, 0.05);
+  const TriangleMesh body = test::icosphere(3);
+  std::vector<Section<3>> planes;
+  for (double z : {-0.6, -0.2, 0.1, 0.3, 0.7}) planes.push_back(plane(Vec<3>(0, 0, z), Vec<3>(0, 0, 1)));
+  const Sections<3> b = cut(body, planes), o = cut(organ, planes);
+  REQUIRE(b.sections.size() == 5);
+  REQUIRE(o.sections.size() == 3);   // z = -0.2, 0.1, 0.3
+  RtFile f;
+  f.rois.push_back(roi_of(4, "Body", b));
+  f.rois.push_back(RtRoi{5, "Marker", {}});
+  f.rois.back().contours.push_back(closed(ring({{0, 0, 0}})));
+  f.rois.back().contours.back().type = "POINT";
+  f.rois.push_back(roi_of(12, "Liver", o));
+  const std::string path = write_rt("shared.dcm", f);
+  Warnings w;
+  const Sections<3> s = read_rtstruct(path, "", w.callback());
+  REQUIRE(w.list.size() == 1);
+  CHECK(has(w.list[0], "shared.dcm: 1 ROI bounds no region and is left out: ROI 'Marker' (number 5) (points or open "
+                       "contours only)"));
+  REQUIRE(s.sections.size() == 5);
+  for (std::size_t k = 0; k < 5; ++k) {
+    INFO("section ", k);
+    const Section<3>& sec = s.sections[k];
+    const bool shared = k >= 1 && k <= 3;
+    REQUIRE(sec.contours.size() == (shared ? 2u : 1u));
+    CHECK(test::labels_of(sec) == (shared ? std::vector<int>{4, 12} : std::vector<int>{4}));
+    CHECK(std::abs(sec.normal.dot(Vec<3>(0, 0, 1))) == doctest::Approx(1.0));
+    CHECK((sec.contours[0] - b.sections[k].contours[0]).cwiseAbs().maxCoeff() < 1e-9);
+    const double z = sec.origin.z();
+    CHECK(test::label_at(sec, Vec<3>(-0.5, 0.4, z)) == 4);
+    if (shared) {
+      CHECK((sec.contours[1] - o.sections[k - 1].contours[0]).cwiseAbs().maxCoeff() < 1e-9);
+      CHECK(test::label_at(sec, Vec<3>(0.2, -0.1, z)) == 12);
+    }
+  }
+  // The names of the labels.
+  const std::vector<RtstructRoi> rois = rtstruct_rois(path);
+  REQUIRE(rois.size() == 3);
+  CHECK((rois[2].number == 12 && rois[2].name == "Liver"));
+  // Picking one ROI: its sections alone, without labels.
+  const Sections<3> liver = read_rtstruct(path, "Liver");
+  check_same(liver, o, 1e-9);
+  for (const Section<3>& sec : liver.sections) CHECK(sec.labels.empty());
+  CHECK(has(input_error([&] { read_rtstruct(path, "Marker"); }), "ROI 'Marker' (number 5), contour 0: not closed"));
+}
+
+TEST_CASE("rtstruct: reading every ROI, ROI numbers must be labels (1 to 65535); one ROI left is read without labels") {
+  for (const long number : {0L, -3L, 65536L}) {
+    INFO("ROI number ", number);
+    RtFile f;
+    f.rois.push_back(RtRoi{2, "A", {closed(square(0, 0, 1, 0))}});
+    f.rois.push_back(RtRoi{number, "B", {closed(square(0, 0, 2, 0))}});
+    const std::string path = write_rt("numbers.dcm", f);
+    const std::string m = input_error([&] { read_rtstruct(path); });
+    CHECK(has(m, "numbers.dcm: ROI 'B' (number " + std::to_string(number) + "): its ROI Number " +
+                     std::to_string(number) + " cannot be its label"));
+    CHECK(has(m, "1 to 65535"));
+    CHECK(read_rtstruct(path, "B").sections.size() == 1);   // picked, the number is no label
+  }
+  // Two ROIs of which one bounds no region: the other, without labels.
+  RtFile f;
+  f.rois.push_back(RtRoi{2, "A", {closed(square(0, 0, 1, 0))}});
+  f.rois.push_back(RtRoi{3, "B", {}});
+  Warnings w;
+  const Sections<3> s = read_rtstruct(write_rt("one_left.dcm", f), "", w.callback());
+  CHECK(w.list.size() == 1);
+  REQUIRE(s.sections.size() == 1);
+  CHECK(s.sections[0].labels.empty());
 }
 
 TEST_CASE("rtstruct: each refused contour names the ROI, the contour and the problem") {
@@ -521,12 +605,11 @@ TEST_CASE("rtstruct: the command line's --roi") {
   f.rois.push_back(roi_of(1, "Body", cut(big, mixed_planes(big, 3, 2, 1))));
   f.rois.push_back(roi_of(12, "Lesion", cut(small, mixed_planes(small, 2, 2, 2))));
   const std::string in = write_rt("cli.dcm", f), out = (scratch() / "cli.off").string();
+  // Without --roi, every ROI (as labels).
   Run r = xsr_cli("reconstruct " + in + " -o " + out + " --resolution 16 --quiet");
   INFO(r.err);
-  CHECK(r.status == 2);
-  CHECK(has(r.err, "error: " + in + ": the RT Structure Set holds 2 ROIs"));
-  CHECK(has(r.err, "12 'Lesion'"));
-  CHECK(has(r.err, "--roi"));
+  CHECK(r.status == 0);
+  CHECK(!has(r.err, "holds 2 ROIs"));
   r = xsr_cli("reconstruct " + in + " -o " + out + " --resolution 16 --quiet --roi Lesion");
   CHECK(r.status == 0);
   CHECK(fs::exists(out));
@@ -588,4 +671,13 @@ TEST_CASE("rtstruct: fuzz seeds") {
   odd.data = "0\\0\\0\\1\\0\\0\\1\\1";
   bad.rois.push_back(RtRoi{5, "Bad", {closed(square(0, 0, 1, 0)), open, odd}});
   save("bad.dcm", bad);
+  // Labels: two ROIs sharing a plane, a marker left out, and an ROI number that is no label.
+  RtFile labels;
+  labels.rois.push_back(RtRoi{3, "Body", {closed(square(0, 0, 2, 0)), closed(square(0, 0, 2, 1))}});
+  labels.rois.push_back(RtRoi{8, "Organ", {closed(square(0.5, 0, 0.5, 1)), closed(square(0.5, 0, 0.25, 1))}});
+  labels.rois.push_back(RtRoi{9, "Marker", {open}});
+  labels.rois.back().contours[0].type = "POINT";
+  save("labels.dcm", labels);
+  labels.rois.push_back(RtRoi{0, "Zero", {closed(square(0, 0, 1, 0))}});
+  save("labels_zero.dcm", labels);
 }

@@ -3,6 +3,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include "xsr/core/error.h"
@@ -95,12 +97,38 @@ Vec<D> vector(const json& v, const std::string& name, const std::string& where, 
   return x;
 }
 
+// A contour object's "label": an integer >= 0 (D = 2: >= 1, an interval is never the outside),
+// 1 when absent.
+template <int D>
+int contour_label(const json& obj, const std::string& name, const std::string& where) {
+  const auto it = obj.find("label");
+  if (it == obj.end()) return 1;
+  const int least = D == 2 ? 1 : 0;
+  const std::string range = D == 2 ? "an integer of at least 1 (a 2D interval's label is its inside's, never 0 "
+                                     "the outside)"
+                                   : "an integer of at least 0";
+  if (it->is_number_unsigned()) {
+    if (it->get<std::uint64_t>() > std::uint64_t(std::numeric_limits<int>::max()))
+      throw InputError(name, where, "label " + it->dump() + " is too large (at most " +
+                                        std::to_string(std::numeric_limits<int>::max()) + ")");
+    if (it->get<std::uint64_t>() >= std::uint64_t(least)) return int(it->get<std::uint64_t>());
+  }
+  if (it->is_number_integer() || it->is_number_unsigned())
+    throw InputError(name, where, "label " + it->dump() + ": must be " + range);
+  if (it->is_string() && it->get_ref<const std::string&>().compare(0, kNonFinite.size(), kNonFinite) == 0)
+    throw InputError(name, where, "label is not a finite number (" +
+                                      it->get_ref<const std::string&>().substr(kNonFinite.size()) + "): must be " + range);
+  throw InputError(name, where, "label must be " + range + ", not " +
+                                    (it->is_number() ? it->dump() : std::string(it->type_name())));
+}
+
 template <int D>
 Sections<D> sections_from_json(const json& root, const std::string& name) {
   Sections<D> out;
   const json& secs = field(root, "sections", name, "");
   if (!secs.is_array()) throw InputError(name, "", std::string("\"sections\" must be an array, not ") + secs.type_name());
   out.sections.reserve(secs.size());
+  bool labelled = false;   // some contour's label is not 1
   for (std::size_t k = 0; k < secs.size(); ++k) {
     const std::string where = section_where(k);
     const json& js = secs[k];
@@ -115,8 +143,20 @@ Sections<D> sections_from_json(const json& root, const std::string& name) {
     if (!jc.is_array()) throw InputError(name, where, std::string("\"contours\" must be an array, not ") + jc.type_name());
     for (std::size_t c = 0; c < jc.size(); ++c) {
       const std::string cw = contour_where(k, c);
-      const json& pts = jc[c];
-      if (!pts.is_array()) throw InputError(name, cw, std::string("a contour must be an array of points, not ") + pts.type_name());
+      // An array of points (label 1), or {"points": [...], "label": K}.
+      const json* jp = &jc[c];
+      int label = 1;
+      if (jp->is_object()) {
+        label = contour_label<D>(*jp, name, cw);
+        jp = &field(*jp, "points", name, cw);
+        if (!jp->is_array()) throw InputError(name, cw, std::string("\"points\" must be an array of points, not ") + jp->type_name());
+      } else if (!jp->is_array()) {
+        throw InputError(name, cw, std::string("a contour must be an array of points or an object "
+                                               "{\"points\": [...], \"label\": K}, not ") + jp->type_name());
+      }
+      const json& pts = *jp;
+      labelled = labelled || label != 1;
+      sec.labels.push_back(label);
       if (D == 2 && pts.size() != 2)
         throw InputError(name, cw, "has " + std::to_string(pts.size()) +
                                        " points; a 2D contour is one inside interval: exactly 2 points");
@@ -127,6 +167,9 @@ Sections<D> sections_from_json(const json& root, const std::string& name) {
     }
     out.sections.push_back(std::move(sec));
   }
+  // Labels only when the file has a label other than 1: a single-label file reads as before.
+  if (!labelled)
+    for (Section<D>& sec : out.sections) sec.labels.clear();
   const auto dom = root.find("domain");
   if (dom != root.end()) {
     if (!dom->is_object()) throw InputError(name, "domain", std::string("must be an object, not ") + dom->type_name());
@@ -177,12 +220,24 @@ std::string to_json(const Sections<D>& s) {
     o += k ? ",\n" : "\n";
     o += "    {\"origin\": " + json_vec<D>(sec.origin, where) + ", \"normal\": " + json_vec<D>(sec.normal, where) +
          ",\n     \"contours\": [";
+    const bool labelled = !sec.labels.empty();
+    if (labelled && sec.labels.size() != sec.contours.size())
+      throw InputError("", where, std::to_string(sec.labels.size()) + " labels for " +
+                                      std::to_string(sec.contours.size()) + " contours: one label per contour, or none");
     for (std::size_t c = 0; c < sec.contours.size(); ++c) {
       const Points<D>& P = sec.contours[c];
-      o += c ? ",\n       [" : "\n       [";
+      o += c ? ",\n       " : "\n       ";
+      if (labelled) {
+        // What the reader takes back: >= 0, and >= 1 for an interval.
+        if (sec.labels[c] < (D == 2 ? 1 : 0))
+          throw InputError("", contour_where(k, c), "label " + std::to_string(sec.labels[c]) + " cannot be written: " +
+                                                        (D == 2 ? "a 2D interval's label is at least 1" : "labels are at least 0"));
+        o += "{\"label\": " + std::to_string(sec.labels[c]) + ", \"points\": ";
+      }
+      o += "[";
       for (Eigen::Index i = 0; i < P.rows(); ++i)
         o += (i ? ", " : "") + json_vec<D>(P.row(i).transpose(), contour_where(k, c));
-      o += "]";
+      o += labelled ? "]}" : "]";
     }
     o += sec.contours.empty() ? "]}" : "\n     ]}";
   }

@@ -1,5 +1,7 @@
 // DICOM RT Structure Sets (RTSTRUCT) as 3D sections: docs/formats.md. The only source that
 // includes DCMTK (its dcmdata module): DICOM parsing stays in this one translation unit.
+// Without a chosen ROI every ROI that bounds a region is read, each as a label: its ROI Number
+// (3006,0022), so a contour's label names its ROI (rtstruct_rois gives the names).
 #include "xsr/io/sections_io.h"
 
 #include <algorithm>
@@ -42,6 +44,8 @@ using detail::num;
 constexpr double kPlanarTolerance = 1e-4;
 // Projection onto the section's plane warns above this fraction of the diagonal (as .csl).
 constexpr double kProjectionWarning = 1e-6;
+// Reading every ROI, each ROI's label is its ROI Number: 1 to this.
+constexpr long kMaxRoiLabel = 65535;
 
 std::string str(const char* s, std::size_t n) { return s ? std::string(s, n) : std::string(); }
 
@@ -330,16 +334,10 @@ std::string roi_list(const std::vector<Roi>& rois) {
   return s;
 }
 
-// The ROI that `roi` names: its ROI Name, else its ROI Number; "" the only ROI.
+// The ROI that `roi` (not blank) names: its ROI Name, else its ROI Number.
 const Roi& select_roi(const std::vector<Roi>& rois, const std::string& roi, const std::string& name) {
   if (rois.empty()) throw InputError(name, "", "the RT Structure Set holds no ROI");
   const std::string want = trimmed(roi);
-  if (want.empty()) {
-    if (rois.size() == 1) return rois[0];
-    throw InputError(name, "", "the RT Structure Set holds " + std::to_string(rois.size()) + " ROIs (number 'name'): " +
-                                   roi_list(rois) + "; pick one by name or number with --roi (the library's and "
-                                   "Python's `roi` argument)");
-  }
   const Roi* found = nullptr;
   for (const Roi& r : rois)
     if (r.info.name == want) {
@@ -440,11 +438,12 @@ struct Contour {
   Points<3> P;
   Vec<3> centroid, normal;   // the plane through the centroid
   std::size_t index = 0;     // K, counting the ROI's contours from 0
+  std::size_t roi = 0;       // which of the ROIs read
 };
 
 // Fits the contour's plane: Newell's normal, or least squares when the polygon's area vector
 // cancels (a figure eight); refuses points on a line and contours that are not flat.
-void fit_plane(Contour& c, double tol, const std::string& name, const std::string& where) {
+void fit_plane(Contour& c, double tol, const std::string& of, const std::string& name, const std::string& where) {
   const Points<3>& P = c.P;
   const Eigen::Index n = P.rows();
   c.centroid = P.colwise().mean().transpose();
@@ -481,16 +480,15 @@ void fit_plane(Contour& c, double tol, const std::string& name, const std::strin
   for (Eigen::Index i = 0; i < n; ++i) off = std::max(off, std::abs(c.normal.dot(P.row(i).transpose() - c.centroid)));
   if (off > tol)
     throw InputError(name, where, "not planar: its points are up to " + num(off) + " from their plane (tolerance " +
-                                      num(tol) + ", 1e-4 of the ROI's diagonal)");
+                                      num(tol) + ", " + of + ")");
 }
 
-// The ROI's contours: checked, with their planes.
-std::vector<Contour> read_contours(const Roi& roi, const std::string& name, double& diagonal,
-                                   const WarningCallback& warn) {
+// The ROI's contours, checked (their planes are fitted later, once the box of every ROI read is
+// known), appended to `out` with `r` as their ROI; `box` grows by their points.
+void read_contours(const Roi& roi, std::size_t r, const std::string& name, Box<3>& box, std::vector<Contour>& out,
+                   const WarningCallback& warn) {
   const std::string rw = roi_where(roi.info);
   if (roi.contours.empty()) throw InputError(name, rw, "the ROI has no contours");
-  std::vector<Contour> out;
-  Box<3> box;
   for (std::size_t k = 0; k < roi.contours.size(); ++k) {
     DcmItem* item = roi.contours[k];
     const std::string where = rw + ", contour " + std::to_string(k);
@@ -520,6 +518,7 @@ std::vector<Contour> read_contours(const Roi& roi, const std::string& name, doub
                                         "; a closed contour needs at least 3");
     Contour c;
     c.index = k;
+    c.roi = r;
     c.P.resize(n, 3);
     for (Eigen::Index i = 0; i < n; ++i) {
       c.P.row(i) << v[std::size_t(3 * i)], v[std::size_t(3 * i + 1)], v[std::size_t(3 * i + 2)];
@@ -527,10 +526,6 @@ std::vector<Contour> read_contours(const Roi& roi, const std::string& name, doub
     }
     out.push_back(std::move(c));
   }
-  diagonal = box.diagonal().norm();
-  const double tol = kPlanarTolerance * diagonal;
-  for (Contour& c : out) fit_plane(c, tol, name, rw + ", contour " + std::to_string(c.index));
-  return out;
 }
 
 // The largest distance of the contour's points from the plane (o, n).
@@ -540,12 +535,21 @@ double distance_to(const Contour& c, const Vec<3>& o, const Vec<3>& n) {
   return d;
 }
 
-Sections<3> to_sections(const Roi& roi, const std::string& name, const WarningCallback& warn) {
-  double diagonal = 0;
-  const std::vector<Contour> contours = read_contours(roi, name, diagonal, warn);
+// The sections of the ROIs: coplanar contours of every ROI form one section. `labelled`: each
+// contour's label is its ROI's number (else the sections have no labels).
+Sections<3> to_sections(const std::vector<const Roi*>& rois, bool labelled, const std::string& name,
+                        const WarningCallback& warn) {
+  std::vector<Contour> contours;
+  Box<3> box;
+  for (std::size_t r = 0; r < rois.size(); ++r) read_contours(*rois[r], r, name, box, contours, warn);
+  const double diagonal = box.diagonal().norm();
   const double tol = kPlanarTolerance * diagonal;
-  // Groups of coplanar contours: a contour joins the group whose first contour's plane holds all
-  // of its points within the tolerance (the latest group first: a slice's contours come together).
+  const std::string of = rois.size() == 1 ? "1e-4 of the ROI's diagonal" : "1e-4 of the diagonal of the ROIs' points";
+  for (Contour& c : contours)
+    fit_plane(c, tol, of, name, roi_where(rois[c.roi]->info) + ", contour " + std::to_string(c.index));
+  // Groups of coplanar contours, whatever their ROI: a contour joins the group whose first
+  // contour's plane holds all of its points within the tolerance (the latest group first: a
+  // slice's contours come together).
   std::vector<std::vector<std::size_t>> groups;
   for (std::size_t j = 0; j < contours.size(); ++j) {
     const Contour& c = contours[j];
@@ -564,8 +568,8 @@ Sections<3> to_sections(const Roi& roi, const std::string& name, const WarningCa
 
   Sections<3> out;
   out.source = name;
-  double moved = 0;
-  long projected = 0;
+  std::vector<double> moved(rois.size(), 0.0);   // per ROI, for its warning
+  std::vector<long> projected(rois.size(), 0);
   for (const auto& group : groups) {
     // The section's plane: the contours' normals (made to agree in sign) summed, through the
     // centroid of all of their points.
@@ -589,21 +593,64 @@ Sections<3> to_sections(const Roi& roi, const std::string& name, const WarningCa
     sec.normal = n;
     for (std::size_t j : group) {
       Points<3> P = contours[j].P;
+      const std::size_t r = contours[j].roi;
       for (Eigen::Index i = 0; i < P.rows(); ++i) {
         const double off = n.dot(P.row(i).transpose() - o);
         if (off != 0) {
-          moved = std::max(moved, std::abs(off));
-          ++projected;
+          moved[r] = std::max(moved[r], std::abs(off));
+          ++projected[r];
         }
         P.row(i) -= off * n.transpose();
       }
       sec.contours.push_back(std::move(P));
+      if (labelled) sec.labels.push_back(int(rois[r]->info.number));
     }
     out.sections.push_back(std::move(sec));
   }
-  if (moved > kProjectionWarning * diagonal)
-    warn(name + ": " + roi_where(roi.info) + ": " + std::to_string(projected) +
-         " points were off their section's plane, by up to " + num(moved) + "; they were projected onto it");
+  for (std::size_t r = 0; r < rois.size(); ++r)
+    if (moved[r] > kProjectionWarning * diagonal)
+      warn(name + ": " + roi_where(rois[r]->info) + ": " + std::to_string(projected[r]) +
+           " points were off their section's plane, by up to " + num(moved[r]) + "; they were projected onto it");
+  return out;
+}
+
+// Without a chosen ROI, the ROIs that bound a region: those with contours, not all of them
+// points or open curves (markers, lines). The others are left out with a warning; with none left
+// the file is refused (a single ROI: by what is wrong with its contours).
+std::vector<const Roi*> region_rois(const std::vector<Roi>& rois, const std::string& name, const WarningCallback& warn) {
+  if (rois.empty()) throw InputError(name, "", "the RT Structure Set holds no ROI");
+  if (rois.size() == 1) return {&rois[0]};
+  std::vector<const Roi*> out;
+  std::string left;
+  std::size_t left_out = 0;
+  for (const Roi& r : rois) {
+    bool region = false;
+    for (DcmItem* item : r.contours) {
+      std::string type;
+      get_string(item, DCM_ContourGeometricType, type);
+      region = region || (type != "POINT" && type != "OPEN_PLANAR" && type != "OPEN_NONPLANAR");
+    }
+    if (region) {
+      out.push_back(&r);
+      continue;
+    }
+    left += (left_out++ ? ", " : "") + roi_where(r.info) +
+            (r.contours.empty() ? " (no contours)" : " (points or open contours only)");
+  }
+  if (out.empty())
+    throw InputError(name, "", "none of the RT Structure Set's " + std::to_string(rois.size()) +
+                                   " ROIs bounds a region: " + left + "; the ROIs (number 'name'): " + roi_list(rois));
+  if (left_out)
+    warn(name + ": " + std::to_string(left_out) + (left_out == 1 ? " ROI bounds" : " ROIs bound") +
+         " no region and " + (left_out == 1 ? "is" : "are") + " left out: " + left);
+  // Labels are ROI Numbers, which DICOM makes positive; xsr takes 1 to 65535.
+  if (out.size() > 1)
+    for (const Roi* r : out)
+      if (r->info.number < 1 || r->info.number > kMaxRoiLabel)
+        throw InputError(name, roi_where(r->info),
+                         "its ROI Number " + std::to_string(r->info.number) + " cannot be its label: reading every ROI, "
+                         "each ROI's label is its ROI Number, which must be 1 to " + std::to_string(kMaxRoiLabel) +
+                         " (pick one ROI with --roi, the library's and Python's `roi` argument)");
   return out;
 }
 
@@ -614,7 +661,10 @@ Sections<3> parse_rtstruct(const std::string& bytes, const std::string& name, co
   Dicom d;
   load(d, bytes, name);
   const std::vector<Roi> rois = collect_rois(d.data, name);
-  return to_sections(select_roi(rois, roi, name), name, warn);
+  if (!trimmed(roi).empty()) return to_sections({&select_roi(rois, roi, name)}, false, name, warn);
+  // Every ROI: each is a label, its ROI Number; one ROI read gives sections without labels.
+  const std::vector<const Roi*> read = region_rois(rois, name, warn);
+  return to_sections(read, read.size() > 1, name, warn);
 }
 
 std::vector<RtstructRoi> parse_rtstruct_rois(const std::string& bytes, const std::string& name) {
