@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 
 #include <cstring>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -72,6 +73,27 @@ py::array_t<T> from_matrix(const M& m, int cols) {
 
 // ---- Sections: the Python objects ---------------------------------------------------------
 
+// A contour's label: an integer (int, numpy integer; not bool, not float) of at least 0 (D = 2:
+// 1, an interval is never the outside) that fits an int.
+template <int D>
+int label_of(py::handle h, const std::string& what) {
+  if (py::isinstance<py::bool_>(h) || !PyIndex_Check(h.ptr()))
+    throw py::type_error(what + ": a label is an int, got " + type_name(h));
+  const py::int_ i(py::reinterpret_borrow<py::object>(h));
+  int overflow = 0;
+  long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  if (overflow) v = overflow > 0 ? std::numeric_limits<long long>::max() : std::numeric_limits<long long>::min();
+  const int least = D == 2 ? 1 : 0;
+  if (v > std::numeric_limits<int>::max())
+    throw py::value_error(what + ": label " + py::str(i.ptr()).cast<std::string>() + " is too large (at most " +
+                          std::to_string(std::numeric_limits<int>::max()) + ")");
+  if (v < least)
+    throw py::value_error(what + ": label " + py::str(i.ptr()).cast<std::string>() +
+                          (D == 2 ? ": must be at least 1 (a 2D interval's label is its inside's, never 0)"
+                                  : ": must be at least 0 (0 is the outside)"));
+  return int(v);
+}
+
 template <int D>
 struct PySection {
   py::array_t<double> origin, normal;
@@ -87,6 +109,20 @@ struct PySection {
     int c = 0;
     for (py::handle item : h) l.append(numbers(item, "contour " + std::to_string(c++), D));
     contours = l;
+  }
+  // Per contour its label (an int >= 0; >= 1 in 2D), or empty: every contour 1.
+  py::list labels;
+  void set_labels(py::handle h) {
+    if (h.is_none()) {
+      labels = py::list();
+      return;
+    }
+    if (py::isinstance<py::str>(h) || !py::isinstance<py::iterable>(h))
+      throw py::type_error("labels: expected a list of int (one per contour), got " + type_name(h));
+    py::list l;
+    int c = 0;
+    for (py::handle item : h) l.append(label_of<D>(item, "labels[" + std::to_string(c++) + "]"));
+    labels = l;
   }
 };
 
@@ -152,6 +188,11 @@ xsr::Sections<D> to_cpp(const PySections<D>& ps) {
       if (a.size()) std::memcpy(P.data(), a.data(), sizeof(double) * std::size_t(a.size()));
       sec.contours.push_back(std::move(P));
     }
+    int c2 = 0;
+    for (py::handle l : p.labels) sec.labels.push_back(label_of<D>(l, where + ", labels[" + std::to_string(c2++) + "]"));
+    if (!sec.labels.empty() && sec.labels.size() != sec.contours.size())
+      throw py::value_error(where + ": " + std::to_string(sec.labels.size()) + " labels for " +
+                            std::to_string(sec.contours.size()) + " contours: one label per contour, or none");
     s.sections.push_back(std::move(sec));
   }
   if (!ps.domain.is_none()) {
@@ -170,6 +211,7 @@ PySections<D> from_cpp(const xsr::Sections<D>& s) {
     p.origin = from_vec<D>(sec.origin);
     p.normal = from_vec<D>(sec.normal);
     for (const xsr::Points<D>& P : sec.contours) p.contours.append(from_matrix<double>(P, D));
+    for (int l : sec.labels) p.labels.append(l);
     ps.sections.append(py::cast(std::move(p)));
   }
   if (s.domain) ps.domain = py::make_tuple(from_vec<D>(s.domain->min()), from_vec<D>(s.domain->max()));

@@ -34,27 +34,38 @@ void bind_sections(py::module_& m) {
   py::class_<PySection<D>>(m, section.c_str(),
                            (std::string("One cutting ") + (D == 3 ? "plane" : "line") +
                             " and what it cuts: origin, normal (arrays of shape (" + d +
-                            ",)) and contours (a list of " + contour_doc +
-                            "). No contours: the hyperplane misses the shape.")
+                            ",)), contours (a list of " + contour_doc +
+                            ") and labels (per contour its label, a list of int; []: every contour 1). No contours: "
+                            "the hyperplane misses the shape.")
                                .c_str())
-      .def(py::init([](py::handle origin, py::handle normal, py::handle contours) {
+      .def(py::init([](py::handle origin, py::handle normal, py::handle contours, py::handle labels) {
              PySection<D> s;
              s.set_origin(origin);
              s.set_normal(normal);
              s.set_contours(contours);
+             s.set_labels(labels);
              return s;
            }),
-           "origin"_a, "normal"_a, "contours"_a = py::list())
+           "origin"_a, "normal"_a, "contours"_a = py::list(), "labels"_a = py::list())
       .def_property("origin", [](const PySection<D>& s) { return s.origin; }, &PySection<D>::set_origin,
                     "a point on the hyperplane, float64 array of shape (D,)")
       .def_property("normal", [](const PySection<D>& s) { return s.normal; }, &PySection<D>::set_normal,
                     "its normal (need not be unit length), float64 array of shape (D,)")
       .def_property("contours", [](const PySection<D>& s) { return s.contours; }, &PySection<D>::set_contours,
                     contour_doc)
+      .def_property("labels", [](const PySection<D>& s) { return s.labels; }, &PySection<D>::set_labels,
+                    D == 3 ? "per contour its label (material), a list of int >= 0, or [] (None assigns []): every "
+                             "contour 1. A point of the plane has the label of the innermost contour around it; a "
+                             "contour of label 0 or of the label around it is a hole"
+                           : "per interval its label (material, the label of its inside), a list of int >= 1, or [] "
+                             "(None assigns []): every interval 1")
       .def_property_readonly_static("dimension", [](py::handle) { return D; })
       .def("__repr__", [section](const PySection<D>& s) {
+        std::string labels;
+        for (py::handle l : s.labels) labels += (labels.empty() ? "" : ", ") + std::string(py::str(l));
         return section + "(origin=" + repr_array<D>(s.origin) + ", normal=" + repr_array<D>(s.normal) + ", " +
-               std::to_string(py::len(s.contours)) + " contours)";
+               std::to_string(py::len(s.contours)) + " contours" +
+               (labels.empty() ? std::string() : ", labels [" + labels + "]") + ")";
       });
 
   py::class_<PySections<D>>(m, sections.c_str(),
