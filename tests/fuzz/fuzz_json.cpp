@@ -1,6 +1,6 @@
-// libFuzzer harness: the JSON sections reader (parse_sections_json), then the checks every
-// reconstruction runs (merge_duplicate_sections, validate_sections), then a write/read round
-// trip. InputError is the one accepted way to refuse input; anything else is a finding.
+// libFuzzer harness: the JSON sections reader (parse_sections_json), the properties of its
+// labels, a write/read round trip (labels included), then the checks every reconstruction runs
+// (merge_duplicate_sections, validate_sections). InputError is the one accepted way to refuse input; anything else is a finding.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -28,11 +28,30 @@ void check_round_trip(const xsr::Sections<D>& s) {
     XSR_FUZZ_CHECK((a.normal - b.normal).norm() <= 1e-12);
     XSR_FUZZ_CHECK(a.contours.size() == b.contours.size());
     for (std::size_t c = 0; c < a.contours.size(); ++c) XSR_FUZZ_CHECK(a.contours[c] == b.contours[c]);
+    XSR_FUZZ_CHECK(a.labels == b.labels);   // the same labels, or none in both
   }
+}
+
+// What the reader promises of labels: none in any section, or one per contour in every section
+// and one of them not 1; each >= 0 (>= 1 in 2D).
+template <int D>
+void check_labels(const xsr::Sections<D>& s) {
+  bool any = false, other = false;
+  for (const auto& sec : s.sections) {
+    any = any || !sec.labels.empty();
+    for (int l : sec.labels) {
+      XSR_FUZZ_CHECK(l >= (D == 2 ? 1 : 0));
+      other = other || l != 1;
+    }
+  }
+  XSR_FUZZ_CHECK(any == other);
+  if (any)
+    for (const auto& sec : s.sections) XSR_FUZZ_CHECK(sec.labels.size() == sec.contours.size());
 }
 
 template <int D>
 void check(xsr::Sections<D>& s) {
+  check_labels(s);
   check_round_trip(s);
   try {
     xsr::merge_duplicate_sections(s, "fuzz.json", {}, xsr_fuzz::quiet);

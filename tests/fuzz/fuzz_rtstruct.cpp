@@ -1,7 +1,9 @@
 // libFuzzer harness: the DICOM RT Structure Set reader (parse_rtstruct_rois, then parse_rtstruct
-// for each ROI it lists, by number, and for none), the properties of what it returns, and the
-// input checks (merge_duplicate_sections, validate_sections). Seeds: tests/fuzz/corpus/rtstruct,
-// written by tests/io/sections_rtstruct.cpp ("rtstruct: fuzz seeds").
+// for no ROI, every ROI as a label, and for each ROI it lists, by number), the properties of
+// what it returns (labels included), and the input checks (merge_duplicate_sections,
+// validate_sections). Seeds: tests/fuzz/corpus/rtstruct, written by
+// tests/io/sections_rtstruct.cpp ("rtstruct: fuzz seeds").
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -19,9 +21,18 @@ namespace {
 
 // What the reader promises: finite numbers, unit normals, at least 3 points per contour, every
 // point on its section's plane, at least one contour per section.
-void check(const xsr::Sections<3>& s) {
+// Labels: none when an ROI is picked; else none, or per contour the number of one of the ROIs
+// listed, 1 to 65535, in every section.
+void check(const xsr::Sections<3>& s, const std::vector<long>& numbers, bool picked) {
   XSR_FUZZ_CHECK(!s.sections.empty());
+  const bool labelled = !s.sections.front().labels.empty();
+  XSR_FUZZ_CHECK(!(picked && labelled));
   for (const auto& sec : s.sections) {
+    XSR_FUZZ_CHECK(sec.labels.size() == (labelled ? sec.contours.size() : 0));
+    for (int l : sec.labels) {
+      XSR_FUZZ_CHECK(l >= 1 && l <= 65535);
+      XSR_FUZZ_CHECK(std::find(numbers.begin(), numbers.end(), long(l)) != numbers.end());
+    }
     XSR_FUZZ_CHECK(sec.origin.allFinite());
     XSR_FUZZ_CHECK(std::abs(sec.normal.norm() - 1.0) <= 1e-12);
     XSR_FUZZ_CHECK(!sec.contours.empty());
@@ -48,10 +59,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)quiet_dcmtk;
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   std::vector<std::string> picks = {""};
+  std::vector<long> numbers;
   try {
     for (const xsr::RtstructRoi& r : xsr::parse_rtstruct_rois(bytes, "fuzz.dcm")) {
-      if (picks.size() > 4) break;
-      picks.push_back(std::to_string(r.number));
+      numbers.push_back(r.number);
+      if (picks.size() <= 4) picks.push_back(std::to_string(r.number));
     }
   } catch (const xsr::InputError&) {
     return 0;
@@ -64,7 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       continue;
     }
     XSR_FUZZ_CHECK(s.source == "fuzz.dcm");
-    check(s);
+    check(s, numbers, !roi.empty());
     try {
       xsr::merge_duplicate_sections(s, "fuzz.dcm", {}, xsr_fuzz::quiet);
       xsr::validate_sections(s, "fuzz.dcm", {}, xsr_fuzz::quiet);
