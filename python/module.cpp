@@ -111,11 +111,14 @@ const char* const kModuleDoc = R"doc(xsr: smooth closed curves (2D) and surfaces
     print(r.timings["total"], r.warnings)
 
 Sections (the input)
-  Section3(origin, normal, contours=[])   one cutting plane: origin and normal are arrays of shape
-      (3,); contours a list of closed polygons on the plane, each an array (n, 3) with its first
-      point not repeated; the section's region is their even-odd fill.
-  Section2(origin, normal, contours=[])   one cutting line: origin, normal of shape (2,); each
-      contour is one inside interval of the line, an array (2, 2) holding its two ends.
+  Section3(origin, normal, contours=[], labels=[])   one cutting plane: origin and normal are
+      arrays of shape (3,); contours a list of closed polygons on the plane, each an array (n, 3)
+      with its first point not repeated; the section's region is their even-odd fill (one label).
+  Section2(origin, normal, contours=[], labels=[])   one cutting line: origin, normal of shape
+      (2,); each contour is one inside interval of the line, an array (2, 2) holding its two ends.
+      labels: per contour its label (material; int >= 0, >= 1 in 2D), or []: every contour 1. A
+      point has the label of the innermost contour around it; a contour of label 0 or of the
+      label around it is a hole, inside which the label around its parent returns.
       A section without contours is a hyperplane that misses the shape.
   Sections3(sections=[], domain=None, source=""), Sections2(...)   sections: a list of Section3
       (Section2); domain: None (the contours' box scaled by domain_scale) or (min, max), two
@@ -131,7 +134,8 @@ Functions
   read_sections(path, warning=None, roi=None) -> Sections2 | Sections3
                                                     .json, .csl (3D) or .dcm (a DICOM RT Structure
                                                     Set, 3D): roi picks its ROI by name (str) or
-                                                    number (int); None: the only one
+                                                    number (int); None: every ROI, each contour
+                                                    labelled with its ROI Number
   rtstruct_rois(path) -> list of dict               the ROIs of a DICOM RT Structure Set:
                                                     {"number": int, "name": str, "contours": int}
   write_sections(path, sections)                    .json (2D, 3D) or .csl (3D), by extension
@@ -183,11 +187,13 @@ PYBIND11_MODULE(xsr, m) {
   m.def("read_sections", &read_sections, "path"_a, "warning"_a = py::none(), "roi"_a = py::none(),
         "Reads a sections file: .json (2D or 3D), .csl (3D) or .dcm (a DICOM RT Structure Set, 3D). Returns "
         "Sections2 or Sections3 (source = path). roi picks the RT Structure Set's ROI by name (str) or number "
-        "(int); None takes its only ROI (several are an error listing them); roi for another format is an error. "
+        "(int), without labels; None reads every ROI, each contour labelled with its ROI Number (one ROI: no labels); "
+        "roi for another format is an error. "
         "Warnings go to warning(message), or to warnings.warn when it is None. Bad files raise xsr.InputError.");
   m.def("rtstruct_rois", &rtstruct_rois, "path"_a,
-        "The ROIs of a DICOM RT Structure Set, in the file's order: a list of dicts {'number': ROI Number, "
-        "'name': ROI Name, 'contours': how many contours it has}. Bad files raise xsr.InputError.");
+        "The ROIs of a DICOM RT Structure Set, in the file's order: a list of dicts {'number': ROI Number (the label "
+        "of its contours when every ROI is read), 'name': ROI Name, 'contours': how many contours it has}. Bad files "
+        "raise xsr.InputError.");
   m.def("write_sections", &write_sections, "path"_a, "sections"_a,
         "Writes Sections2 or Sections3 by the extension of path: .json (numbers read back bit for bit), or .csl "
         "for 3D (the domain is not stored in .csl).");

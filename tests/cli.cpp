@@ -191,7 +191,8 @@ TEST_CASE("3D bad input: exit 2 with file, section and problem") {
   bad(rec(write("short.csl", csl)), {"short.csl", "section 1", "ends early"});
   bad(rec(write("count.csl", "CSLC\n1 2\n1 5 1 0 0 1 0\n-1 -1 0\n1 -1 0\n1 1 0\n-1 1 0\n4 1 0 1 2 3\n")),
       {"count.csl", "section 0"});
-  bad(rec(write("labels.csl", "CSLC\n1 3\n1 0 0 0 0 1 0\n")), {"labels.csl", "materials"});
+  bad(rec(write("labels.csl", "CSLC\n1 3\n1 3 1 0 0 1 0\n0 0 0\n1 0 0\n0 1 0\n3 -1 0 1 2\n")),
+      {"labels.csl", "section 0 (plane 1), contour 0", "label -1 is negative"});
   const std::string flat = write("flat.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0.3 0.3 0\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
   bad("eval " + flat + " " + flat, {"flat.off: reference", "zero volume"});
   bad("eval " + write("far.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e300 0\n3 0 1 2\n") + " " + flat,
@@ -213,4 +214,27 @@ TEST_CASE("the backend and the OpenCL device come from flags or the environment;
   bad(rec + " --backend opencl", {"--backend", "no OpenCL"});
 #endif
   bad(rec, {"--backend", "'gpu'", "cpu or opencl"}, "XSR_BACKEND=gpu");
+}
+
+TEST_CASE("several labels: one file per label beside the output; a bad label exits 2") {
+  // Two unit squares side by side (labels 1 and 2) on three planes, and across them.
+  std::string planes;
+  for (double z : {0.2, 0.5, 0.8}) {
+    const std::string Z = std::to_string(z);
+    planes += std::string(planes.empty() ? "" : ",") + R"({"origin": [0, 0, )" + Z + R"(], "normal": [0, 0, 1], "contours": [
+      {"points": [[0, 0, )" + Z + "], [1, 0, " + Z + "], [1, 1, " + Z + "], [0, 1, " + Z + R"(]], "label": 1},
+      {"points": [[1, 0, )" + Z + "], [2, 0, " + Z + "], [2, 1, " + Z + "], [1, 1, " + Z + R"(]], "label": 2}]})";
+  }
+  const std::string in = write("two.json", R"({"dimension": 3, "sections": [)" + planes + "]}");
+  const fs::path out = scratch() / "two.off";
+  const Run r = xsr("reconstruct " + in + " -o " + out.string() + " --resolution 24");
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(fs::exists(out));
+  CHECK(fs::exists(scratch() / "two_label1.off"));
+  CHECK(fs::exists(scratch() / "two_label2.off"));
+  CHECK(r.err.find("two_label2.off (label 2)") != std::string::npos);
+  bad("reconstruct " + write("neg.json", R"({"dimension": 3, "sections": [{"origin": [0, 0, 0], "normal": [0, 0, 1],
+      "contours": [{"points": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "label": -1}]}]})") + " -o " + out.string(),
+      {"neg.json", "section 0, contour 0", "label"});
 }

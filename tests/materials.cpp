@@ -220,3 +220,27 @@ TEST_CASE("materials: 2D, a disc in a ring from touching intervals") {
   CHECK(R.materials[0].polygons.size() == 1);
   CHECK(R.materials[0].polygons[0].inners().size() == 1);   // the ring has the disc as its hole
 }
+
+TEST_CASE("materials: circles of two labels that overlap or touch at a point") {
+  // One plane, circles r 0.6 at x = 0 (label 1) and r 0.4 at x = d (label 2): at d = 0.95 they
+  // overlap (the overlap goes to the smaller, with a warning), at d = 1 they touch at a point.
+  auto circle = [](double cx, double r) {
+    Points<3> P(64, 3);
+    for (int i = 0; i < 64; ++i) P.row(i) << cx + r * std::cos(2 * M_PI * i / 64), r * std::sin(2 * M_PI * i / 64), 0;
+    return P;
+  };
+  for (double d : {0.95, 1.0}) {
+    CAPTURE(d);
+    Sections<3> S;
+    Section<3> s;
+    s.normal = Vec<3>::UnitZ();
+    s.contours = {circle(0, 0.6), circle(d, 0.4)};
+    s.labels = {1, 2};
+    S.sections.push_back(s);
+    Options o;
+    o.resolution = 32;
+    const Result<3> R = reconstruct<3>(S, o);
+    check_materials(R, {1, 2});
+    CHECK(count_containing(R.warnings, "overlap") == (d < 1 ? 1 : 0));
+  }
+}

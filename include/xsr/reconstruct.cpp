@@ -162,12 +162,21 @@ void reconstruct_labels(const Sections<D>& input, const Options& o, Result<D>& R
   for (const auto& s : input.sections)
     for (std::size_t c = 0; c < s.contours.size(); ++c) labels.insert(s.label(c));
   labels.erase(0);
-  const Stage<D> st = partition_and_mesh<D>(input, o, R, warn, int(labels.size()) + 1);
-  const double diagonal = R.domain.diagonal().norm();
-
+  // The regions first: the face meshes hold their boundaries, where contours of different
+  // labels that overlap have been resolved and touching ones share their points.
   auto t = std::chrono::steady_clock::now();
-  const LabelRegions<D> regions = label_regions<D>(st.S, input.source, o.plane_tolerance * diagonal, warn);
-  R.timings.field = seconds_since(t);
+  const Box<D> domain = input.domain ? *input.domain : default_domain(input, o.domain_scale);
+  const double diagonal = domain.diagonal().norm();
+  Sections<D> S = input;
+  if constexpr (D == 3)
+    for (auto& sec : S.sections)
+      for (auto& c : sec.contours) c = without_repeated_points(c, o.plane_tolerance * diagonal);
+  const LabelRegions<D> regions = label_regions<D>(S, input.source, o.plane_tolerance * diagonal, warn);
+  Sections<D> boundaries = regions.boundaries;
+  boundaries.domain = domain;
+  const double t_regions = seconds_since(t);
+  const Stage<D> st = partition_and_mesh<D>(boundaries, o, R, warn, int(labels.size()) + 1);
+  R.timings.field = t_regions;
 
   t = std::chrono::steady_clock::now();
   R.grid = make_grid<D>(R.domain, o.resolution);

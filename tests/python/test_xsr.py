@@ -256,6 +256,35 @@ class SectionsObjects(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "section 1, contour 0"):
             xsr.Sections3.from_arrays([(0, 0, 0), (0, 0, 1)], [(0, 0, 1), (0, 0, 1)], [[], [np.zeros((4, 2))]])
 
+    def test_labels(self):
+        sq = lambda r: np.array([[-r, -r, 0], [r, -r, 0], [r, r, 0], [-r, r, 0]], float)
+        sec = xsr.Section3((0, 0, 0), (0, 0, 1), [sq(2), sq(1)], labels=[1, 2])
+        self.assertEqual(sec.labels, [1, 2])
+        self.assertEqual(xsr.Section3((0, 0, 0), (0, 0, 1), [sq(2)]).labels, [])
+        self.assertIn("labels [1, 2]", repr(sec))
+        sec.labels = [np.int64(3), 0]
+        self.assertEqual(sec.labels, [3, 0])
+        sec.labels = None
+        self.assertEqual(sec.labels, [])
+        with self.assertRaisesRegex(ValueError, "labels\\[1\\]: label -1"):
+            sec.labels = [1, -1]
+        with self.assertRaises(TypeError):
+            sec.labels = [1, True]
+        with self.assertRaises(TypeError):
+            sec.labels = [1, 1.0]
+        with self.assertRaisesRegex(ValueError, "at least 1"):
+            xsr.Section2((0, 0), (0, 1), [np.array([[0, 0], [1, 0]])], labels=[0])
+        sec.labels = [1, 2]
+        s = xsr.Sections3([sec, xsr.Section3((0, 0, 1), (0, 0, 1), [sq(1) + (0, 0, 1)])])
+        with tempfile.TemporaryDirectory() as d:
+            for ext in ("json", "csl"):
+                path = os.path.join(d, "labels." + ext)
+                xsr.write_sections(path, s)
+                self.assertEqual([t.labels for t in xsr.read_sections(path)], [[1, 2], [1]])
+            sec.labels.append(3)                           # in place: checked when used
+            with self.assertRaisesRegex(ValueError, "section 0: 3 labels for 2 contours"):
+                xsr.write_sections(os.path.join(d, "bad.json"), s)
+
     def test_shape_checks(self):
         with self.assertRaisesRegex(ValueError, "origin"):
             xsr.Section3((0, 0), (0, 0, 1))
@@ -347,8 +376,9 @@ class Files(unittest.TestCase):
         self.assertEqual(len(ring[0].contours), 2)
         np.testing.assert_allclose(np.abs(ring[0].normal), (0, 0, 1), atol=1e-15)
         self.assertEqual(len(xsr.read_sections(two, roi=2)), 2)
-        with self.assertRaisesRegex(xsr.InputError, "2 ROIs .*1 'Ring'.*2 'Cut'"):
-            xsr.read_sections(two)
+        both = xsr.read_sections(two)                      # every ROI, each a label: its number
+        self.assertEqual([sec.labels for sec in both], [[1, 1, 2], [2]])
+        self.assertEqual(ring[0].labels, [])
         with self.assertRaisesRegex(xsr.InputError, "no ROI named or numbered 'Liver'"):
             xsr.read_sections(two, roi="Liver")
         with self.assertRaisesRegex(xsr.InputError, "ROI 'Bad' \\(number 5\\), contour 1: not closed"):

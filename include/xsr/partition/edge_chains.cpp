@@ -2,6 +2,7 @@
 // the partition, the ids of contour vertices and crossings, and the contour normals.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "xsr/core/planar.h"
@@ -28,11 +29,22 @@ int Builder<D>::contour_vertex(int s, int c, int j) {
   auto it = contour_vertex_id.find({s, c, j});
   if (it != contour_vertex_id.end()) return it->second;
   const Vec<D> x = contour_point(s, c, j);
-  std::array<double, D> key;
-  for (int a = 0; a < D; ++a) key[std::size_t(a)] = x[a];
-  const auto [at, fresh] = contour_point_id.emplace(std::make_pair(s, key), -1);
-  if (fresh) at->second = add_vertex(x, {P.first_cut + s});
-  const int id = at->second;
+  const double cell = snap > 0 ? snap : 1.0;   // snap 0: only equal points
+  std::array<std::int64_t, D> key;
+  for (int a = 0; a < D; ++a) key[std::size_t(a)] = std::int64_t(std::clamp(std::floor(x[a] / cell), -4e18, 4e18));
+  int id = -1;
+  for (int n = 0; n < (D == 2 ? 9 : 27) && id < 0; ++n) {   // the neighbouring cells too
+    std::array<std::int64_t, D> k = key;
+    for (int a = 0, m = n; a < D; ++a, m /= 3) k[std::size_t(a)] += m % 3 - 1;
+    const auto it = contour_point_ids.find({s, k});
+    if (it == contour_point_ids.end()) continue;
+    for (int other : it->second)
+      if ((B.vertices[other] - x).norm() <= snap) id = other;
+  }
+  if (id < 0) {
+    id = add_vertex(x, {P.first_cut + s});
+    contour_point_ids[{s, key}].push_back(id);
+  }
   mark_contour(id, vertex_normal(s, c, j));
   contour_vertex_id[{s, c, j}] = id;
   return id;

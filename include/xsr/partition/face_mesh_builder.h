@@ -35,8 +35,9 @@ struct Builder {
   CellBoundaries<D>& B;
   double h = 0.0, snap = 0.0;
   std::map<std::array<int, 3>, int> contour_vertex_id;     // (section, contour, vertex) -> id
-  // (section, position) -> id: contours of different labels that touch share their common points
-  std::map<std::pair<int, std::array<double, D>>, int> contour_point_id;
+  // (section, position rounded to `snap`) -> ids: points of contours that touch (contours of
+  // different labels) closer than `snap` are one vertex
+  std::map<std::pair<int, std::array<std::int64_t, D>>, std::vector<int>> contour_point_ids;
   // (section, contour, segment) -> crossings (parameter along the segment, vertex id)
   std::map<std::array<int, 3>, std::vector<std::pair<double, int>>> crossings;
   std::unordered_map<std::uint64_t, std::vector<int>> chains;  // edge (a < b) -> ids from a to b

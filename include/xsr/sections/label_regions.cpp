@@ -8,6 +8,8 @@
 #include "xsr/core/geometry_2.h"
 #include "xsr/core/planar.h"
 
+#include <boost/geometry/index/rtree.hpp>
+
 namespace xsr {
 namespace {
 
@@ -59,6 +61,57 @@ std::vector<Points<3>> contours_of(const MultiPolygon2& region, const Vec<3>& n,
   for (const Polygon2& p : region) {
     add(p.outer());
     for (const auto& h : p.inners()) add(h);
+  }
+  return out;
+}
+
+// The rings of every region of one plane, each with the other rings' vertices that lie on its
+// edges (within tol) inserted there, as contours on the plane: rings that share a stretch of
+// boundary then share its vertices, and no two cross.
+std::vector<Points<3>> shared_boundaries(const std::vector<MultiPolygon2>& regions, const Vec<3>& n, double offset,
+                                         const Vec<3>& u, const Vec<3>& v, double tol) {
+  namespace bgi = bg::index;
+  std::vector<std::vector<Vec<2>>> rings;
+  auto add = [&](const Polygon2::ring_type& r) {
+    std::vector<Vec<2>> ring;
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) ring.emplace_back(r[i].x(), r[i].y());
+    if (ring.size() >= 3) rings.push_back(std::move(ring));
+  };
+  for (const MultiPolygon2& region : regions)
+    for (const Polygon2& p : region) {
+      add(p.outer());
+      for (const auto& h : p.inners()) add(h);
+    }
+  std::vector<std::pair<Point2, Vec<2>>> points;
+  for (const auto& r : rings)
+    for (const Vec<2>& q : r) points.emplace_back(Point2(q.x(), q.y()), q);
+  const bgi::rtree<std::pair<Point2, Vec<2>>, bgi::quadratic<16>> tree(points.begin(), points.end());
+  std::vector<Points<3>> out;
+  for (const auto& r : rings) {
+    std::vector<Vec<2>> ring;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const Vec<2> a = r[i], b = r[(i + 1) % r.size()];
+      ring.push_back(a);
+      const bg::model::box<Point2> box(Point2(std::min(a.x(), b.x()) - tol, std::min(a.y(), b.y()) - tol),
+                                       Point2(std::max(a.x(), b.x()) + tol, std::max(a.y(), b.y()) + tol));
+      std::vector<std::pair<Point2, Vec<2>>> near;
+      tree.query(bgi::intersects(box), std::back_inserter(near));
+      std::vector<std::pair<double, Vec<2>>> inside;
+      const double len2 = (b - a).squaredNorm();
+      for (const auto& [pt, q] : near) {
+        const double t = (q - a).dot(b - a) / len2;
+        if (!(t > 0 && t < 1) || (q - a).norm() <= tol || (q - b).norm() <= tol || (a + t * (b - a) - q).norm() > tol)
+          continue;
+        inside.emplace_back(t, q);
+      }
+      std::sort(inside.begin(), inside.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (const auto& [t, q] : inside)
+        if ((q - ring.back()).norm() > tol) ring.push_back(q);
+    }
+    Points<3> P(Eigen::Index(ring.size()), 3);
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      P.row(Eigen::Index(i)) = (offset * n + ring[i].x() * u + ring[i].y() * v).transpose();
+    out.push_back(std::move(P));
   }
   return out;
 }
@@ -155,6 +208,7 @@ LabelRegions<3> label_regions<3>(const Sections<3>& s, const std::string& file, 
   const std::size_t L = out.labels.size();
   out.occupied = without_contours(s);
   out.regions.assign(L, out.occupied);
+  out.boundaries = out.occupied;
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
     const Section<3>& S = s.sections[k];
     if (S.contours.empty()) continue;
@@ -170,6 +224,7 @@ LabelRegions<3> label_regions<3>(const Sections<3>& s, const std::string& file, 
         all = plus(all, region[l]);
       }
       out.occupied.sections[k].contours = contours_of(all, n, offset, u, v);
+      out.boundaries.sections[k].contours = shared_boundaries(region, n, offset, u, v, tol);
     } catch (const bg::exception& e) {   // validated contours are simple: not expected, but never a crash
       throw InputError(file, "section " + std::to_string(k),
                        std::string("the polygon library (Boost.Geometry) could not combine its labelled contours: ") + e.what());
@@ -184,6 +239,8 @@ LabelRegions<2> label_regions<2>(const Sections<2>& s, const std::string& file, 
   out.labels = used_labels(s);
   out.occupied = without_contours(s);
   out.regions.assign(out.labels.size(), out.occupied);
+  out.boundaries = s;   // intervals meet only at shared ends (validate_sections)
+  for (auto& sec : out.boundaries.sections) sec.labels.clear();
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
     const Section<2>& S = s.sections[k];
     const Vec<2> dir(-S.normal.y(), S.normal.x());

@@ -19,6 +19,10 @@ struct LabelRegions {
   std::vector<Sections<D>> regions;
   // The sections whose contours bound the union of every labelled region: where some label is.
   Sections<D> occupied;
+  // Every label's region boundary on each hyperplane, as contours that meet only at common
+  // points (3D: where a vertex of one lies on another's edge, it is a vertex of both): what the
+  // face meshes hold (labels empty).
+  Sections<D> boundaries;
 };
 
 // Whether the sections use more than one label besides 0 (else the reconstruction is the
