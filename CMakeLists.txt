@@ -106,7 +106,7 @@ endif()
 # Examples are programs a user can copy.
 if(XSR_BUILD_EXAMPLES)
   foreach(example examples2d/thesis_2d examples3d/thesis_3d examples3d/gradients_3d examples2d/reconstruct_lines
-                  examples3d/reconstruct_file)
+                  examples3d/reconstruct_file examples3d/materials_3d examples2d/materials_2d)
     get_filename_component(name ${example} NAME)
     add_executable(${name} ${example}.cpp)
     target_link_libraries(${name} PRIVATE xsr)

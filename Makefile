@@ -53,6 +53,9 @@ experiments: build data
 	cp $(BUILD)/experiments/results_3d.md docs/3d/results_3d.md
 	$(BUILD)/bin/gradients_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/gradients_3d.md docs/3d/gradients_3d.md
+	$(BUILD)/bin/materials_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
+	cp $(BUILD)/experiments/materials_3d.md docs/3d/materials_3d.md
+	$(BUILD)/bin/materials_2d docs/2d 256
 
 # libFuzzer harnesses (tests/fuzz/): built with clang into build-fuzz/, FUZZ_SECONDS each (150).
 .PHONY: fuzz
