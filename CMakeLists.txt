@@ -103,14 +103,21 @@ if(XSR_BUILD_TOOLS)
   install(TARGETS xsr_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# Examples are programs a user can copy.
+# Examples are programs a user can copy. The experiments' programs are built by `make
+# experiments` only (cmake --build --target experiments_programs), not by every build.
 if(XSR_BUILD_EXAMPLES)
-  foreach(example examples2d/thesis_2d examples3d/thesis_3d examples3d/gradients_3d examples2d/reconstruct_lines
-                  examples3d/reconstruct_file examples3d/sphere_in_shell examples3d/materials_3d
-                  examples2d/materials_2d)
+  foreach(example examples2d/reconstruct_lines examples3d/reconstruct_file examples3d/sphere_in_shell)
     get_filename_component(name ${example} NAME)
     add_executable(${name} ${example}.cpp)
     target_link_libraries(${name} PRIVATE xsr)
+  endforeach()
+  add_custom_target(experiments_programs)
+  foreach(example examples2d/thesis_2d examples3d/thesis_3d examples3d/gradients_3d examples3d/materials_3d
+                  examples2d/materials_2d)
+    get_filename_component(name ${example} NAME)
+    add_executable(${name} EXCLUDE_FROM_ALL ${example}.cpp)
+    target_link_libraries(${name} PRIVATE xsr)
+    add_dependencies(experiments_programs ${name})
   endforeach()
 endif()
 
@@ -176,7 +183,8 @@ if(XSR_BUILD_TESTS)
   endif()
 endif()
 
+# Built by `make bench` only.
 if(benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/tools/bench.cpp)
-  add_executable(xsr_bench tools/bench.cpp)
+  add_executable(xsr_bench EXCLUDE_FROM_ALL tools/bench.cpp)
   target_link_libraries(xsr_bench PRIVATE xsr benchmark::benchmark)
 endif()

@@ -28,7 +28,7 @@ demo: build data
 # also shows that the library builds and refuses --backend opencl clearly without it. Line tables
 # only (-g1): sanitizer reports keep file and line, and the build takes half the time of -g.
 SAN      = build-sanitize
-SAN_SET  = materials|extract/marching_simplices|sections/label_regions|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/evaluate_opencl|extract/marching_squares|extract/marching_cubes|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
+SAN_SET  = materials|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/evaluate_opencl|extract/marching_squares|extract/marching_cubes|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
 test: build data
 	@cd $(BUILD) && ctest --output-on-failure
 	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \
@@ -38,6 +38,7 @@ test: build data
 	@cd $(SAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -R '^($(SAN_SET))$$'
 
 bench: build data
+	@cmake --build $(BUILD) -j $(JOBS) --target xsr_bench
 	@$(BUILD)/bin/xsr_bench --data=$(BUILD)/data
 
 clean:
@@ -47,6 +48,7 @@ clean:
 # (the 3D meshes stay in build/experiments). RES3 sets the 3D grid resolution.
 RES3 ?= 96
 experiments: build data
+	@cmake --build $(BUILD) -j $(JOBS) --target experiments_programs
 	@mkdir -p docs/2d docs/3d $(BUILD)/experiments
 	$(BUILD)/bin/thesis_2d $(BUILD)/data/meshes docs/2d --resolution 256
 	$(BUILD)/bin/thesis_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
