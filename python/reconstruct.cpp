@@ -231,10 +231,10 @@ void bind_result(py::module_& m) {
                     "pairs_per_second, threads, device)")
       .def_readonly("warnings", &PyResult<D>::warnings, "list of str: every warning of the run, in order")
       .def_readonly("materials", &PyResult<D>::materials,
-                    D == 3 ? "list of dict, one per label when the sections use several (else empty), in increasing "
+                    D == 3 ? "list of dict, one per label when some contour has a label other than 1 (else empty), in increasing "
                              "label order: label (int), V, F, N as above; the result's own V, F are then the boundary "
                              "of all of them together"
-                           : "list of dict, one per label when the sections use several (else empty), in increasing "
+                           : "list of dict, one per label when some contour has a label other than 1 (else empty), in increasing "
                              "label order: label (int), V, E as above; the result's own V, E are then the boundary "
                              "of all of them together")
       .def("__repr__", [name](const PyResult<D>& r) {

@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
   auto* rec = app.add_subcommand("reconstruct", "reconstruct a curve (2D) or surface (3D) from sections");
   rec->add_option("input", r.input, "sections file (.json, .csl, or .dcm: a DICOM RT Structure Set)")->required();
   rec->add_option("--roi", r.roi, "the ROI of a DICOM RT Structure Set, by name or number (default: every ROI, each a label, its number)");
-  rec->add_option("-o,--output", r.output, "2D: .wkt or .svg; 3D: .off .obj .ply .stl (several labels: also OUTPUT_label<K> per label)")->required();
+  rec->add_option("-o,--output", r.output, "2D: .wkt or .svg; 3D: .off .obj .ply .stl (labelled contours: also OUTPUT_label<K> per label)")->required();
   rec->add_option("--resolution", o.resolution, "grid samples along the domain's longest side")->capture_default_str();
   add_enum(rec, "--backend", o.backend, &parse_backend, "cpu or opencl")->envname("XSR_BACKEND");
   rec->add_option("--device", o.device, "OpenCL device platform:device (default: the first with doubles)")

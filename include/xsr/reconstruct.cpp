@@ -250,7 +250,7 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
   Sections<D> S = input;
   merge_duplicate_sections<D>(S, S.source, o, warn);
   validate_sections<D>(S, S.source, o, warn);
-  if (several_labels(S)) {
+  if (has_labels(S)) {
     Result<D> R;
     R.warnings = early;
     reconstruct_labels<D>(S, o, R, collect(R.warnings, o.warning));

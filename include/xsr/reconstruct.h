@@ -53,9 +53,10 @@ template <int D>
 struct Result : Extracted<D> {
   Box<D> domain;                      // Ω, the box that was partitioned and sampled
   Grid<D> grid;                       // the sampled field F (F >= 0 inside; ±inf: side only, see grid.h); several labels: the occupied region's
-  // Several labels: one closed shape per label, in increasing label order; two that touch share
-  // their interface (the same vertices), none overlaps another, and the Extracted part above is
-  // the boundary of all of them together. Empty for a single label.
+  // Labels given (some contour's label is not 1): one closed shape per label, in increasing
+  // label order; two that touch share their interface (the same vertices), none overlaps
+  // another, and the Extracted part above is the boundary of all of them together. Empty when
+  // every contour has the default label 1.
   std::vector<Material<D>> materials;
   Timings timings;
   std::vector<std::string> warnings;  // every warning of the run, in order

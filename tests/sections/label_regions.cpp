@@ -50,8 +50,9 @@ TEST_CASE("label_regions: nesting, holes and the outside") {
   CHECK(area(R.regions[0]) == doctest::Approx(100 - 36 + 1));
   CHECK(area(R.regions[1]) == doctest::Approx(36 - 1 - 4));
   CHECK(area(R.occupied) == doctest::Approx(100 - 4));
-  CHECK(several_labels(S));
-  CHECK_FALSE(several_labels(plane({{square(0, 0, 10), 1}, {square(1, 1, 2), 1}})));
+  CHECK(has_labels(S));
+  CHECK_FALSE(has_labels(plane({{square(0, 0, 10), 1}, {square(1, 1, 2), 1}})));
+  CHECK(has_labels(plane({{square(0, 0, 10), 2}})));   // one label, but not the default
 }
 
 TEST_CASE("label_regions: touching squares keep their labels and make one occupied region") {

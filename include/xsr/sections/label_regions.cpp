@@ -197,8 +197,11 @@ std::vector<MultiPolygon2> plane_regions(const Section<3>& S, std::size_t k, con
 }  // namespace
 
 template <int D>
-bool several_labels(const Sections<D>& s) {
-  return used_labels(s).size() > 1;
+bool has_labels(const Sections<D>& s) {
+  for (const auto& sec : s.sections)
+    for (int l : sec.labels)
+      if (l != 1) return true;
+  return false;
 }
 
 template <>
@@ -277,7 +280,7 @@ LabelRegions<2> label_regions<2>(const Sections<2>& s, const std::string& file, 
   return out;
 }
 
-template bool several_labels<2>(const Sections<2>&);
-template bool several_labels<3>(const Sections<3>&);
+template bool has_labels<2>(const Sections<2>&);
+template bool has_labels<3>(const Sections<3>&);
 
 }  // namespace xsr

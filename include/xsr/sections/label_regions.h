@@ -25,10 +25,10 @@ struct LabelRegions {
   Sections<D> boundaries;
 };
 
-// Whether the sections use more than one label besides 0 (else the reconstruction is the
-// binary one: inside/outside).
+// Whether some contour has a label other than 1: the reconstruction then goes by labels (one
+// shape per label, even for one label such as 2); else it is the binary one, inside/outside.
 template <int D>
-bool several_labels(const Sections<D>& sections);
+bool has_labels(const Sections<D>& sections);
 
 // Labels are read by the rule of Section (the innermost contour around a point gives its label;
 // a contour with the label around it is a hole; inside a contour of label 0 is the outside). Validated sections only (contours of
