@@ -41,6 +41,10 @@ double to_double(py::handle h, const char* name) {
   }
   return v;
 }
+bool to_bool(py::handle h, const char* name) {
+  if (!PyBool_Check(h.ptr())) throw py::type_error(std::string(name) + ": expected a bool, got " + type_name(h));
+  return h.ptr() == Py_True;
+}
 std::string to_str(py::handle h, const char* name) {
   if (!py::isinstance<py::str>(h)) throw py::type_error(std::string(name) + ": expected a str, got " + type_name(h));
   return h.cast<std::string>();
@@ -74,6 +78,12 @@ const OptionSpec kOptions[] = {
     {"sampling", "which samples are evaluated: 'sparse' (near the surface) or 'dense' (every one)",
      [](xsr::Options& o, py::handle h, const char* n) { o.sampling = xsr::parse_sampling(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.sampling)); }},
+    {"extraction", "2D: 'conforming' (a vertex at every interval end, no line crossed elsewhere) or 'grid' (marching squares); 3D: marching cubes",
+     [](xsr::Options& o, py::handle h, const char* n) { o.extraction = xsr::parse_extraction(to_str(h, n)); },
+     [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.extraction)); }},
+    {"keep_unsupported", "2D conforming: keep the components through no interval end (else dropped with a warning)",
+     [](xsr::Options& o, py::handle h, const char* n) { o.keep_unsupported = to_bool(h, n); },
+     [](const xsr::Options& o) -> py::object { return py::bool_(o.keep_unsupported); }},
     {"far_field_tolerance", "3D: triangles smaller than this times their distance take a quadrature rule; 0 = exact",
      [](xsr::Options& o, py::handle h, const char* n) { o.far_field_tolerance = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.far_field_tolerance); }},

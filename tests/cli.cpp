@@ -89,14 +89,18 @@ TEST_CASE("contours narrower than the grid spacing and an empty result are repor
   // a short interval beside the unit cross: kept, with a warning naming it
   const std::string small =
       write("small.json", sections_2d(R"({"origin": [0, 0.5], "normal": [0, 1], "contours": [[[0, 0.5], [0.01, 0.5]]]})"));
-  Run r = xsr("reconstruct " + small + " -o " + out + " --resolution 32 --quiet");
+  // (2D extraction holds every interval end, so the warning belongs to --extraction grid)
+  Run r = xsr("reconstruct " + small + " -o " + out + " --resolution 32 --quiet --extraction grid");
   CHECK(r.status == 0);
   CHECK(r.err.find("1 contour(s) (the first: section 1, contour 0) are narrower than the grid spacing") != std::string::npos);
   CHECK(r.err.find("empty") == std::string::npos);
+  r = xsr("reconstruct " + small + " -o " + out + " --resolution 32 --quiet");
+  CHECK(r.status == 0);
+  CHECK(r.err.find("narrower") == std::string::npos);
   // a domain 1000 times the shape at 16 samples: nothing is left, and the user is told
   const std::string huge = write("hugedomain.json", std::string(good_2d).insert(std::string(good_2d).size() - 1,
                                                                                 R"(, "domain": {"min": [-1000, -1000], "max": [1000, 1000]})"));
-  r = xsr("reconstruct " + huge + " -o " + out + " --resolution 16 --quiet");
+  r = xsr("reconstruct " + huge + " -o " + out + " --resolution 16 --quiet --extraction grid");
   CHECK(r.status == 0);
   CHECK(r.err.find("the reconstruction is empty") != std::string::npos);
   CHECK(r.err.find("raise the resolution") != std::string::npos);

@@ -38,6 +38,7 @@ const std::pair<const char*, const char*> option_flags[] = {
     {"gradient", "--gradient"},           {"interpolation", "--interpolation"},
     {"backend", "--backend"},             {"device", "--device"},
     {"sampling", "--sampling"},           {"far_field_tolerance", "--far-field-tolerance"},
+    {"extraction", "--extraction"},       {"keep_unsupported", "--keep-unsupported"},
     {"threads", "--threads"},             {"spacing", "--spacing"},
     {"domain_scale", "--domain-scale"},   {"max_memory_mib", "--max-memory"},
     {"max_cells", "--max-cells"},         {"plane_tolerance", "--plane-tolerance"},
@@ -228,6 +229,10 @@ int main(int argc, char** argv) {
       ->envname("XSR_OPENCL_DEVICE");
   add_enum(rec, "--sampling", o.sampling, &parse_sampling,
            "sparse (evaluate near the surface only) or dense (every sample, the reference)");
+  add_enum(rec, "--extraction", o.extraction, &parse_extraction,
+           "2D: conforming (a vertex at every interval end, no line crossed elsewhere) or grid (marching squares); 3D: marching cubes");
+  rec->add_flag("--keep-unsupported", o.keep_unsupported,
+                "2D conforming: keep the components through no interval end (default: dropped with a warning)");
   rec->add_option("--far-field-tolerance", o.far_field_tolerance,
                   "3D: triangles smaller than this times their distance are summed by the far-field rule (0: exact)")
       ->capture_default_str();

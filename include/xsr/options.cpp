@@ -30,6 +30,7 @@ const char* const gradient_names[] = {"zero", "distance", "surface"};
 const char* const interpolation_names[] = {"hermite", "linear"};
 const char* const backend_names[] = {"cpu", "opencl"};
 const char* const sampling_names[] = {"sparse", "dense"};
+const char* const extraction_names[] = {"conforming", "grid"};
 
 }  // namespace
 
@@ -51,7 +52,7 @@ void check_options(const Options& o) {
     if (!(t > 0.0 && t < 1e-2)) bad(name, "must be a fraction of the domain's diagonal in (0, 0.01)", t);
   if (int(o.field) < 0 || int(o.field) > 2 || int(o.gradient) < 0 || int(o.gradient) > 2 ||
       int(o.interpolation) < 0 || int(o.interpolation) > 1 || int(o.backend) < 0 || int(o.backend) > 1 ||
-      int(o.sampling) < 0 || int(o.sampling) > 1)
+      int(o.sampling) < 0 || int(o.sampling) > 1 || int(o.extraction) < 0 || int(o.extraction) > 1)
     throw InputError("", "options", "an enumeration holds a value outside its names");
 }
 
@@ -67,6 +68,8 @@ std::string to_string(Interpolation v) { return interpolation_names[int(v)]; }
 std::string to_string(Backend v) { return backend_names[int(v)]; }
 Sampling parse_sampling(const std::string& s) { return parse<Sampling>(s, "sampling", sampling_names); }
 std::string to_string(Sampling v) { return sampling_names[int(v)]; }
+Extraction parse_extraction(const std::string& s) { return parse<Extraction>(s, "extraction", extraction_names); }
+std::string to_string(Extraction v) { return extraction_names[int(v)]; }
 
 int thread_count(int requested) {
   if (requested > 0) return requested;

@@ -24,6 +24,12 @@ enum class Backend { cpu, opencl };
 // Which grid samples are evaluated: those near the zero set and the contours (sparse; the
 // others keep only their side) or every one (dense, the reference). docs/performance.md.
 enum class Sampling { sparse, dense };
+// How the zero set becomes a curve (docs/method.md). conforming (2D): each cell on its own, from
+// a Delaunay triangulation of its boundary vertices and its grid samples, so the curve has a
+// vertex at every interval end and crosses no line elsewhere; grid: marching squares on the
+// grid alone (an interval shorter than a spacing can vanish). 3D extracts with marching cubes
+// either way for now.
+enum class Extraction { conforming, grid };
 
 // Called with each warning (usable but suspicious data) as it arises.
 using WarningCallback = std::function<void(const std::string& message)>;
@@ -37,6 +43,8 @@ struct Options {
   Interpolation interpolation = Interpolation::hermite;
   Backend backend = Backend::cpu;
   Sampling sampling = Sampling::sparse;  // evaluate near the surface only, or every sample
+  Extraction extraction = Extraction::conforming;  // 2D: hold every interval end exactly, or marching squares
+  bool keep_unsupported = false;         // 2D conforming: keep components through no interval end (else dropped, warned)
   double far_field_tolerance = 0.7;      // 3D: triangles smaller than this times their distance take a quadrature rule; 0 = exact
   std::string device;                    // OpenCL "platform:device" (indices); "" = the first device
   int threads = 0;                       // CPU threads, 0 = every core (at most 1024)
@@ -60,11 +68,13 @@ Gradient parse_gradient(const std::string& name);
 Interpolation parse_interpolation(const std::string& name);
 Backend parse_backend(const std::string& name);
 Sampling parse_sampling(const std::string& name);
+Extraction parse_extraction(const std::string& name);
 std::string to_string(Field value);
 std::string to_string(Gradient value);
 std::string to_string(Interpolation value);
 std::string to_string(Backend value);
 std::string to_string(Sampling value);
+std::string to_string(Extraction value);
 
 // The number of threads that Options::threads stands for.
 int thread_count(int requested);

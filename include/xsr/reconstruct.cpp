@@ -7,6 +7,7 @@
 
 #include "xsr/core/error.h"
 #include "xsr/core/planar.h"
+#include "xsr/extract/conforming_extraction.h"
 #include "xsr/extract/marching_cubes.h"
 #include "xsr/extract/marching_simplices.h"
 #include "xsr/extract/marching_squares.h"
@@ -220,25 +221,43 @@ void reconstruct_labels(const Sections<D>& input, const Options& o, Result<D>& R
 
 }  // namespace
 
+namespace {
+
+// The field sampled on the grid, with what it was built on (the conforming extraction meshes
+// every cell from its face meshes and their data).
 template <int D>
-Result<D> sample_field(const Sections<D>& input, const Options& o) {
+struct Sampled {
+  Stage<D> st;
+  BoundaryField<D> field;
+  std::vector<CellBoundary<D>> cells;
+};
+
+template <int D>
+Sampled<D> sample_stage(const Sections<D>& input, const Options& o, Result<D>& R, const WarningCallback& warn) {
   const auto t_start = std::chrono::steady_clock::now();
-  Result<D> R;
-  const WarningCallback warn = collect(R.warnings, o.warning);
-  const Stage<D> st = partition_and_mesh<D>(input, o, R, warn);
+  Sampled<D> s{partition_and_mesh<D>(input, o, R, warn), {}, {}};
   const double diagonal = R.domain.diagonal().norm();
 
   auto t = std::chrono::steady_clock::now();
-  const BoundaryField<D> field = boundary_field<D>(st.P, st.B, st.S, o, warn);
-  const std::vector<CellBoundary<D>> cells = cell_boundaries_with_field<D>(st.B, field);
+  s.field = boundary_field<D>(s.st.P, s.st.B, s.st.S, o, warn);
+  s.cells = cell_boundaries_with_field<D>(s.st.B, s.field);
   R.timings.field = seconds_since(t);
 
   t = std::chrono::steady_clock::now();
   R.grid = make_grid<D>(R.domain, o.resolution);
-  warn_small_contours<D>(st.S, R.grid.spacing, warn);
-  sample_grid<D>(st.P, cells, st.S, R.grid, 1e-12 * diagonal, o, &R.timings.evaluate);
+  if (D == 3 || o.extraction == Extraction::grid) warn_small_contours<D>(s.st.S, R.grid.spacing, warn);
+  sample_grid<D>(s.st.P, s.cells, s.st.S, R.grid, 1e-12 * diagonal, o, &R.timings.evaluate);
   R.timings.interpolation = seconds_since(t);
   R.timings.total = seconds_since(t_start);
+  return s;
+}
+
+}  // namespace
+
+template <int D>
+Result<D> sample_field(const Sections<D>& input, const Options& o) {
+  Result<D> R;
+  sample_stage<D>(input, o, R, collect(R.warnings, o.warning));
   return R;
 }
 
@@ -256,13 +275,21 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
     reconstruct_labels<D>(S, o, R, collect(R.warnings, o.warning));
     return R;
   }
-  Result<D> R = sample_field<D>(S, o);
-  R.warnings.insert(R.warnings.begin(), early.begin(), early.end());
+  Result<D> R;
+  R.warnings = early;
   const WarningCallback later = collect(R.warnings, o.warning);
+  const Sampled<D> s = sample_stage<D>(S, o, R, later);
 
   const auto t = std::chrono::steady_clock::now();
   bool empty = false;
-  if constexpr (D == 2) {
+  if (D == 2 && o.extraction == Extraction::conforming) {
+    if constexpr (D == 2) {
+      R.polygons = conforming_extraction_2(s.st.P, s.st.B, s.field, s.cells, R.grid, 1e-12 * R.domain.diagonal().norm(),
+                                           o, o.keep_unsupported, later, nullptr, &R.timings.evaluate);
+      curves_of(R);
+      empty = R.polygons.empty();
+    }
+  } else if constexpr (D == 2) {
     R.polygons = marching_squares(R.grid, 0.0, later);
     curves_of(R);
     empty = R.polygons.empty();

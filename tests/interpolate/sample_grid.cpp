@@ -189,6 +189,7 @@ TEST_CASE("sparse sampling in 2D: discs cut by lines") {
   }
   Options o;
   o.resolution = 200;
+  o.extraction = Extraction::grid;   // the curves from the samples alone
   o.sampling = Sampling::dense;
   const Result<2> dense = reconstruct<2>(S, o);
   o.sampling = Sampling::sparse;

@@ -183,7 +183,12 @@ void Builder<D>::build_chain(int a, int b) {
     if (!chain.empty() && chain.back() == split[i].second) continue;
     if (!chain.empty()) {
       const double t0 = split[i - 1].first, t1 = split[i].first;
-      const int pieces = std::max(1, int(std::ceil((t1 - t0) * len / h - 1e-9)));
+      // 2D: a piece between two interval ends gets a vertex inside even when it is shorter
+      // than h, so that a short interval's inside has a positive value (without it the field
+      // would be 0 along the whole interval and the interval would have no inside).
+      const bool between_ends = D == 2 && B.on_contour[std::size_t(split[i - 1].second)] &&
+                                B.on_contour[std::size_t(split[i].second)];
+      const int pieces = std::max(between_ends ? 2 : 1, int(std::ceil((t1 - t0) * len / h - 1e-9)));
       for (int q = 1; q < pieces; ++q)
         chain.push_back(add_vertex(xa + (t0 + (t1 - t0) * q / pieces) * (xb - xa), L));
     }

@@ -1,0 +1,40 @@
+// Extraction that holds every interval end exactly (docs/method.md). Marching squares samples
+// the field on a grid that knows nothing of the cutting lines, so an interval shorter than a
+// spacing can vanish and the curve can cross a line away from its intervals. Here every cell is
+// meshed on its own: a Delaunay triangulation of the cell's boundary vertices (the cell's
+// polygon, split at the interval ends and along its sides) and the grid samples inside it. On
+// a cell side the field is the boundary data's, 0 exactly at the interval ends and nowhere
+// else, so the zero set extracted from the triangles meets every line exactly at its interval
+// ends (each one an output vertex) and crosses no line elsewhere; both cells beside a side cut
+// it at the same vertices, so the pieces join. (3D extraction is marching cubes for now.)
+#pragma once
+#include <cstdint>
+#include <vector>
+#include "xsr/core/grid.h"
+#include "xsr/core/types.h"
+#include "xsr/field/boundary_field.h"
+#include "xsr/interpolate/hermite_mvc.h"
+#include "xsr/options.h"
+#include "xsr/partition/cell_boundaries.h"
+#include "xsr/reconstruct.h"
+
+namespace xsr {
+
+struct ConformingStats {
+  std::int64_t evaluated = 0;       // grid samples evaluated that the sampling had only a side for
+  std::int64_t unsupported = 0;     // components through no interval end (dropped unless kept)
+};
+
+// P, B, field and cells: the partition, the cells' boundaries, their data and each cell's
+// boundary with that data (cells[c] is B.cells[c] with local ids); g: the sampled grid (dense or
+// sparse; samples with a side only are evaluated where the zero set passes next to them; NaN
+// counts as outside). eps as in evaluate_points. keep_unsupported: keep the components that
+// pass through no interval end (else dropped, counted in stats and warned about). Uses
+// options.threads, backend, interpolation.
+// Returns the region F >= 0 as valid polygons (outer rings counter-clockwise, holes clockwise).
+MultiPolygon2 conforming_extraction_2(const Partition<2>& P, const CellBoundaries<2>& B, const BoundaryField<2>& field,
+                                      const std::vector<CellBoundary<2>>& cells, const Grid<2>& g, double eps, const Options& options, bool keep_unsupported,
+                                      const WarningCallback& warn, ConformingStats* stats = nullptr,
+                                      EvaluateStats* evaluate = nullptr);
+
+}  // namespace xsr
