@@ -5,15 +5,14 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <mutex>
-#include <set>
 #include <numeric>
+#include <set>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "xsr/extract/marching_squares.h"
 #include "xsr/interpolate/evaluate_grid.h"
@@ -22,8 +21,8 @@ namespace xsr {
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-// A vertex's key: >= 0 a face point (a face-mesh vertex, or a point added on a contour edge);
-// < 0 the grid sample -1 - key.
+// A vertex's key: >= 0 a cell boundary vertex (its id in CellBoundaries); < 0 the grid sample
+// -1 - key.
 using Key = std::int64_t;
 using DT2 = CGAL::Delaunay_triangulation_2<
     K, CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_with_info_2<Key, K>>>;
@@ -235,9 +234,9 @@ std::int64_t drop_unsupported(std::vector<std::array<int, N>>& S, const std::vec
 }  // namespace
 
 MultiPolygon2 conforming_extraction_2(const Partition<2>& P, const CellBoundaries<2>& B, const BoundaryField<2>& field,
-                                      const std::vector<CellBoundary<2>>& cells, const Grid<2>& g, double eps, const Options& o, bool keep_unsupported,
-                                      const WarningCallback& warn, ConformingStats* stats_out,
-                                      EvaluateStats* evaluate) {
+                                      const std::vector<CellBoundary<2>>& cells, const Grid<2>& g, double eps,
+                                      const Options& o, bool keep_unsupported, const WarningCallback& warn,
+                                      ConformingStats* stats_out, EvaluateStats* evaluate) {
   ConformingStats stats;
   const std::vector<double> value(field.f.data(), field.f.data() + field.f.size());
   const std::vector<std::vector<std::int64_t>> samples = cell_samples<2>(P, g, 0.25 * g.spacing);
@@ -313,6 +312,7 @@ MultiPolygon2 conforming_extraction_2(const Partition<2>& P, const CellBoundarie
   for (std::size_t i = 0; i < segments.size(); ++i) leaving[segments[i][0]].push_back(i);
   std::vector<char> used(segments.size(), 0);
   std::vector<Points<2>> rings;
+  std::size_t open = 0;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     if (used[s]) continue;
     std::vector<int> ring;
@@ -327,11 +327,15 @@ MultiPolygon2 conforming_extraction_2(const Partition<2>& P, const CellBoundarie
       if (pick == segments.size()) break;
       cur = pick;
     }
+    if (segments[cur][1] != segments[s][0]) ++open;   // the cells' pieces did not join here
     if (ring.size() < 3) continue;
     Points<2> R(Eigen::Index(ring.size()), 2);
     for (std::size_t i = 0; i < ring.size(); ++i) R.row(Eigen::Index(i)) = out.V[std::size_t(ring[i])].transpose();
     rings.push_back(R);
   }
+  if (open)
+    warn(std::to_string(open) + " piece(s) of the extracted curve did not close and were closed by a straight edge; "
+         "the curve may cross a line there (--extraction grid avoids it)");
   if (evaluate) {
     evaluate->points += eval_stats.points;
     evaluate->pairs += eval_stats.pairs;
