@@ -10,6 +10,7 @@
 
 #include "xsr/eval/shapes_2.h"
 #include "xsr/eval/slice.h"
+#include "xsr/reconstruct.h"
 
 namespace {
 using xsr::test::icosphere;
@@ -64,6 +65,32 @@ TEST_CASE("metrics_2: a shifted disc gives the lens area and the shift as Hausdo
   const auto none = xsr::metrics_2(disc(r), xsr::MultiPolygon2{});
   CHECK(none.sym_diff == doctest::Approx(1.0));
   CHECK(std::isinf(none.hausdorff));
+}
+
+// A reconstruction that holds its intervals passes through points of the reference's boundary
+// (the interval ends): the symmetric difference must still obey the triangle inequality against
+// the marching-squares reconstruction, which is within a hair of it. (Boost.Geometry's overlay
+// returned 0.119 for 0.186 on this pair.)
+TEST_CASE("metrics_2: a reconstruction through the reference's boundary points") {
+  using namespace xsr;
+  const MultiPolygon2 flower = flower_shape(6);
+  std::vector<Section<2>> lines;
+  for (int k = 0; k < 8; ++k) {
+    Section<2> l;
+    l.origin = Vec<2>::Zero();
+    l.normal = Vec<2>(-std::sin(M_PI * k / 8), std::cos(M_PI * k / 8));
+    lines.push_back(l);
+  }
+  const Sections<2> S = slice_polygon(flower, lines);
+  Options o;
+  o.resolution = 128;
+  const Result<2> held = reconstruct<2>(S, o);
+  o.extraction = Extraction::grid;
+  const Result<2> grid = reconstruct<2>(S, o);
+  const double a = metrics_2(flower, held.polygons).sym_diff, b = metrics_2(flower, grid.polygons).sym_diff;
+  const double between = metrics_2(grid.polygons, held.polygons).sym_diff * bg::area(grid.polygons) / bg::area(flower);
+  CHECK(between < 1e-3);
+  CHECK(std::abs(a - b) <= between + 1e-12);
 }
 
 TEST_CASE("section_error_2: 0 on the shape's own slices, the shift for a shifted copy") {

@@ -10,6 +10,7 @@
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_slicer.h>
 #include <CGAL/Surface_mesh.h>
+#include <polyclipping/clipper.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -79,15 +80,47 @@ double directed(const std::vector<K::Point_3>& a, const Segments3& b) {
   return std::sqrt(d2);
 }
 
+// Area of the symmetric difference of two shapes, by Clipper on integer coordinates (2^-40 of
+// their common box's size): exact, also where the two boundaries pass through the same points,
+// as a reconstruction that holds its intervals does (Boost.Geometry's floating-point overlay
+// returned a third of the true area lost on such a pair).
+double symmetric_difference_area(const MultiPolygon2& a, const MultiPolygon2& b) {
+  namespace cl = ClipperLib;
+  bg::model::box<Point2> box;
+  bg::envelope(a, box);
+  if (!bg::is_empty(b)) bg::expand(box, bg::return_envelope<bg::model::box<Point2>>(b));
+  const double cx = 0.5 * (box.min_corner().x() + box.max_corner().x()), cy = 0.5 * (box.min_corner().y() + box.max_corner().y());
+  const double size = std::max(box.max_corner().x() - box.min_corner().x(), box.max_corner().y() - box.min_corner().y());
+  const double q = (size > 0 ? size : 1.0) / double(std::int64_t(1) << 40);
+  auto paths = [&](const MultiPolygon2& m) {
+    cl::Paths out;
+    for (const auto& poly : m)
+      for (std::size_t r = 0; r <= poly.inners().size(); ++r) {
+        const auto& ring = r == 0 ? poly.outer() : poly.inners()[r - 1];
+        cl::Path path;
+        for (std::size_t i = 0; i + 1 < ring.size(); ++i)   // closed rings: the last point repeats the first
+          path.emplace_back(cl::cInt(std::llround((ring[i].x() - cx) / q)), cl::cInt(std::llround((ring[i].y() - cy) / q)));
+        out.push_back(path);
+      }
+    return out;
+  };
+  cl::Clipper c;
+  c.AddPaths(paths(a), cl::ptSubject, true);
+  c.AddPaths(paths(b), cl::ptClip, true);
+  cl::Paths x;
+  c.Execute(cl::ctXor, x, cl::pftEvenOdd, cl::pftEvenOdd);
+  double area = 0;
+  for (const auto& p : x) area += cl::Area(p);
+  return std::abs(area) * q * q;
+}
+
 }  // namespace
 
 Metrics2 metrics_2(const MultiPolygon2& reference, const MultiPolygon2& reconstruction) {
   Metrics2 m;
   const double area = bg::area(reference);
   if (!(area > 0)) throw InputError("", "reference", "zero area");
-  MultiPolygon2 sd;
-  bg::sym_difference(reference, reconstruction, sd);
-  m.sym_diff = bg::area(sd) / area;
+  m.sym_diff = symmetric_difference_area(reference, reconstruction) / area;
 
   bg::model::box<Point2> bb;
   bg::envelope(reference, bb);
