@@ -1,7 +1,9 @@
 #include "xsr/extract/conforming_extraction.h"
 
 #include <doctest/doctest.h>
+#include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "../analytic_sections.h"
@@ -83,5 +85,34 @@ TEST_CASE("conforming_extraction_2: a disc from lines has a vertex at every inte
             for (int e = 0; e < 2; ++e) ends += std::hypot(q.x() - P(e, 0), q.y() - P(e, 1)) <= eps;
       CHECK(ends >= 2);
     }
+  }
+}
+
+// Where two lines' sections disagree at their crossing (one holds the point inside an interval,
+// the other, empty, says outside) the votes cancel: the curve passes beside that point, and the
+// pieces around it never touch there (found by the reconstruct fuzz harness).
+TEST_CASE("conforming_extraction_2: lines that disagree at their crossing give valid polygons") {
+  Sections<2> S;
+  auto line = [](Vec<2> o, Vec<2> n, std::vector<std::array<double, 4>> intervals) {
+    Section<2> s;
+    s.origin = o;
+    s.normal = n;
+    for (const auto& i : intervals) {
+      Points<2> P(2, 2);
+      P << i[0], i[1], i[2], i[3];
+      s.contours.push_back(P);
+    }
+    return s;
+  };
+  S.sections = {line({0, 0}, {1, 1}, {{-1, 1, -0.5, 0.5}, {0.5, -0.5, 1, -1}}),
+                line({0, 0.2}, {0, 1}, {{-1, 0.2, 1, 0.2}}), line({0, 0.9}, {0, 1}, {})};
+  for (int res = 8; res <= 12; ++res) {
+    CAPTURE(res);
+    Options o;
+    o.resolution = res;
+    const Result<2> r = reconstruct<2>(S, o);
+    std::string why;
+    CHECK_MESSAGE(bg::is_valid(r.polygons, why), why);
+    CHECK(!r.polygons.empty());
   }
 }

@@ -238,7 +238,12 @@ MultiPolygon2 conforming_extraction_2(const Partition<2>& P, const CellBoundarie
                                       const Options& o, bool keep_unsupported, const WarningCallback& warn,
                                       ConformingStats* stats_out, EvaluateStats* evaluate) {
   ConformingStats stats;
-  const std::vector<double> value(field.f.data(), field.f.data() + field.f.size());
+  // Only interval ends are on the zero set: a vertex where the sections' votes cancel (value 0
+  // off the intervals) counts as just inside, so that the curve passes beside it, not through it
+  // (several pieces through one point would touch).
+  std::vector<double> value(field.f.data(), field.f.data() + field.f.size());
+  for (std::size_t v = 0; v < value.size(); ++v)
+    if (value[v] == 0.0 && !B.on_contour[v]) value[v] = std::numeric_limits<double>::min();
   const std::vector<std::vector<std::int64_t>> samples = cell_samples<2>(P, g, 0.25 * g.spacing);
   std::vector<Piece<2, 2>> pieces(P.cells.size());
   std::atomic<std::int64_t> evaluated{0};
