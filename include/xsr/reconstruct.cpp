@@ -219,10 +219,6 @@ void reconstruct_labels(const Sections<D>& input, const Options& o, Result<D>& R
   R.timings.total = seconds_since(t_start);
 }
 
-}  // namespace
-
-namespace {
-
 // The field sampled on the grid, with what it was built on (the conforming extraction meshes
 // every cell from its face meshes and their data).
 template <int D>
