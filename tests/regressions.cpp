@@ -134,3 +134,27 @@ TEST_CASE("fuzz reconstruct: a flat domain or contours outside the domain are in
   CHECK(has(q, "section 0, contour 0"));
   CHECK(has(q, "outside the domain"));
 }
+
+// fuzz_reconstruct crash-f034957f: a self-crossing contour repaired beside contours of other
+// labels that cross it. The check after the repair took those crossings for its own failure
+// and indexed no group (an out-of-range index under UBSan, std::bad_alloc without it); contours
+// of different labels may cross, so only same-label meetings count.
+TEST_CASE("fuzz reconstruct: a repaired contour beside crossing contours of other labels reconstructs") {
+  const std::string text =
+      R"({"dimension": 3, "sections": [)"
+      R"({"origin": [0, 0, 0.5], "normal": [0, 0, 1], "contours": [)"
+      R"({"points": [[0, 0, 0.5], [1, 0, 0.5], [1, 1, 0.5], [0, 1, 0.5]], "label": 1},)"
+      R"({"points": [[5, 0, 0.5], [2, 0, 0.5], [2, 1, 0.5], [1, 1, 0.5]], "label": 2},)"
+      R"({"points": [[5.2, 0.2, 0.5], [0.6, 0.2, 0.5], [0.6, 0.6, 0.5]], "label": 3}]},)"
+      R"({"origin": [0, 0.5, 0], "normal": [0, 1, 0], "contours": [)"
+      R"({"points": [[0, 0.5, 0], [0, 0.5, 1], [1.5, 0.5, 1], [1.5, 0.5, 0]], "label": 2},)"
+      R"({"points": [[1.2, 0.5, 0.1], [1.2, 0.5, 0.9], [2, 0.5, 0.9], [2, 0.5, 1.1]], "label": 1}]}]})";
+  AnySections a = parse_sections_json(text, "labels.json");
+  REQUIRE(a.dimension == 3);
+  Options o;
+  o.resolution = 10;
+  o.threads = 1;
+  o.warning = [](const std::string&) {};
+  const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
+  CHECK(r == "");
+}

@@ -293,18 +293,33 @@ std::vector<ContourRepair> repair_contours(Section<3>& S, const std::vector<std:
                                  fmt(tol) + "): it cannot be repaired");
         }
         std::vector<Points<2>> rings;
-        std::vector<int> owner;
+        std::vector<int> owner, ring_label;
         for (std::size_t c = 0; c < C; ++c)
           if (group_of[c] < 0) {
             rings.push_back(frame_ring(S.contours[c]));
             owner.push_back(-1);
+            ring_label.push_back(S.label(c));
           }
         for (std::size_t g = 0; g < groups.size(); ++g)
           for (const auto& r : made[g]) {
             rings.push_back(frame_ring(r));
             owner.push_back(int(g));
+            ring_label.push_back(S.label(groups[g].front()));
           }
-        const std::vector<ContourCrossing> meets = contour_crossings(rings, false, 4096);
+        // Only contours of one label must not meet (contours of different labels may cross:
+        // the label regions resolve that), and untouched ones did not meet before.
+        std::vector<ContourCrossing> meets;
+        std::map<int, std::vector<std::size_t>> by_label;
+        for (std::size_t r = 0; r < rings.size(); ++r) by_label[ring_label[r]].push_back(r);
+        for (const auto& [label, ids] : by_label) {
+          std::vector<Points<2>> same;
+          for (std::size_t r : ids) same.push_back(rings[r]);
+          for (ContourCrossing m : contour_crossings(same, false, 4096)) {
+            m.ring_a = ids[m.ring_a];
+            m.ring_b = ids[m.ring_b];
+            if (owner[m.ring_a] >= 0 || owner[m.ring_b] >= 0) meets.push_back(m);
+          }
+        }
         if (!meets.empty()) {
           std::vector<cl::Paths> cuts(groups.size());
           for (const ContourCrossing& m : meets) {
