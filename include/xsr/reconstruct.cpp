@@ -278,15 +278,12 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
 
   const auto t = std::chrono::steady_clock::now();
   bool empty = false;
-  if (D == 2 && o.extraction == Extraction::conforming) {
-    if constexpr (D == 2) {
-      R.polygons = conforming_extraction_2(s.st.P, s.st.B, s.field, s.cells, R.grid, 1e-12 * R.domain.diagonal().norm(),
-                                           o, o.keep_unsupported, later, nullptr, &R.timings.evaluate);
-      curves_of(R);
-      empty = R.polygons.empty();
-    }
-  } else if constexpr (D == 2) {
-    R.polygons = marching_squares(R.grid, 0.0, later);
+  if constexpr (D == 2) {
+    R.polygons = o.extraction == Extraction::conforming
+                     ? conforming_extraction_2(s.st.P, s.st.B, s.field, s.cells, R.grid,
+                                               1e-12 * R.domain.diagonal().norm(), o, o.keep_unsupported, later,
+                                               nullptr, &R.timings.evaluate)
+                     : marching_squares(R.grid, 0.0, later);
     curves_of(R);
     empty = R.polygons.empty();
   } else {

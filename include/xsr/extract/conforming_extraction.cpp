@@ -174,34 +174,15 @@ bool flat(const Key (&k)[N], const std::vector<std::vector<int>>& planes) {
   return false;
 }
 
-// Drops the simplices that occur with both orientations (a flat piece that both cells beside a
-// face produce, or a degenerate one) and those with a repeated vertex.
-template <std::size_t N>
-std::vector<std::array<int, N>> cancel_pairs(const std::vector<std::array<int, N>>& in) {
-  std::map<std::array<int, N>, std::vector<std::size_t>> by_set;
-  std::vector<std::array<int, N>> out;
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    std::array<int, N> s = in[i];
-    std::sort(s.begin(), s.end());
-    if (std::adjacent_find(s.begin(), s.end()) != s.end()) continue;
-    by_set[s].push_back(i);
-  }
-  // An orientation class: the rotation that puts the smallest id first, then the order of the rest.
-  auto orientation = [](const std::array<int, N>& t) {
-    if constexpr (N == 2) return t[0] < t[1];
-    else {
-      const int m = int(std::min_element(t.begin(), t.end()) - t.begin());
-      return t[std::size_t((m + 1) % 3)] < t[std::size_t((m + 2) % 3)];
-    }
-  };
-  for (const auto& e : by_set) {
-    int net = 0;
-    std::size_t pos = 0, neg = 0;
-    for (std::size_t i : e.second) {
-      if (orientation(in[i])) { ++net; pos = i; } else { --net; neg = i; }
-    }
-    for (int r = 0; r < std::abs(net); ++r) out.push_back(in[net > 0 ? pos : neg]);
-  }
+// Drops the segments that occur in both directions (both cells beside a side produce the
+// piece between two vertices on it) and those with a repeated vertex.
+std::vector<std::array<int, 2>> cancel_opposite(const std::vector<std::array<int, 2>>& in) {
+  std::map<std::array<int, 2>, int> net;   // by (low, high): +1 per low -> high, -1 per high -> low
+  for (const auto& s : in)
+    if (s[0] != s[1]) net[{std::min(s[0], s[1]), std::max(s[0], s[1])}] += s[0] < s[1] ? 1 : -1;
+  std::vector<std::array<int, 2>> out;
+  for (const auto& [e, n] : net)
+    for (int r = 0; r < std::abs(n); ++r) out.push_back(n > 0 ? e : std::array<int, 2>{e[1], e[0]});
   return out;
 }
 
@@ -305,7 +286,7 @@ MultiPolygon2 conforming_extraction_2(const Partition<2>& P, const CellBoundarie
 
   Joined<2, 2> out = join(pieces);
   pieces.clear();
-  std::vector<std::array<int, 2>> segments = cancel_pairs<2>(out.simplices);
+  std::vector<std::array<int, 2>> segments = cancel_opposite(out.simplices);
   stats.unsupported = drop_unsupported<2>(segments, out.on_contour, keep_unsupported);
   stats.evaluated = evaluated;
   if (stats.unsupported && !keep_unsupported)
