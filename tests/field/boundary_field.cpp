@@ -58,6 +58,18 @@ Shape sphere() {
   return s;
 }
 
+// The torus around the z axis with radii R = 1 and r = 0.35, its contours cut from a fine mesh.
+Shape torus() {
+  const TriangleMesh mesh = test::torus_mesh(1.0, 0.35, 128, 48);
+  auto normal = [](const Vec<3>& p) {
+    const Vec<3> c = Vec<3>(p.x(), p.y(), 0).normalized();   // the tube's centre circle
+    return Vec<3>((p - c).normalized());
+  };
+  return {"torus", [mesh](const std::vector<Section<3>>& planes) { return slice_mesh(mesh, planes); }, normal,
+          2 * M_PI * M_PI * 1.0 * 0.35 * 0.35};
+}
+const Box<3> torus_box(Vec<3>(-1.35, -1.35, -0.35), Vec<3>(1.35, 1.35, 0.35));
+
 // Mean angle (degrees) between the output's normals and the analytic normal, over the output's
 // vertices farther than `clear` from every plane, each weighted by a third of the area of its
 // triangles. The output's vertex normals are the field's central differences (marching_cubes):
@@ -140,27 +152,48 @@ Comparison compare(const Shape& s, const std::vector<Section<3>>& planes, const 
 
 }  // namespace
 
-// Parallel stacks, the case the surface gradient is for. Measured with exact contours (mean
-// angle, distance -> surface): sphere 6 planes 13.0 -> 5.9 degrees, ellipsoid 8 planes
-// 12.9 -> 7.5; the bounds are those with a little headroom. (A torus cut across its ring by 10
-// planes, where the sections change shape fastest, measured 14.1 -> 11.0 at resolution 56: not
-// asserted here, it takes a minute.)
+// Parallel stacks, the case the surface gradient is for. Measured at resolution 48 (mean angle,
+// distance -> surface): sphere 6 planes 13.0 -> 4.2 degrees, ellipsoid 8 planes 12.9 -> 4.9,
+// volume errors 11.0 % -> 9.5 % and 7.2 % -> 5.7 %; the bounds are those with a little headroom.
 TEST_CASE("surface gradient: parallel planes, a sphere and an ellipsoid") {
-  for (const auto& [shape, size, k, ratio] :
-       {std::make_tuple(sphere(), Vec<3>(1, 1, 1), 6, 0.5), std::make_tuple(ellipsoid(1.0, 0.7, 1.4), Vec<3>(1.0, 0.7, 1.4), 8, 0.65)}) {
+  for (const auto& [shape, size, k] : {std::make_tuple(sphere(), Vec<3>(1, 1, 1), 6),
+                                       std::make_tuple(ellipsoid(1.0, 0.7, 1.4), Vec<3>(1.0, 0.7, 1.4), 8)}) {
     const Comparison c = compare(shape, stack(Box<3>(-size, size), 2, k), std::to_string(k) + " parallel planes", 48);
-    CHECK(c.surface.angle <= ratio * c.distance.angle);
-    CHECK(c.surface.volume_error <= c.distance.volume_error + 1e-3);   // not larger (0.1 % of the volume)
+    CHECK(c.surface.angle <= 0.45 * c.distance.angle);
+    CHECK(c.surface.volume_error <= c.distance.volume_error);
   }
 }
 
-// Oblique sets: only the sections nearly parallel to a contour's tell its slope, so the gain is
-// smaller (measured: sphere 7 spread planes 15.3 -> 11.0 degrees; an ellipsoid with 8 spread
-// planes 16.4 -> 14.9, its volume error 1.6 % -> 2.0 %).
+// A torus cut across its ring by 10 planes, where the sections change shape fastest (two discs,
+// a figure of eight, one oval): 13.8 -> 8.0 degrees, 1.7 times smaller, short of the 2 times
+// of the sphere; with the torus's exact signed distance and gradient at every face vertex the
+// same grid gives 6.1, so about a third of what is left is in the data, the rest in the
+// interpolation between the planes.
+TEST_CASE("surface gradient: parallel planes across a torus") {
+  const Comparison c = compare(torus(), stack(torus_box, 0, 10), "10 parallel planes across the ring", 48);
+  CHECK(c.surface.angle <= 0.65 * c.distance.angle);
+  CHECK(c.surface.volume_error <= c.distance.volume_error);
+}
+
+// Oblique sets: every section's contours show the slope (chords and, where contours cross,
+// their tangents). Measured: sphere 7 spread planes 15.3 -> 6.9 degrees (2.2 times), ellipsoid
+// 8 spread planes 14.9 -> 8.3 (1.8 times), torus 8 spread planes 20.7 -> 16.1 (1.3 times).
+// The volume error is not compared with the distance gradient's here: that one is small by
+// cancellation (0.97 % on the sphere: pinched at the planes, bulging between them); the sphere's
+// exact signed distance at every face vertex gives 2.2 % on the same grid, and the surface
+// gradient 1.8 %.
 TEST_CASE("surface gradient: oblique planes") {
   const Comparison a = compare(sphere(), spread_planes<3>(Box<3>(Vec<3>::Constant(-1), Vec<3>::Constant(1)), 7, 3),
                                "7 spread planes", 48);
-  CHECK(a.surface.angle < 0.85 * a.distance.angle);
+  CHECK(a.surface.angle <= 0.5 * a.distance.angle);
+  CHECK(a.surface.volume_error <= 0.025);
+  const Comparison b = compare(ellipsoid(1.0, 0.7, 1.4),
+                               spread_planes<3>(Box<3>(Vec<3>(-1, -0.7, -1.4), Vec<3>(1, 0.7, 1.4)), 8, 3),
+                               "8 spread planes", 48);
+  CHECK(b.surface.angle <= 0.62 * b.distance.angle);
+  const Comparison t = compare(torus(), spread_planes<3>(torus_box, 8, 3), "8 spread planes", 48);
+  CHECK(t.surface.angle <= 0.85 * t.distance.angle);
+  CHECK(t.surface.volume_error <= t.distance.volume_error);
 }
 
 TEST_CASE("surface gradient: a single plane keeps the in-plane normal") {

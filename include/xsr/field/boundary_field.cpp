@@ -5,6 +5,8 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -21,59 +23,120 @@ using Primitive = CGAL::AABB_segment_primitive<K, Segments::const_iterator>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 // Distance queries to a set of contours: 3D polylines through an AABB tree, 2D interval ends.
+// Each contour point also carries its in-plane inward unit normal and the surface's normal there,
+// which Gradient::surface tilts out of the hyperplane (until then the two are the same).
 template <int D>
 struct ContourDistance {
   Segments segments;
+  std::vector<std::array<int, 2>> segment_ends;   // 3D: per segment its two points
   Tree tree;
-  std::vector<Vec<D>> points;
-  bool empty() const { return D == 3 ? segments.empty() : points.empty(); }
+  std::vector<Vec<D>> points, inward, normal;
+  Box<D> box;
+  bool empty() const { return points.empty(); }
 
   void add(const Section<D>& s) {
-    for (const auto& c : s.contours) {
-      if constexpr (D == 3) {
-        for (int j = 0; j < c.rows(); ++j) {
-          const auto a = c.row(j), b = c.row((j + 1) % c.rows());
-          segments.emplace_back(K::Point_3(a[0], a[1], a[2]), K::Point_3(b[0], b[1], b[2]));
+    if constexpr (D == 3) {
+      Vec<3> u, v;
+      const Vec<3> n = s.normal.normalized();
+      plane_frame(n, u, v);
+      const std::vector<Points<2>> flat = to_frame(s.contours, u, v);
+      const std::vector<int> depth = nesting_depths(flat);
+      for (std::size_t c = 0; c < s.contours.size(); ++c) {
+        const auto& C = s.contours[c];
+        const int m = int(C.rows()), first = int(points.size());
+        // n x t is left of the direction t; the orientation and the nesting say which side is in
+        const double side = (signed_area(flat[c]) > 0 ? 1.0 : -1.0) * (depth[c] % 2 == 0 ? 1.0 : -1.0);
+        std::vector<Vec<3>> edge_inward(m);
+        for (int j = 0; j < m; ++j) {
+          const Vec<3> t = (C.row((j + 1) % m) - C.row(j)).transpose();
+          edge_inward[j] = t.norm() > 0 ? Vec<3>(side * n.cross(t).normalized()) : Vec<3>::Zero();
         }
-      } else {
-        points.push_back(c.row(0).transpose());
-        points.push_back(c.row(1).transpose());
+        for (int j = 0; j < m; ++j) {
+          const auto a = C.row(j), b = C.row((j + 1) % m);
+          segments.emplace_back(K::Point_3(a[0], a[1], a[2]), K::Point_3(b[0], b[1], b[2]));
+          segment_ends.push_back({first + j, first + (j + 1) % m});
+          points.push_back(a.transpose());
+          const Vec<3> w = edge_inward[(j + m - 1) % m] + edge_inward[j];
+          inward.push_back(w.norm() > 1e-12 ? Vec<3>(w.normalized()) : edge_inward[j]);
+        }
+      }
+    } else {
+      for (const auto& c : s.contours) {
+        const Vec<2> a = c.row(0).transpose(), b = c.row(1).transpose();
+        points.push_back(a);
+        points.push_back(b);
+        inward.push_back((b - a).normalized());
+        inward.push_back((a - b).normalized());
       }
     }
+    normal = inward;
   }
   void build() {
+    for (const auto& p : points) box.extend(p);
     if constexpr (D == 3)
       if (!segments.empty()) {
         tree.insert(segments.begin(), segments.end());
         tree.accelerate_distance_queries();
       }
   }
-  // distance and nearest point
-  double query(const Vec<D>& x, Vec<D>& nearest) const {
+
+  // The contour point q nearest x, its distance d, and there the contour's unit tangent (3D) and
+  // the inward and surface normals (3D: interpolated along the segment).
+  struct Nearest {
+    double d = std::numeric_limits<double>::infinity();
+    Vec<D> q, tangent, inward, normal;
+  };
+  Nearest nearest(const Vec<D>& x) const {
+    Nearest r;
+    r.q = x;
+    r.tangent = r.inward = r.normal = Vec<D>::Zero();
     if constexpr (D == 3) {
-      const K::Point_3 p = tree.closest_point(K::Point_3(x[0], x[1], x[2]));
-      nearest = Vec<3>(p.x(), p.y(), p.z());
-      return (nearest - x).norm();
+      const auto hit = tree.closest_point_and_primitive(K::Point_3(x[0], x[1], x[2]));
+      r.q = Vec<3>(hit.first.x(), hit.first.y(), hit.first.z());
+      r.d = (r.q - x).norm();
+      const auto [i, j] = segment_ends[std::size_t(hit.second - segments.begin())];
+      const Vec<3> t = points[j] - points[i];
+      const double len = t.norm();
+      if (len > 0) r.tangent = t / len;
+      const double s = len > 0 ? std::clamp((r.q - points[i]).dot(t) / (len * len), 0.0, 1.0) : 0.0;
+      auto blend = [s](const Vec<3>& a, const Vec<3>& b) {
+        const Vec<3> m = (1 - s) * a + s * b;
+        return m.norm() > 1e-12 ? Vec<3>(m.normalized()) : a;
+      };
+      r.inward = blend(inward[i], inward[j]);
+      r.normal = blend(normal[i], normal[j]);
     } else {
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& p : points)
-        if ((p - x).norm() < best) { best = (p - x).norm(); nearest = p; }
-      return best;
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if ((points[i] - x).norm() < r.d) {
+          r.d = (points[i] - x).norm();
+          r.q = points[i];
+          r.inward = inward[i];
+          r.normal = normal[i];
+        }
     }
+    return r;
+  }
+  double query(const Vec<D>& x, Vec<D>& q) const {
+    const Nearest r = nearest(x);
+    q = r.q;
+    return r.d;
   }
 };
 
-// Gradient::surface at a contour vertex x of section k: the surface's unit normal, in the plane
+// Gradient::surface at a contour point x of section k: the surface's unit normal, in the plane
 // spanned by the in-plane inward normal a and the hyperplane's normal N (3D: the contour's
-// tangent is perpendicular to both, and the surface holds the tangent). The neighbouring
-// sections show the slope: the sections nearly parallel to x's (within 30°: across them the
-// contour moves; an oblique section says little about the slope here), each through its contour
-// point q nearest x, where q lies off x's hyperplane (|(q - x)·N| >= 0.2 |q - x|) and within 1.5
-// times the nearest such distance (the next section on each side, as a central difference).
-// n is perpendicular to the principal direction of those points in the (a, N) coordinates, each
-// weighted by 1/|q - x|^2, and keeps a positive part along a (at least 0.2: the surface never
-// lies in the plane at its contour). Without such a neighbour (a single section, or a cap
-// beyond the last one seen from nowhere) it stays a.
+// tangent is perpendicular to both, and the surface holds the tangent). Every other section
+// shows directions that lie in the surface near x, seen from the point q of its contours nearest
+// x: the chord q - x, and in 3D the tangent of its contour at q (where two contours cross, both
+// tangents lie in the surface). Of each, only the part in the (a, N) plane counts, weighted by
+// (its length / |q - x|)^2: a chord mostly along x's own contour, or a tangent nearly parallel to
+// it, says little; a far one is bent by the curvature. Sections whose q faces another way
+// (inward normals more than 60 degrees apart: another part of the shape, the next finger) are
+// left out, and so are those beyond 1.5 times the nearest q off x's hyperplane
+// (|(q - x)·N| >= 0.2 |q - x|): the next section on each side, as a central difference.
+// n is perpendicular to the principal direction of those directions and keeps a positive part
+// along a (at least 0.2: the surface never lies in the plane at its contour). Without such a
+// neighbour (a single section) it stays a; reach is that nearest distance (infinite then).
 template <int D>
 struct SurfaceNormal {
   Vec<D> n;
@@ -81,34 +144,37 @@ struct SurfaceNormal {
 };
 template <int D>
 SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& N, int k,
-                                const std::vector<ContourDistance<D>>& own, const std::vector<Vec<D>>& normals) {
-  struct Seen { double d, u, v; };
+                                const std::vector<ContourDistance<D>>& own) {
+  struct Seen { double d, u, v, w; };   // distance, unit direction in the (a, N) plane, weight
   std::vector<Seen> seen;
-  double nearest = std::numeric_limits<double>::infinity();
+  double reach = std::numeric_limits<double>::infinity();
+  auto see = [&](double d, const Vec<D>& dir, double scale) {
+    const double u = dir.dot(a), v = dir.dot(N), length = std::sqrt(u * u + v * v);
+    if (length > 1e-6 * dir.norm()) seen.push_back({d, u / length, v / length, length * length / scale});
+  };
   for (int j = 0; j < int(own.size()); ++j) {
-    if (j == k || own[j].empty() || std::abs(normals[j].dot(N)) < 0.866) continue;
-    Vec<D> q;
-    const double d = own[j].query(x, q);
-    const Vec<D> r = q - x;
-    if (!(d > 0) || std::abs(r.dot(N)) < 0.2 * d) continue;
-    seen.push_back({d, r.dot(a), r.dot(N)});
-    nearest = std::min(nearest, d);
+    if (j == k || own[j].empty()) continue;
+    const auto hit = own[j].nearest(x);
+    if (!(hit.d > 0) || hit.inward.dot(a) < 0.5) continue;
+    const Vec<D> r = hit.q - x;
+    if (std::abs(r.dot(N)) >= 0.2 * hit.d) reach = std::min(reach, hit.d);
+    see(hit.d, r, std::pow(hit.d, 4));
+    if (D == 3) see(hit.d, hit.tangent, hit.d * hit.d);
   }
   double m00 = 0, m01 = 0, m11 = 0;
   for (const Seen& s : seen) {
-    if (s.d > 1.5 * nearest) continue;
-    const double w = 1.0 / (s.d * s.d * s.d * s.d);   // 1/d^2 on the unit direction
-    m00 += w * s.u * s.u;
-    m01 += w * s.u * s.v;
-    m11 += w * s.v * s.v;
+    if (s.d > 1.5 * reach) continue;
+    m00 += s.w * s.u * s.u;
+    m01 += s.w * s.u * s.v;
+    m11 += s.w * s.v * s.v;
   }
-  if (seen.empty() || !(m00 + m11 > 0)) return {a, std::numeric_limits<double>::infinity()};
+  if (!std::isfinite(reach) || !(m00 + m11 > 0)) return {a, std::numeric_limits<double>::infinity()};
   // Principal direction (cos t, sin t) of the scatter; the normal is perpendicular to it.
   const double t = 0.5 * std::atan2(2 * m01, m00 - m11);
   double nu = -std::sin(t), nv = std::cos(t);
   if (nu < 0) { nu = -nu; nv = -nv; }
   if (nu < 0.2) { nu = 0.2; nv = std::copysign(std::sqrt(1 - 0.04), nv); }
-  return {nu * a + nv * N, nearest};
+  return {nu * a + nv * N, reach};
 }
 
 }  // namespace
@@ -179,9 +245,17 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
   std::vector<Vec<D>> normals;
   for (const auto& s : S.sections) normals.push_back(s.normal.normalized());
   std::vector<ContourDistance<D>> own;
+  bool learned = false;   // Gradient::surface: some section showed a slope
   if (options.field == Field::local || options.gradient == Gradient::surface) {
     own.resize(S.sections.size());
     for (std::size_t k = 0; k < S.sections.size(); ++k) { own[k].add(S.sections[k]); own[k].build(); }
+    if (options.gradient == Gradient::surface)   // every contour point's tilted normal, once
+      for (std::size_t k = 0; k < own.size(); ++k)
+        for (std::size_t i = 0; i < own[k].points.size(); ++i) {
+          const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], normals[k], int(k), own);
+          own[k].normal[i] = s.n;
+          learned = learned || std::isfinite(s.reach);
+        }
   }
 
   for (int v = 0; v < n; ++v) {
@@ -213,7 +287,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
         int k = -1;
         for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
-        out.g[v] = surface_normal<D>(x, B.contour_normal[v], S.sections[k].normal.normalized(), k, own, normals).n;
+        out.g[v] = surface_normal<D>(x, B.contour_normal[v], normals[k], k, own).n;
       }
       continue;
     }
@@ -234,24 +308,37 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
         break;
     }
     if (options.gradient != Gradient::zero) out.g[v] = grad;
-    // Gradient::surface on a cutting hyperplane, near its contours: the surface is tilted there
-    // (normal n at the nearest contour point p, at an angle whose cosine is n·a to the plane),
-    // so its signed distance is about sign·|v - p|·(n·a) with gradient n, not the in-plane
-    // distance. Blended into the distance field's over the reach of the neighbours' slope.
-    if (options.gradient == Gradient::surface && options.field == Field::sdf && pos + neg == 1 && !on_side) {
+    if (options.gradient != Gradient::surface || options.field != Field::sdf) continue;
+    // Gradient::surface away from the contours: the surface's normal near x, as the normals at
+    // the nearest contour point of each section around (within 6 times the nearest distance),
+    // weighted by 1 / distance. The distance gradient points at one contour point; the true
+    // one is the normal at the nearest point of the surface, which lies between the sections.
+    // (Where no section showed a slope, e.g. a single one, the distance gradient stays.)
+    if (learned) {
+      Vec<D> m = Vec<D>::Zero();
+      const double eps = 1e-9 * P.domain.diagonal().norm();
+      for (const auto& c : own) {
+        if (c.empty() || c.box.exteriorDistance(x) > 6 * d) continue;
+        const auto hit = c.nearest(x);
+        m += hit.normal / std::max(hit.d, eps);
+      }
+      if (m.norm() > 0) out.g[v] = m.normalized();
+    }
+    // On a cutting hyperplane, near its contours: the surface is tilted there (normal n at the
+    // nearest contour point p, at an angle whose cosine is n·a to the plane), so its signed
+    // distance is about sign·|v - p|·(n·a), not the in-plane distance. Blended into the
+    // distance over the reach of the neighbours' slope.
+    if (pos + neg == 1 && !on_side) {
       int k = -1;
       for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
       if (own[k].empty()) continue;
-      Vec<D> p;
-      const double dk = own[k].query(x, p);
-      if (!(dk > 0)) continue;
-      const Vec<D> a = sign * (x - p) / dk;   // the inward in-plane normal at p
-      const SurfaceNormal<D> s = surface_normal<D>(p, a, S.sections[k].normal.normalized(), k, own, normals);
+      const auto near = own[k].nearest(x);
+      if (!(near.d > 0)) continue;
+      const Vec<D> a = sign * (x - near.q) / near.d;   // the inward in-plane normal at p
+      const SurfaceNormal<D> s = surface_normal<D>(near.q, a, normals[k], k, own);
       if (!std::isfinite(s.reach)) continue;
-      const double w = std::exp(-(dk / s.reach) * (dk / s.reach));
-      out.f[v] = w * sign * dk * s.n.dot(a) + (1 - w) * out.f[v];
-      const Vec<D> g = w * s.n + (1 - w) * out.g[v];
-      if (g.norm() > 0) out.g[v] = g.normalized();
+      const double w = std::exp(-(near.d / s.reach) * (near.d / s.reach));
+      out.f[v] = w * sign * near.d * s.n.dot(a) + (1 - w) * out.f[v];
     }
   }
   if (out.disagreements)
