@@ -55,6 +55,10 @@ experiments: build data
 	cp $(BUILD)/experiments/results_3d.md docs/3d/results_3d.md
 	$(BUILD)/bin/gradients_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/gradients_3d.md docs/3d/gradients_3d.md
+	python3 tools/render_mesh.py $(BUILD)/data/meshes/hand.off $(BUILD)/experiments/hand_parallel20_distance.off \
+	  $(BUILD)/experiments/hand_parallel20_surface.off docs/3d/gradients_hand_parallel20.png --view x --size 360
+	python3 tools/render_mesh.py $(BUILD)/data/meshes/femur.off $(BUILD)/experiments/femur_parallel10_distance.off \
+	  $(BUILD)/experiments/femur_parallel10_surface.off docs/3d/gradients_femur_parallel10.png --view y --size 360
 	$(BUILD)/bin/materials_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/materials_3d.md docs/3d/materials_3d.md
 	$(BUILD)/bin/materials_2d docs/2d 256

@@ -47,8 +47,18 @@ int main(int argc, char** argv) {
   const Gradient gradients[] = {Gradient::zero, Gradient::distance, Gradient::surface};
 
   std::ofstream table(out + "/gradients_3d.md");
-  table << "| mesh | cut | gradient | V̂ | Â | d̂_H | normal angle (°) | normal consistency | seconds |\n"
+  table << "# The gradients at the face vertices on meshes of libcgal-demo\n\n"
+           "Written by `examples3d/gradients_3d.cpp` (`make experiments`), resolution "
+        << resolution
+        << ": parallel stacks of 10 and 20 planes across the longest axis and 12 spread planes; V̂, Â, "
+           "d̂_H and the normal angle against the original as in `docs/metrics.md`; seconds for the "
+           "whole reconstruction.\n\n"
+           "| mesh | cut | gradient | V̂ | Â | d̂_H | normal angle (°) | normal consistency | seconds |\n"
            "|---|---|---|---:|---:|---:|---:|---:|---:|\n";
+  // surface against distance, per mesh and cut
+  std::string summary =
+      "\n`surface` against `distance`:\n\n"
+      "| mesh | cut | normal angle (°) | change | d̂_H | change |\n|---|---|---|---:|---|---:|\n";
   for (const std::string& name : meshes) {
     const TriangleMesh original = read_mesh(dir + "/" + name + ".off");
     Box<3> box;
@@ -58,6 +68,7 @@ int main(int argc, char** argv) {
                                                                     {"spread12", spread_planes<3>(box, 12, 1)}};
     for (const auto& [cut, planes] : cuts) {
       const Sections<3> S = slice_mesh(original, planes);
+      Metrics3 by_distance;
       for (const Gradient g : gradients) {
         Options o;
         o.resolution = resolution;
@@ -74,8 +85,17 @@ int main(int argc, char** argv) {
                       e.normal_consistency, R.timings.total);
         table << row << std::flush;
         std::cout << row << std::flush;
+        if (g == Gradient::distance) by_distance = e;
+        if (g == Gradient::surface) {
+          const Metrics3& d = by_distance;
+          std::snprintf(row, sizeof row, "| %s | %s | %.1f → %.1f | %+.0f %% | %.4f → %.4f | %+.0f %% |\n", name.c_str(),
+                        cut.c_str(), d.normal_angle, e.normal_angle, 100 * (e.normal_angle / d.normal_angle - 1),
+                        d.hausdorff, e.hausdorff, 100 * (e.hausdorff / d.hausdorff - 1));
+          summary += row;
+        }
       }
     }
   }
+  table << summary;
   return 0;
 }

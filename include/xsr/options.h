@@ -13,9 +13,10 @@ namespace xsr {
 enum class Field { sdf, chi, local };
 // Gradients at the face vertices. zero: 0 away from the contours, the in-plane inward normal on
 // them (the reference implementation); distance: the distance field's gradient away from the
-// contours, the in-plane normal on them; surface: as distance, but on the contours the
-// surface's own normal, tilted out of the plane by the slope that the neighbouring sections
-// show (docs/method.md), so the surface need not meet every plane at a right angle.
+// contours, the in-plane normal on them; surface: on the contours the surface's own normal,
+// tilted out of the plane by the slope that the other sections show, and away from them the
+// mean of the nearest contour points' normals (docs/method.md), so the surface need not meet
+// every plane at a right angle.
 enum class Gradient { zero, distance, surface };
 // Inside a cell: Hermite mean-value interpolation (smooth) or plain mean-value (linear).
 enum class Interpolation { hermite, linear };

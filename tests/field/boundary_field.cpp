@@ -1,7 +1,8 @@
 // Gradients at the face vertices: Gradient::surface tilts the contour gradient out of the plane
-// by the slope the neighbouring sections show, so the surface no longer meets every plane at a
-// right angle (the "ribbed" look of stacks of parallel planes). Measured against the analytic
-// normals of a sphere and an ellipsoid, away from the planes, where the two gradients differ in
+// by the slope the other sections show, and takes the gradient away from the contours from the
+// nearest contour points' normals, so the surface no longer meets every plane at a right angle
+// (the "ribbed" look of stacks of parallel planes). Measured against the analytic normals of a
+// sphere, an ellipsoid and a torus, away from the planes, where the two gradients differ in
 // what they leave to interpolation.
 #include <doctest/doctest.h>
 
@@ -153,8 +154,8 @@ Comparison compare(const Shape& s, const std::vector<Section<3>>& planes, const 
 }  // namespace
 
 // Parallel stacks, the case the surface gradient is for. Measured at resolution 48 (mean angle,
-// distance -> surface): sphere 6 planes 13.0 -> 4.2 degrees, ellipsoid 8 planes 12.9 -> 4.9,
-// volume errors 11.0 % -> 9.5 % and 7.2 % -> 5.7 %; the bounds are those with a little headroom.
+// distance -> surface): sphere 6 planes 13.0 -> 5.2 degrees, ellipsoid 8 planes 12.9 -> 5.2,
+// volume errors 11.0 % -> 9.7 % and 7.2 % -> 5.8 %; the bounds are those with a little headroom.
 TEST_CASE("surface gradient: parallel planes, a sphere and an ellipsoid") {
   for (const auto& [shape, size, k] : {std::make_tuple(sphere(), Vec<3>(1, 1, 1), 6),
                                        std::make_tuple(ellipsoid(1.0, 0.7, 1.4), Vec<3>(1.0, 0.7, 1.4), 8)}) {
@@ -165,34 +166,33 @@ TEST_CASE("surface gradient: parallel planes, a sphere and an ellipsoid") {
 }
 
 // A torus cut across its ring by 10 planes, where the sections change shape fastest (two discs,
-// a figure of eight, one oval): 13.8 -> 8.0 degrees, 1.7 times smaller, short of the 2 times
+// a figure of eight, one oval): 13.8 -> 8.6 degrees, 1.6 times smaller, short of the 2 times
 // of the sphere; with the torus's exact signed distance and gradient at every face vertex the
-// same grid gives 6.1, so about a third of what is left is in the data, the rest in the
-// interpolation between the planes.
+// same grid gives 6.1.
 TEST_CASE("surface gradient: parallel planes across a torus") {
   const Comparison c = compare(torus(), stack(torus_box, 0, 10), "10 parallel planes across the ring", 48);
-  CHECK(c.surface.angle <= 0.65 * c.distance.angle);
+  CHECK(c.surface.angle <= 0.65 * c.distance.angle);   // 0.63
   CHECK(c.surface.volume_error <= c.distance.volume_error);
 }
 
 // Oblique sets: every section's contours show the slope (chords and, where contours cross,
-// their tangents). Measured: sphere 7 spread planes 15.3 -> 6.9 degrees (2.2 times), ellipsoid
-// 8 spread planes 14.9 -> 8.3 (1.8 times), torus 8 spread planes 20.7 -> 16.1 (1.3 times).
+// their tangents). Measured: sphere 7 spread planes 15.3 -> 7.5 degrees (2.0 times), ellipsoid
+// 8 spread planes 14.9 -> 8.2 (1.8 times), torus 8 spread planes 20.7 -> 16.0 (1.3 times).
 // The volume error is not compared with the distance gradient's here: that one is small by
 // cancellation (0.97 % on the sphere: pinched at the planes, bulging between them); the sphere's
 // exact signed distance at every face vertex gives 2.2 % on the same grid, and the surface
-// gradient 1.8 %.
+// gradient 1.6 %.
 TEST_CASE("surface gradient: oblique planes") {
   const Comparison a = compare(sphere(), spread_planes<3>(Box<3>(Vec<3>::Constant(-1), Vec<3>::Constant(1)), 7, 3),
                                "7 spread planes", 48);
-  CHECK(a.surface.angle <= 0.5 * a.distance.angle);
+  CHECK(a.surface.angle <= 0.5 * a.distance.angle);   // 0.49
   CHECK(a.surface.volume_error <= 0.025);
   const Comparison b = compare(ellipsoid(1.0, 0.7, 1.4),
                                spread_planes<3>(Box<3>(Vec<3>(-1, -0.7, -1.4), Vec<3>(1, 0.7, 1.4)), 8, 3),
                                "8 spread planes", 48);
-  CHECK(b.surface.angle <= 0.62 * b.distance.angle);
+  CHECK(b.surface.angle <= 0.62 * b.distance.angle);   // 0.55
   const Comparison t = compare(torus(), spread_planes<3>(torus_box, 8, 3), "8 spread planes", 48);
-  CHECK(t.surface.angle <= 0.85 * t.distance.angle);
+  CHECK(t.surface.angle <= 0.85 * t.distance.angle);   // 0.77
   CHECK(t.surface.volume_error <= t.distance.volume_error);
 }
 

@@ -136,11 +136,11 @@ struct ContourDistance {
 // (|(q - x)·N| >= 0.2 |q - x|): the next section on each side, as a central difference.
 // n is perpendicular to the principal direction of those directions and keeps a positive part
 // along a (at least 0.2: the surface never lies in the plane at its contour). Without such a
-// neighbour (a single section) it stays a; reach is that nearest distance (infinite then).
+// neighbour (a single section) it stays a.
 template <int D>
 struct SurfaceNormal {
   Vec<D> n;
-  double reach;
+  bool learned;   // some section showed the slope (else n = a)
 };
 template <int D>
 SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& N, int k,
@@ -168,13 +168,13 @@ SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& 
     m01 += s.w * s.u * s.v;
     m11 += s.w * s.v * s.v;
   }
-  if (!std::isfinite(reach) || !(m00 + m11 > 0)) return {a, std::numeric_limits<double>::infinity()};
+  if (!std::isfinite(reach) || !(m00 + m11 > 0)) return {a, false};
   // Principal direction (cos t, sin t) of the scatter; the normal is perpendicular to it.
   const double t = 0.5 * std::atan2(2 * m01, m00 - m11);
   double nu = -std::sin(t), nv = std::cos(t);
   if (nu < 0) { nu = -nu; nv = -nv; }
   if (nu < 0.2) { nu = 0.2; nv = std::copysign(std::sqrt(1 - 0.04), nv); }
-  return {nu * a + nv * N, reach};
+  return {nu * a + nv * N, true};
 }
 
 }  // namespace
@@ -254,7 +254,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
         for (std::size_t i = 0; i < own[k].points.size(); ++i) {
           const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], normals[k], int(k), own);
           own[k].normal[i] = s.n;
-          learned = learned || std::isfinite(s.reach);
+          learned = learned || s.learned;
         }
   }
 
@@ -308,13 +308,13 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
         break;
     }
     if (options.gradient != Gradient::zero) out.g[v] = grad;
-    if (options.gradient != Gradient::surface || options.field != Field::sdf) continue;
     // Gradient::surface away from the contours: the surface's normal near x, as the normals at
     // the nearest contour point of each section around (within 6 times the nearest distance),
     // weighted by 1 / distance. The distance gradient points at one contour point; the true
     // one is the normal at the nearest point of the surface, which lies between the sections.
-    // (Where no section showed a slope, e.g. a single one, the distance gradient stays.)
-    if (learned) {
+    // (Where no section showed a slope, e.g. a single one, the distance gradient stays; chi has
+    // no gradients.)
+    if (options.gradient == Gradient::surface && options.field != Field::chi && learned) {
       Vec<D> m = Vec<D>::Zero();
       const double eps = 1e-9 * P.domain.diagonal().norm();
       for (const auto& c : own) {
@@ -323,22 +323,6 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
         m += hit.normal / std::max(hit.d, eps);
       }
       if (m.norm() > 0) out.g[v] = m.normalized();
-    }
-    // On a cutting hyperplane, near its contours: the surface is tilted there (normal n at the
-    // nearest contour point p, at an angle whose cosine is n·a to the plane), so its signed
-    // distance is about sign·|v - p|·(n·a), not the in-plane distance. Blended into the
-    // distance over the reach of the neighbours' slope.
-    if (pos + neg == 1 && !on_side) {
-      int k = -1;
-      for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
-      if (own[k].empty()) continue;
-      const auto near = own[k].nearest(x);
-      if (!(near.d > 0)) continue;
-      const Vec<D> a = sign * (x - near.q) / near.d;   // the inward in-plane normal at p
-      const SurfaceNormal<D> s = surface_normal<D>(near.q, a, normals[k], k, own);
-      if (!std::isfinite(s.reach)) continue;
-      const double w = std::exp(-(near.d / s.reach) * (near.d / s.reach));
-      out.f[v] = w * sign * near.d * s.n.dot(a) + (1 - w) * out.f[v];
     }
   }
   if (out.disagreements)
