@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -82,6 +83,27 @@ TEST_CASE("2D: valid input reconstructs; a line that misses the shape is used") 
   CHECK(fs::file_size(out) > 20);
   const std::string miss = write("miss2.json", sections_2d(R"({"origin": [0, 3], "normal": [0, 1], "contours": []})"));
   CHECK(xsr("reconstruct " + miss + " -o " + out + " --resolution 32 --quiet").status == 0);
+}
+
+TEST_CASE("eval --sections reports the section error and the components no line cuts") {
+  const std::string in = write("eval2.json", good_2d);
+  const std::string out = (scratch() / "eval2.wkt").string();
+  REQUIRE(xsr("reconstruct " + in + " -o " + out + " --resolution 32 --quiet").status == 0);
+  const std::string ref = write("diamond.wkt", "POLYGON((1 0, 0 1, -1 0, 0 -1, 1 0))");
+  auto eval = [&](const std::string& reconstruction) {
+    const std::string json = (scratch() / "eval2.out").string();
+    const std::string cmd = std::string(XSR_BINARY) + " eval " + ref + " " + reconstruction + " --sections " + in +
+                            " > " + json + " 2> /dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream j(json);
+    return std::string((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+  };
+  const std::string alone = eval(out);
+  CHECK(alone.find("\"section_error\": ") != std::string::npos);
+  CHECK(alone.find("\"unsupported_components\": 0") != std::string::npos);
+  // a shape with a square beside it that neither line cuts
+  const std::string two = write("two.wkt", "MULTIPOLYGON(((3 3, 4 3, 4 4, 3 4, 3 3)),((1 0, 0 1, -1 0, 0 -1, 1 0)))");
+  CHECK(eval(two).find("\"unsupported_components\": 1") != std::string::npos);
 }
 
 TEST_CASE("contours narrower than the grid spacing and an empty result are reported with a warning") {

@@ -197,7 +197,11 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
     const MultiPolygon2 A = read_wkt(ref), R = read_wkt(rec);
     const Metrics2 m = named(ref, [&] { return metrics_2(A, R); });
     std::cout << "{\"sym_diff\": " << number(m.sym_diff) << ", \"hausdorff\": " << number(m.hausdorff);
-    if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_2(R, read_sections<2>(sections, print_warning, roi)));
+    if (!sections.empty()) {
+      const Sections<2> S = read_sections<2>(sections, print_warning, roi);
+      std::cout << ", \"section_error\": " << number(section_error_2(R, S))
+                << ", \"unsupported_components\": " << unsupported_components_2(R, S);
+    }
     std::cout << "}\n";
     return 0;
   }
@@ -206,7 +210,11 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
   std::cout << "{\"volume_ratio\": " << number(m.volume_ratio) << ", \"area_ratio\": " << number(m.area_ratio)
             << ", \"hausdorff\": " << number(m.hausdorff) << ", \"normal_angle\": " << number(m.normal_angle)
             << ", \"normal_consistency\": " << number(m.normal_consistency);
-  if (!sections.empty()) std::cout << ", \"section_error\": " << number(section_error_3(R, read_sections<3>(sections, print_warning, roi)));
+  if (!sections.empty()) {
+    const Sections<3> S = read_sections<3>(sections, print_warning, roi);
+    std::cout << ", \"section_error\": " << number(section_error_3(R, S))
+              << ", \"unsupported_components\": " << unsupported_components_3(R, S);
+  }
   std::cout << "}\n";
   return 0;
 }

@@ -178,3 +178,44 @@ TEST_CASE("section_error_3: one side empty is measured to the boundary of the do
   s.sections[0].contours.clear();
   CHECK(xsr::section_error_3(scaled(o, 1.0, Eigen::RowVector3d(0, 0, 10)), s) == 0.0);
 }
+
+// A component that no hyperplane cuts is not supported by the sections; one that a hyperplane
+// crosses, or touches at a vertex, is.
+TEST_CASE("unsupported_components_3: spheres that no plane cuts are counted, cut or touched ones are not") {
+  const xsr::TriangleMesh a = icosphere(2);
+  xsr::TriangleMesh two;   // the unit sphere twice, the copy moved by (3, 0, 0)
+  two.V.resize(2 * a.V.rows(), 3);
+  two.F.resize(2 * a.F.rows(), 3);
+  two.V << a.V, a.V.rowwise() + Eigen::RowVector3d(3, 0, 0);
+  two.F << a.F, a.F.array() + int(a.V.rows());
+  auto plane = [](double x) {
+    xsr::Section<3> s;
+    s.origin = xsr::Vec<3>(x, 0, 0);
+    s.normal = xsr::Vec<3>::UnitX();
+    return s;
+  };
+  xsr::Sections<3> S;
+  S.sections = {plane(0.2)};   // through the first sphere only
+  CHECK(xsr::unsupported_components_3(two, S) == 1);
+  S.sections.push_back(plane(3.0));
+  CHECK(xsr::unsupported_components_3(two, S) == 0);
+  S.sections = {plane(1.5)};   // between them
+  CHECK(xsr::unsupported_components_3(two, S) == 2);
+  S.sections = {plane(a.V.col(0).maxCoeff())};   // touching the first at its vertex
+  CHECK(xsr::unsupported_components_3(two, S) == 1);
+}
+
+TEST_CASE("unsupported_components_2: discs that no line cuts are counted") {
+  xsr::MultiPolygon2 two = disc(1.0, 0, 0, 64);
+  const xsr::MultiPolygon2 b = disc(1.0, 5, 0, 64);
+  two.push_back(b.front());
+  xsr::Section<2> line;
+  line.normal = xsr::Vec<2>::UnitX();
+  line.origin = xsr::Vec<2>(0.5, 0);
+  xsr::Sections<2> S;
+  S.sections = {line};
+  CHECK(xsr::unsupported_components_2(two, S) == 1);
+  line.origin = xsr::Vec<2>(2.5, 0);
+  S.sections = {line};
+  CHECK(xsr::unsupported_components_2(two, S) == 2);
+}

@@ -268,4 +268,61 @@ double section_error_3(const TriangleMesh& reconstruction, const Sections<3>& s)
   return err;
 }
 
+namespace {
+
+// Whether a component with these vertices meets any hyperplane of s.
+template <int D, class Vertices>
+bool cut_by_any(const Vertices& vertices, const Sections<D>& s, double tolerance) {
+  for (const auto& section : s.sections) {
+    const Hyperplane<D> h = section.hyperplane();
+    bool below = false, above = false;
+    for (const Vec<D>& x : vertices) {
+      const double d = h.signedDistance(x);
+      if (std::abs(d) <= tolerance) return true;
+      (d < 0 ? below : above) = true;
+      if (below && above) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+int unsupported_components_2(const MultiPolygon2& reconstruction, const Sections<2>& s) {
+  const double tolerance = 1e-9 * default_domain(s).diagonal().norm();
+  int count = 0;
+  for (const Polygon2& polygon : reconstruction) {
+    std::vector<Vec<2>> vertices;
+    for (const auto& p : polygon.outer()) vertices.emplace_back(bg::get<0>(p), bg::get<1>(p));
+    if (!vertices.empty() && !cut_by_any<2>(vertices, s, tolerance)) ++count;
+  }
+  return count;
+}
+
+int unsupported_components_3(const TriangleMesh& reconstruction, const Sections<3>& s) {
+  const double tolerance = 1e-9 * default_domain(s).diagonal().norm();
+  const int n = int(reconstruction.V.rows());
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::vector<char> used(n, 0);
+  for (int f = 0; f < reconstruction.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = reconstruction.F(f, k), b = reconstruction.F(f, (k + 1) % 3);
+      if (a < 0 || a >= n || b < 0 || b >= n) throw InputError("", "reconstruction", "a face index out of range");
+      used[a] = 1;
+      parent[root(a)] = root(b);
+    }
+  std::vector<std::vector<Vec<3>>> components(n);
+  for (int i = 0; i < n; ++i)
+    if (used[i]) components[root(i)].push_back(reconstruction.V.row(i).transpose());
+  int count = 0;
+  for (const auto& c : components)
+    if (!c.empty() && !cut_by_any<3>(c, s, tolerance)) ++count;
+  return count;
+}
+
 }  // namespace xsr

@@ -62,4 +62,13 @@ Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruc
 // section_error_2's choice). 0 where both sides are empty.
 double section_error_3(const TriangleMesh& reconstruction, const Sections<3>& s);
 
+// The components of R that no hyperplane of s cuts: such a component is not supported by the
+// sections (nothing in the data says it is there). A component is cut by a hyperplane when its
+// vertices lie on both sides of it or one lies on it (within 1e-9 of the domain's diagonal):
+// a closed curve or surface that meets a hyperplane has vertices on both sides or on it.
+// 2D: each polygon of R (outer ring and holes) is one component; 3D: the connected components
+// of R's triangles (shared vertex indices).
+int unsupported_components_2(const MultiPolygon2& reconstruction, const Sections<2>& s);
+int unsupported_components_3(const TriangleMesh& reconstruction, const Sections<3>& s);
+
 }  // namespace xsr
