@@ -63,6 +63,25 @@ std::vector<int> nesting_depths(const std::vector<Points<2>>& rings) {
   return depth;
 }
 
+std::vector<std::vector<Vec<3>>> inward_edge_normals(const std::vector<Points<3>>& contours, const Vec<3>& n) {
+  Vec<3> u, v;
+  plane_frame(n, u, v);
+  const std::vector<Points<2>> flat = to_frame(contours, u, v);
+  const std::vector<int> depth = nesting_depths(flat);
+  std::vector<std::vector<Vec<3>>> out(contours.size());
+  for (std::size_t c = 0; c < contours.size(); ++c) {
+    const Points<3>& C = contours[c];
+    const Eigen::Index m = C.rows();
+    // n x t is left of the direction t; the orientation and the nesting say which side is in
+    const double side = (signed_area(flat[c]) > 0 ? 1.0 : -1.0) * (depth[c] % 2 == 0 ? 1.0 : -1.0);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Vec<3> t = (C.row((j + 1) % m) - C.row(j)).transpose();
+      out[c].push_back(t.norm() > 0 ? Vec<3>(side * n.cross(t).normalized()) : Vec<3>::Zero());
+    }
+  }
+  return out;
+}
+
 template <int D>
 std::vector<Eigen::Index> distinct_point_rows(const Points<D>& c, double tol) {
   std::vector<Eigen::Index> keep;

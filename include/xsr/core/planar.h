@@ -32,6 +32,11 @@ std::vector<std::vector<std::size_t>> containing_rings(const std::vector<Points<
 // depth is an outer ring, odd a hole); the sizes of containing_rings.
 std::vector<int> nesting_depths(const std::vector<Points<2>>& rings);
 
+// In-plane inward unit normals of the edges of contours (#P by 3 each) lying in the plane with
+// unit normal n: per contour, edge j from point j to point j + 1 (cyclic), inward by the
+// even-odd fill of all the contours together; a zero-length edge gets 0.
+std::vector<std::vector<Vec<3>>> inward_edge_normals(const std::vector<Points<3>>& contours, const Vec<3>& n);
+
 // The rows of the contour (#P by D) kept when consecutive points closer than tol count once, the
 // closing pair included (the first point kept), in increasing order.
 template <int D>

@@ -36,28 +36,18 @@ struct ContourDistance {
 
   void add(const Section<D>& s) {
     if constexpr (D == 3) {
-      Vec<3> u, v;
-      const Vec<3> n = s.normal.normalized();
-      plane_frame(n, u, v);
-      const std::vector<Points<2>> flat = to_frame(s.contours, u, v);
-      const std::vector<int> depth = nesting_depths(flat);
+      const std::vector<std::vector<Vec<3>>> edge_inward = inward_edge_normals(s.contours, s.normal.normalized());
       for (std::size_t c = 0; c < s.contours.size(); ++c) {
         const auto& C = s.contours[c];
+        const auto& E = edge_inward[c];
         const int m = int(C.rows()), first = int(points.size());
-        // n x t is left of the direction t; the orientation and the nesting say which side is in
-        const double side = (signed_area(flat[c]) > 0 ? 1.0 : -1.0) * (depth[c] % 2 == 0 ? 1.0 : -1.0);
-        std::vector<Vec<3>> edge_inward(m);
-        for (int j = 0; j < m; ++j) {
-          const Vec<3> t = (C.row((j + 1) % m) - C.row(j)).transpose();
-          edge_inward[j] = t.norm() > 0 ? Vec<3>(side * n.cross(t).normalized()) : Vec<3>::Zero();
-        }
         for (int j = 0; j < m; ++j) {
           const auto a = C.row(j), b = C.row((j + 1) % m);
           segments.emplace_back(K::Point_3(a[0], a[1], a[2]), K::Point_3(b[0], b[1], b[2]));
           segment_ends.push_back({first + j, first + (j + 1) % m});
           points.push_back(a.transpose());
-          const Vec<3> w = edge_inward[(j + m - 1) % m] + edge_inward[j];
-          inward.push_back(w.norm() > 1e-12 ? Vec<3>(w.normalized()) : edge_inward[j]);
+          const Vec<3> w = E[(j + m - 1) % m] + E[j];
+          inward.push_back(w.norm() > 1e-12 ? Vec<3>(w.normalized()) : E[j]);
         }
       }
     } else {
@@ -65,8 +55,9 @@ struct ContourDistance {
         const Vec<2> a = c.row(0).transpose(), b = c.row(1).transpose();
         points.push_back(a);
         points.push_back(b);
-        inward.push_back((b - a).normalized());
-        inward.push_back((a - b).normalized());
+        const Vec<2> t = (b - a).norm() > 0 ? Vec<2>((b - a).normalized()) : Vec<2>::Zero();
+        inward.push_back(t);
+        inward.push_back(-t);
       }
     }
     normal = inward;

@@ -201,24 +201,8 @@ template struct Builder<2>;
 template struct Builder<3>;
 
 void contour_normals(Builder<3>& bld) {
-  for (const auto& sec : bld.S.sections) {
-    Vec<3> u, v;
-    const Vec<3> n = sec.normal.normalized();
-    plane_frame(n, u, v);
-    const std::vector<Points<2>> flat = to_frame(sec.contours, u, v);
-    const std::vector<int> depth = nesting_depths(flat);
-    for (std::size_t c = 0; c < sec.contours.size(); ++c) {
-      const auto& C = sec.contours[c];
-      const int m = int(C.rows());
-      const double side = (signed_area(flat[c]) > 0 ? 1.0 : -1.0) * (depth[c] % 2 == 0 ? 1.0 : -1.0);
-      std::vector<Vec<3>> N;
-      for (int j = 0; j < m; ++j) {
-        const Vec<3> t = (C.row((j + 1) % m) - C.row(j)).transpose();
-        N.push_back(side * n.cross(t).normalized());   // n x t: left of t in the plane
-      }
-      bld.contour_edge_normals.push_back(N);
-    }
-  }
+  for (const auto& sec : bld.S.sections)
+    for (auto& N : inward_edge_normals(sec.contours, sec.normal.normalized())) bld.contour_edge_normals.push_back(std::move(N));
 }
 
 }  // namespace xsr::detail
