@@ -23,8 +23,9 @@ using Primitive = CGAL::AABB_segment_primitive<K, Segments::const_iterator>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 // Distance queries to a set of contours: 3D polylines through an AABB tree, 2D interval ends.
-// Each contour point also carries its in-plane inward unit normal and the surface's normal there,
-// which Gradient::surface tilts out of the hyperplane (until then the two are the same).
+// With normals (one section's contours), each contour point also carries its in-plane inward unit
+// normal and the surface's normal there, which Gradient::surface tilts out of the hyperplane
+// (until then the two are the same); the distance to all sections' contours needs neither.
 template <int D>
 struct ContourDistance {
   Segments segments;
@@ -34,18 +35,20 @@ struct ContourDistance {
   Box<D> box;
   bool empty() const { return points.empty(); }
 
-  void add(const Section<D>& s) {
+  void add(const Section<D>& s, bool normals) {
     if constexpr (D == 3) {
-      const std::vector<std::vector<Vec<3>>> edge_inward = inward_edge_normals(s.contours, s.normal.normalized());
+      const std::vector<std::vector<Vec<3>>> edge_inward =
+          normals ? inward_edge_normals(s.contours, s.normal.normalized()) : std::vector<std::vector<Vec<3>>>();
       for (std::size_t c = 0; c < s.contours.size(); ++c) {
         const auto& C = s.contours[c];
-        const auto& E = edge_inward[c];
         const int m = int(C.rows()), first = int(points.size());
         for (int j = 0; j < m; ++j) {
           const auto a = C.row(j), b = C.row((j + 1) % m);
           segments.emplace_back(K::Point_3(a[0], a[1], a[2]), K::Point_3(b[0], b[1], b[2]));
           segment_ends.push_back({first + j, first + (j + 1) % m});
           points.push_back(a.transpose());
+          if (!normals) continue;
+          const auto& E = edge_inward[c];
           const Vec<3> w = E[(j + m - 1) % m] + E[j];
           inward.push_back(w.norm() > 1e-12 ? Vec<3>(w.normalized()) : E[j]);
         }
@@ -55,14 +58,15 @@ struct ContourDistance {
         const Vec<2> a = c.row(0).transpose(), b = c.row(1).transpose();
         points.push_back(a);
         points.push_back(b);
+        if (!normals) continue;
         const Vec<2> t = (b - a).norm() > 0 ? Vec<2>((b - a).normalized()) : Vec<2>::Zero();
         inward.push_back(t);
         inward.push_back(-t);
       }
     }
-    normal = inward;
   }
   void build() {
+    normal = inward;
     for (const auto& p : points) box.extend(p);
     if constexpr (D == 3)
       if (!segments.empty()) {
@@ -94,15 +98,19 @@ struct ContourDistance {
         const Vec<3> m = (1 - s) * a + s * b;
         return m.norm() > 1e-12 ? Vec<3>(m.normalized()) : a;
       };
-      r.inward = blend(inward[i], inward[j]);
-      r.normal = blend(normal[i], normal[j]);
+      if (!inward.empty()) {
+        r.inward = blend(inward[i], inward[j]);
+        r.normal = blend(normal[i], normal[j]);
+      }
     } else {
       for (std::size_t i = 0; i < points.size(); ++i)
         if ((points[i] - x).norm() < r.d) {
           r.d = (points[i] - x).norm();
           r.q = points[i];
-          r.inward = inward[i];
-          r.normal = normal[i];
+          if (!inward.empty()) {
+            r.inward = inward[i];
+            r.normal = normal[i];
+          }
         }
     }
     return r;
@@ -228,7 +236,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
   out.g.assign(n, Vec<D>::Zero());
 
   ContourDistance<D> all;
-  for (const auto& s : S.sections) all.add(s);
+  for (const auto& s : S.sections) all.add(s, false);
   all.build();
   std::vector<SideTest<D>> side_of;
   side_of.reserve(S.sections.size());
@@ -239,7 +247,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
   bool learned = false;   // Gradient::surface: some section showed a slope
   if (options.field == Field::local || options.gradient == Gradient::surface) {
     own.resize(S.sections.size());
-    for (std::size_t k = 0; k < S.sections.size(); ++k) { own[k].add(S.sections[k]); own[k].build(); }
+    for (std::size_t k = 0; k < S.sections.size(); ++k) { own[k].add(S.sections[k], true); own[k].build(); }
     if (options.gradient == Gradient::surface)   // every contour point's tilted normal, once
       for (std::size_t k = 0; k < own.size(); ++k)
         for (std::size_t i = 0; i < own[k].points.size(); ++i) {
