@@ -241,7 +241,7 @@ Sampled<D> sample_stage(const Sections<D>& input, const Options& o, Result<D>& R
 
   t = std::chrono::steady_clock::now();
   R.grid = make_grid<D>(R.domain, o.resolution);
-  if (D == 3 || o.extraction == Extraction::grid) warn_small_contours<D>(s.st.S, R.grid.spacing, warn);
+  if (o.extraction == Extraction::grid) warn_small_contours<D>(s.st.S, R.grid.spacing, warn);
   sample_grid<D>(s.st.P, s.cells, s.st.S, R.grid, 1e-12 * diagonal, o, &R.timings.evaluate);
   R.timings.interpolation = seconds_since(t);
   R.timings.total = seconds_since(t_start);
@@ -287,7 +287,9 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
     curves_of(R);
     empty = R.polygons.empty();
   } else {
-    const TriangleMesh m = marching_cubes(R.grid);
+    const TriangleMesh m = o.extraction == Extraction::conforming
+                               ? conforming_extraction_3(s.st.S, R.grid, o.keep_unsupported, later)
+                               : marching_cubes(R.grid);
     R.V = m.V;
     R.F = m.F;
     R.N = m.N;

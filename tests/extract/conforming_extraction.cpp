@@ -1,12 +1,20 @@
 #include "xsr/extract/conforming_extraction.h"
 
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <doctest/doctest.h>
+#include <algorithm>
 #include <array>
+#include <set>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "../analytic_sections.h"
+#include "../mesh_checks.h"
+#include "../test_meshes.h"
+#include "xsr/eval/slice.h"
+#include "xsr/eval/surface_mesh.h"
+#include "xsr/io/mesh_io.h"
 #include "xsr/reconstruct.h"
 
 using namespace xsr;
@@ -114,5 +122,163 @@ TEST_CASE("conforming_extraction_2: lines that disagree at their crossing give v
     std::string why;
     CHECK_MESSAGE(bg::is_valid(r.polygons, why), why);
     CHECK(!r.polygons.empty());
+  }
+}
+
+// ---- 3D -------------------------------------------------------------------------------------
+
+namespace {
+
+// How the mesh meets the planes of S, within eps: edges from one side of a plane to the other,
+// vertices on a plane but off its contours, triangles lying in a plane, contour points that are
+// no vertex, and contour segments that no chain of output edges covers.
+struct PlaneContact {
+  int crossing_edges = 0, off_contour = 0, flat_triangles = 0, missing_points = 0, uncovered_segments = 0;
+};
+
+PlaneContact plane_contact(const TriangleMesh& m, const Sections<3>& S, double eps) {
+  PlaneContact c;
+  std::set<std::pair<int, int>> edges;
+  for (int f = 0; f < m.F.rows(); ++f)
+    for (int j = 0; j < 3; ++j) edges.insert(std::minmax(m.F(f, j), m.F(f, (j + 1) % 3)));
+  for (const auto& sec : S.sections) {
+    const Hyperplane<3> H = sec.hyperplane();
+    std::vector<double> s(std::size_t(m.V.rows()));
+    for (int v = 0; v < m.V.rows(); ++v) s[std::size_t(v)] = H.signedDistance(m.V.row(v).transpose());
+    for (const auto& [a, b] : edges)
+      c.crossing_edges += (s[std::size_t(a)] > eps && s[std::size_t(b)] < -eps) || (s[std::size_t(a)] < -eps && s[std::size_t(b)] > eps);
+    for (int f = 0; f < m.F.rows(); ++f) {
+      bool flat = true;
+      for (int j = 0; j < 3; ++j) flat = flat && std::abs(s[std::size_t(m.F(f, j))]) <= eps;
+      c.flat_triangles += flat;
+    }
+    auto to_segment = [](const Vec<3>& x, const Vec<3>& a, const Vec<3>& b, double* t = nullptr) {
+      const Vec<3> e = b - a;
+      const double u = std::clamp((x - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      if (t) *t = u;
+      return (a + u * e - x).norm();
+    };
+    std::vector<int> on;
+    for (int v = 0; v < m.V.rows(); ++v)
+      if (std::abs(s[std::size_t(v)]) <= eps) on.push_back(v);
+    for (int v : on) {
+      double best = 1e300;
+      for (const auto& C : sec.contours)
+        for (int i = 0; i < C.rows(); ++i)
+          best = std::min(best, to_segment(m.V.row(v).transpose(), C.row(i).transpose(), C.row((i + 1) % C.rows()).transpose()));
+      c.off_contour += best > eps;
+    }
+    for (const auto& C : sec.contours)
+      for (int i = 0; i < C.rows(); ++i) {
+        const Vec<3> a = C.row(i).transpose(), b = C.row((i + 1) % C.rows()).transpose();
+        std::vector<std::pair<double, int>> along;
+        bool found_a = false;
+        for (int v : on) {
+          double t;
+          if (to_segment(m.V.row(v).transpose(), a, b, &t) <= eps) along.push_back({t, v});
+          found_a = found_a || (m.V.row(v).transpose() - a).norm() <= eps;
+        }
+        c.missing_points += !found_a;
+        std::sort(along.begin(), along.end());
+        bool covered = along.size() >= 2;
+        for (std::size_t k = 0; k + 1 < along.size(); ++k)
+          covered = covered && (along[k].second == along[k + 1].second || edges.count(std::minmax(along[k].second, along[k + 1].second)));
+        c.uncovered_segments += !covered;
+        if (!covered && std::getenv("DEBUG_COVER")) {
+          std::printf("segment %d of %d: |ab| %g, %zu along:", i, int(C.rows()), (b - a).norm(), along.size());
+          for (auto& [t, v] : along) std::printf(" (%g, %d)", t, v);
+          std::printf("\n");
+        }
+      }
+  }
+  return c;
+}
+
+bool self_intersects(const TriangleMesh& m) { return CGAL::Polygon_mesh_processing::does_self_intersect(to_surface_mesh(m)); }
+
+// Reconstructs S with the conforming extraction and checks every promise; returns the mesh.
+TriangleMesh check_conforming_3(const Sections<3>& S, int resolution, bool check_self_intersection = true) {
+  Options o;
+  o.resolution = resolution;
+  std::vector<std::string> warnings;
+  o.warning = [&](const std::string& w) { warnings.push_back(w); };
+  const Result<3> r = reconstruct<3>(S, o);
+  for (const auto& w : warnings) CHECK_MESSAGE(w.find("marching cubes instead") == std::string::npos, w);
+  const TriangleMesh m = test::mesh_of(r);
+  CHECK(test::closed_oriented_manifold(m));
+  const double eps = 1e-9 * r.domain.diagonal().norm();
+  const PlaneContact c = plane_contact(m, S, eps);
+  CHECK(c.crossing_edges == 0);
+  CHECK(c.off_contour == 0);
+  CHECK(c.flat_triangles == 0);
+  CHECK(c.missing_points == 0);
+  CHECK(c.uncovered_segments == 0);
+  if (check_self_intersection) CHECK_FALSE(self_intersects(m));
+  return m;
+}
+
+Sections<3> sphere_slices(const std::vector<Section<3>>& planes) { return slice_mesh(test::icosphere(4), planes); }
+
+Section<3> plane(const Vec<3>& o, const Vec<3>& n) {
+  Section<3> s;
+  s.origin = o;
+  s.normal = n.normalized();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("conforming_extraction_3: a sphere through oblique planes holds every contour, crosses no plane elsewhere") {
+  std::vector<Section<3>> planes;
+  for (const auto& h : test::random_hyperplanes<3>(5, 3, 0.4)) planes.push_back(plane(-h.offset() * h.normal(), h.normal()));
+  const Sections<3> S = sphere_slices(planes);
+  for (int res : {8, 17, 48}) {
+    CAPTURE(res);
+    const TriangleMesh m = check_conforming_3(S, res);
+    CHECK(test::euler_characteristic(m) == 2);
+    CHECK(test::mesh_volume(m) > 0.0);
+  }
+  // Marching cubes on the same input misses contour points.
+  Options o;
+  o.resolution = 17;
+  o.extraction = Extraction::grid;
+  o.warning = [](const std::string&) {};
+  const Result<3> g = reconstruct<3>(S, o);
+  CHECK(plane_contact(test::mesh_of(g), S, 1e-9 * g.domain.diagonal().norm()).missing_points > 0);
+}
+
+TEST_CASE("conforming_extraction_3: three and four planes through one grid cube, and planes through grid points") {
+  SUBCASE("planes meeting inside one cube") {
+    const Vec<3> c(0.13, -0.07, 0.05);
+    const Sections<3> S = sphere_slices({plane(c, {1, 0.2, 0.1}), plane(c, {0.1, 1, -0.3}), plane(c, {-0.2, 0.3, 1}), plane(c, {1, 1, 1})});
+    for (int res : {8, 13, 31}) {
+      CAPTURE(res);
+      check_conforming_3(S, res);
+    }
+  }
+  SUBCASE("axis planes through rows of grid points") {
+    Sections<3> S = sphere_slices({plane({0, 0, 0}, {0, 0, 1}), plane({0.3, 0, 0}, {1, 0, 0}), plane({0, -0.2, 0}, {0, 1, 0.3})});
+    S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));   // spacing 0.1 at resolution 23: z = 0 and x = 0.3 are grid planes
+    check_conforming_3(S, 23);
+  }
+}
+
+TEST_CASE("conforming_extraction_3: a contour a tenth of a spacing wide is held") {
+  const int res = 24;
+  const double spacing = 2.2 / (res - 1), rho = 0.05 * spacing, d = std::sqrt(1.0 - rho * rho);
+  Sections<3> S = sphere_slices({plane({0, 0, 0.1}, {0.2, 0.1, 1}), plane({d, 0, 0}, {1, 0, 0})});
+  S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));
+  REQUIRE(S.sections[1].contours.size() == 1);
+  check_conforming_3(S, res);
+}
+
+TEST_CASE("conforming_extraction_3: femur.off cut by 7 random planes, resolutions 32 and 96") {
+  const TriangleMesh femur = read_mesh(std::string(XSR_DATA_DIR) + "/meshes/femur.off");
+  Box<3> box;
+  for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
+  const Sections<3> S = slice_mesh(femur, random_planes<3>(box, 7, 5));
+  for (int res : {32, 96}) {
+    CAPTURE(res);
+    check_conforming_3(S, res, res == 32);
   }
 }

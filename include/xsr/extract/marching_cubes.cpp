@@ -180,7 +180,7 @@ struct Slab {
 };
 
 // All cubes whose lower corner has z in [k0, k1) (padded range starts at -1).
-void march_slab(const Samples& fd, int k0, int k1, Slab& out) {
+void march_slab(const Samples& fd, const std::vector<Key>& skip, int k0, int k1, Slab& out) {
   const CubeTopology& T = topology();
   const double iso = fd.iso;
   constexpr int B = Grid<3>::block_side;
@@ -202,6 +202,7 @@ void march_slab(const Samples& fd, int k0, int k1, Slab& out) {
           count += in[c];
         }
         if (count == 0 || count == 8) continue;
+        if (!skip.empty() && std::binary_search(skip.begin(), skip.end(), mc_cube_id(fd.g, i, j, k))) continue;
 
         // Oriented segments of the six faces, inside on the left seen from inside the cube,
         // so the cube beside each face traverses the same segments backwards.
@@ -284,7 +285,17 @@ void march_slab(const Samples& fd, int k0, int k1, Slab& out) {
 
 }  // namespace
 
-TriangleMesh marching_cubes(const Grid<3>& g, double iso) {
+std::int64_t mc_cube_id(const Grid<3>& g, int i, int j, int k) {
+  return ((Key(k) + 1) * (g.size[1] + 1) + (j + 1)) * (g.size[0] + 1) + (i + 1);
+}
+
+std::int64_t mc_edge_key(const Grid<3>& g, int i, int j, int k, int axis) {
+  return (((Key(k) + 1) * (g.size[1] + 2) + (j + 1)) * (g.size[0] + 2) + (i + 1)) * 3 + axis;
+}
+
+TriangleMesh marching_cubes(const Grid<3>& g, double iso) { return marching_cubes(g, iso, CubePatch{}); }
+
+TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch) {
   for (int a = 0; a < 3; ++a)
     if (g.size[a] < 1) throw InputError("", "grid", "size along axis " + std::to_string(a) + " is " + std::to_string(g.size[a]));
   if (!g.valid()) throw InputError("", "grid", "its block tables do not match its size (call clear or store_all)");
@@ -301,7 +312,7 @@ TriangleMesh marching_cubes(const Grid<3>& g, double iso) {
   std::vector<std::exception_ptr> errors(threads);
   auto run = [&](int t) {
     try {
-      march_slab(fd, -1 + int(std::int64_t(layers) * t / threads), -1 + int(std::int64_t(layers) * (t + 1) / threads), slabs[t]);
+      march_slab(fd, patch.cubes, -1 + int(std::int64_t(layers) * t / threads), -1 + int(std::int64_t(layers) * (t + 1) / threads), slabs[t]);
     } catch (...) {
       errors[t] = std::current_exception();
     }
@@ -318,7 +329,8 @@ TriangleMesh marching_cubes(const Grid<3>& g, double iso) {
 
   // Weld: one vertex per crossed grid edge, numbered in edge-id order; then the centres.
   std::vector<Key> keys;
-  std::size_t nf = 0, nc = 0;
+  std::size_t nf = patch.triangles.size(), nc = 0;
+  const Key first_patch = patch_key(0);
   for (const Slab& s : slabs) {
     nf += s.triangles.size();
     nc += s.centre_position.size();
@@ -326,11 +338,14 @@ TriangleMesh marching_cubes(const Grid<3>& g, double iso) {
       for (Key k : tri)
         if (k >= 0) keys.push_back(k);
   }
+  for (const auto& tri : patch.triangles)
+    for (Key k : tri)
+      if (k >= 0 && k < first_patch) keys.push_back(k);
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
 
   TriangleMesh mesh;
-  mesh.V.resize(Eigen::Index(keys.size() + nc), 3);
+  mesh.V.resize(Eigen::Index(keys.size() + nc + patch.vertices.size()), 3);
   mesh.N.resize(mesh.V.rows(), 3);
   mesh.F.resize(Eigen::Index(nf), 3);
   for (std::size_t a = 0; a < keys.size(); ++a) {
@@ -352,6 +367,33 @@ TriangleMesh marching_cubes(const Grid<3>& g, double iso) {
       ++row;
     }
     centre_base += Eigen::Index(s.centre_position.size());
+  }
+  // The patch: its vertices after the centres, normals from its triangles' areas.
+  const Eigen::Index patch_base = centre_base;
+  for (std::size_t v = 0; v < patch.vertices.size(); ++v) {
+    mesh.V.row(patch_base + Eigen::Index(v)) = patch.vertices[v].transpose();
+    mesh.N.row(patch_base + Eigen::Index(v)).setZero();
+  }
+  for (const auto& tri : patch.triangles) {
+    int f[3];
+    for (int c = 0; c < 3; ++c) {
+      if (tri[c] >= first_patch) {
+        if (tri[c] - first_patch >= Key(patch.vertices.size())) throw std::logic_error("marching_cubes: patch vertex out of range");
+        f[c] = int(patch_base + (tri[c] - first_patch));
+      } else {
+        f[c] = int(std::lower_bound(keys.begin(), keys.end(), tri[c]) - keys.begin());
+      }
+      mesh.F(row, c) = f[c];
+    }
+    ++row;
+    const Vec3 a = mesh.V.row(f[0]), b = mesh.V.row(f[1]), c = mesh.V.row(f[2]);
+    const Vec3 area = (b - a).cross(c - a);
+    for (int v : f)
+      if (v >= patch_base) mesh.N.row(v) += area.transpose();
+  }
+  for (Eigen::Index v = patch_base; v < mesh.V.rows(); ++v) {
+    const double len = mesh.N.row(v).norm();
+    if (len > 0) mesh.N.row(v) /= len;
   }
   return mesh;
 }

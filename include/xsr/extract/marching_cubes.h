@@ -4,6 +4,9 @@
 // the same four values, hence the same segments (traversed in opposite directions), so the
 // surface is closed and every edge lies in exactly two triangles.
 #pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
 #include "xsr/core/grid.h"
 #include "xsr/core/types.h"
 
@@ -24,5 +27,21 @@ namespace xsr {
 // std::thread::hardware_concurrency() threads over z-slabs; the result does not depend on the
 // thread count. Throws InputError when g's block tables do not match its size.
 TriangleMesh marching_cubes(const Grid<3>& g, double iso = 0.0);
+
+// What the plane-conforming extraction (conforming_extraction_3) meshes itself: the cubes it
+// takes over (left out here) and its triangles. A triangle refers to a crossing on a grid edge
+// by mc_edge_key (the vertex marching cubes puts there, so both meshes join) and to the patch's
+// own vertices by patch_key. Patch vertices get area-weighted normals of their triangles.
+struct CubePatch {
+  std::vector<std::int64_t> cubes;                       // sorted mc_cube_id of the cubes taken over
+  std::vector<std::array<std::int64_t, 3>> triangles;    // counter-clockwise seen from outside
+  std::vector<Vec<3>> vertices;
+};
+// Cubes and edges are named by their lower corner (i, j, k), each from -1 (the padding).
+std::int64_t mc_cube_id(const Grid<3>& g, int i, int j, int k);
+std::int64_t mc_edge_key(const Grid<3>& g, int i, int j, int k, int axis);
+constexpr std::int64_t patch_key(std::int64_t vertex) { return (std::int64_t(1) << 60) + vertex; }
+// Marching cubes over every cube not in patch.cubes, joined with the patch's triangles.
+TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch);
 
 }  // namespace xsr

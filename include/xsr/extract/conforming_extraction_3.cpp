@@ -1,0 +1,942 @@
+// Plane-conforming extraction in 3D (conforming_extraction.h; docs/method.md explains it).
+//
+// Grid cubes that no cutting plane touches are left to marching cubes. Every other cube is cut
+// by its planes into convex pieces, and each piece is polygonised on its own: the zero set is
+// traced on every face of the piece and the closed loops it forms are fanned around a point
+// inside the piece. On a piece face that lies on a plane the zero set is that plane's contour,
+// clipped to the face; elsewhere it is the linear interpolation of the vertex values along the
+// edges (grid samples, and on a plane the in-plane signed distance to its contours), with a
+// plane's edges crossed where its contours cross them. Everything a neighbour also sees (the
+// vertices, the crossings, the pairing of crossings on a face) is computed from names both
+// sides share, so both compute the same numbers and the pieces join.
+//
+// Robustness: planes are tested against grid samples in floating point with a tolerance, and
+// a vertex within it of a plane counts as on the plane; contour against face predicates are
+// exact (CGAL's filtered orientation) with contour points symbolically shifted by (e, e^2) in
+// the plane's projected coordinates, so no contour point lies on a face edge or a grid line.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "xsr/core/planar.h"
+#include "xsr/extract/conforming_extraction.h"
+#include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/marching_squares.h"
+
+namespace xsr {
+namespace {
+
+using Vec3 = Vec<3>;
+using Id = std::int64_t;
+using K2 = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// Where the sections' data do not fit together (contours of two planes that disagree on their
+// common line) or a configuration this extraction does not handle: marching cubes takes over.
+struct Unfit : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct P2 {
+  double x, y;
+};
+
+int orient(P2 a, P2 b, P2 c) { return int(CGAL::orientation(K2::Point_2(a.x, a.y), K2::Point_2(b.x, b.y), K2::Point_2(c.x, c.y))); }
+
+// Side (+1 left, -1 right) of the contour point a, shifted by (e, e^2), of the line u -> v.
+int side_of_line(P2 u, P2 v, P2 a) {
+  if (const int o = orient(u, v, a)) return o;
+  if (v.y != u.y) return v.y > u.y ? -1 : 1;
+  return v.x > u.x ? 1 : (v.x < u.x ? -1 : 0);
+}
+// Side of the point q of the contour segment a -> b, shifted by (e, e^2).
+int side_of_segment(P2 a, P2 b, P2 q) {
+  if (const int o = orient(a, b, q)) return o;
+  if (b.y != a.y) return b.y > a.y ? 1 : -1;
+  return b.x > a.x ? -1 : (b.x < a.x ? 1 : 0);
+}
+bool crosses(P2 a, P2 b, P2 u, P2 v) {
+  return side_of_line(u, v, a) != side_of_line(u, v, b) && side_of_segment(a, b, u) != side_of_segment(a, b, v);
+}
+
+// One cutting plane, its contours and a bucket grid over the grid's columns along its dominant axis.
+struct PlaneData {
+  Vec3 n = Vec3::UnitZ();
+  double d = 0.0;
+  int ax = 2, u = 0, w = 1;
+  std::vector<Vec3> pts, inward;   // contour points; per segment (point i -> next[i]) its inward normal
+  std::vector<int> next;
+  std::vector<P2> q;               // the points projected along ax
+  int cu = 0, cw = 0;              // columns per projected axis (lower index from -1)
+  double ou = 0, ow = 0, h = 1;
+  std::vector<int> cell_start, cell_item, row_start, row_item;
+
+  double s(const Vec3& x) const { return n.dot(x) + d; }
+  P2 project(const Vec3& x) const { return {x[u], x[w]}; }
+  int col_u(double x) const { return std::clamp(int(std::floor((x - ou) / h)), -1, cu - 2); }
+  int col_w(double x) const { return std::clamp(int(std::floor((x - ow) / h)), -1, cw - 2); }
+  int cell(int iu, int iw) const { return (iw + 1) * cu + (iu + 1); }
+
+  // Even-odd inside test of the point (ray towards +u).
+  bool inside(P2 p) const {
+    const int r = col_w(p.y) + 1;
+    bool in = false;
+    for (int k = row_start[r]; k < row_start[r + 1]; ++k) {
+      const int i = row_item[k];
+      const P2 a = q[i], b = q[next[i]];
+      if (a.x < p.x && b.x < p.x) continue;
+      const bool aa = a.y >= p.y, ba = b.y >= p.y;
+      if (aa == ba) continue;
+      if ((side_of_segment(a, b, p) > 0) == ba) in = !in;
+    }
+    return in;
+  }
+  // Distance from x (on the plane) to the contours, exact up to 4 spacings, else 4 spacings.
+  double distance(const Vec3& x) const {
+    const P2 p = project(x);
+    const int iu = col_u(p.x), iw = col_w(p.y);
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = 0; r <= 4; ++r) {
+      for (int b = iw - r; b <= iw + r; ++b)
+        for (int a = iu - r; a <= iu + r; ++a) {
+          if (std::max(std::abs(a - iu), std::abs(b - iw)) != r || a < -1 || b < -1 || a > cu - 2 || b > cw - 2) continue;
+          const int c = cell(a, b);
+          for (int k = cell_start[c]; k < cell_start[c + 1]; ++k) {
+            const int i = cell_item[k];
+            const Vec3 A = pts[i], B = pts[next[i]], e = B - A;
+            const double l2 = e.squaredNorm();
+            const double t = l2 > 0 ? std::clamp((x - A).dot(e) / l2, 0.0, 1.0) : 0.0;
+            best = std::min(best, (A + t * e - x).norm());
+          }
+        }
+      if (best <= r * h) return best;
+    }
+    return std::min(best, 4 * h);
+  }
+  // The contour segments in the cells that the box [lo, hi] (projected) touches, sorted.
+  std::vector<int> segments_near(P2 lo, P2 hi) const {
+    std::vector<int> out;
+    for (int b = col_w(lo.y); b <= col_w(hi.y); ++b)
+      for (int a = col_u(lo.x); a <= col_u(hi.x); ++a) {
+        const int c = cell(a, b);
+        out.insert(out.end(), cell_item.begin() + cell_start[c], cell_item.begin() + cell_start[c + 1]);
+      }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+};
+
+PlaneData plane_data(const Section<3>& sec, const Grid<3>& g) {
+  PlaneData P;
+  const Hyperplane<3> H = sec.hyperplane();
+  P.n = H.normal();
+  P.d = H.offset();
+  P.n.cwiseAbs().maxCoeff(&P.ax);
+  P.u = (P.ax + 1) % 3;
+  P.w = (P.ax + 2) % 3;
+  P.h = g.spacing;
+  P.ou = g.origin[P.u];
+  P.ow = g.origin[P.w];
+  P.cu = g.size[P.u] + 1;
+  P.cw = g.size[P.w] + 1;
+  const auto inward = inward_edge_normals(sec.contours, P.n);
+  for (std::size_t c = 0; c < sec.contours.size(); ++c) {
+    const Points<3>& C = sec.contours[c];
+    const int first = int(P.pts.size()), m = int(C.rows());
+    if (m < 3) continue;
+    for (int i = 0; i < m; ++i) {
+      P.pts.push_back(C.row(i).transpose());
+      P.inward.push_back(inward[c][std::size_t(i)]);
+      P.next.push_back(first + (i + 1) % m);
+    }
+  }
+  for (const Vec3& x : P.pts) P.q.push_back(P.project(x));
+  // Buckets: every cell (and row) that a segment's box, padded, touches.
+  const double pad = 1e-7 * P.h;
+  std::vector<std::pair<int, int>> cells, rows;
+  for (int i = 0; i < int(P.pts.size()); ++i) {
+    const P2 a = P.q[i], b = P.q[P.next[i]];
+    const int u0 = P.col_u(std::min(a.x, b.x) - pad), u1 = P.col_u(std::max(a.x, b.x) + pad);
+    const int w0 = P.col_w(std::min(a.y, b.y) - pad), w1 = P.col_w(std::max(a.y, b.y) + pad);
+    for (int w = w0; w <= w1; ++w) {
+      rows.push_back({w + 1, i});
+      for (int u = u0; u <= u1; ++u) cells.push_back({P.cell(u, w), i});
+    }
+  }
+  auto csr = [](std::vector<std::pair<int, int>>& items, int n, std::vector<int>& start, std::vector<int>& item) {
+    std::sort(items.begin(), items.end());
+    start.assign(std::size_t(n) + 1, 0);
+    for (const auto& [c, i] : items) ++start[std::size_t(c) + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    item.resize(items.size());
+    for (std::size_t k = 0; k < items.size(); ++k) item[k] = items[k].second;
+  };
+  csr(cells, P.cu * P.cw, P.cell_start, P.cell_item);
+  csr(rows, P.cw, P.row_start, P.row_item);
+  return P;
+}
+
+// A vertex of a piece: the three planes it was made from, sorted. Grid planes (axis a, index
+// i from -1) are a * stride + i + 1; cutting plane p is 3 * stride + p.
+using VKey = std::array<int, 3>;
+
+struct VertexInfo {
+  Vec3 x;
+  std::vector<int> on;   // the cutting planes it lies on, ascending
+  double f = 0.0;        // its value: a sample, or the in-plane signed distance on on[0]
+  bool in = false;       // f >= 0
+  bool grid = false;     // a plain grid sample (on no plane)
+  int ijk[3] = {0, 0, 0};
+};
+
+struct Face {
+  int support = 0;
+  int plane = -1;            // the cutting plane it lies on, or -1
+  Vec3 normal;               // outward
+  std::vector<VKey> v;       // counter-clockwise seen from outside
+};
+using Piece = std::vector<Face>;
+
+struct Crossing {
+  Id id = 0;
+  Vec3 x;
+  double t = 0.0;    // along the edge, from its first vertex
+  int seg = -1;      // the contour segment (of the face's plane) it lies on, if any
+  double sp = 0.0;   // along that segment
+};
+
+struct KeyHash {
+  std::size_t operator()(const std::array<std::int64_t, 9>& k) const {
+    std::size_t h = 1469598103934665603ull;
+    for (std::int64_t v : k) h = (h ^ std::size_t(v)) * 1099511628211ull;
+    return h;
+  }
+};
+
+class Extractor {
+ public:
+  Extractor(const Sections<3>& S, const Grid<3>& grid) : g(grid) {
+    stride = std::max({g.size[0], g.size[1], g.size[2]}) + 3;
+    for (const auto& sec : S.sections) planes.push_back(plane_data(sec, g));
+    tol = 1e-9 * g.spacing;
+  }
+
+  void run(CubePatch& patch, ConformingStats& stats) {
+    // Every cube that a plane touches (within tol), with its planes.
+    std::vector<std::pair<Id, int>> listed;
+    for (int p = 0; p < int(planes.size()); ++p) list_cubes(p, listed);
+    std::sort(listed.begin(), listed.end());
+    listed.erase(std::unique(listed.begin(), listed.end()), listed.end());
+    out = &patch;
+    for (std::size_t a = 0; a < listed.size();) {
+      std::size_t b = a;
+      std::vector<int> ps;
+      while (b < listed.size() && listed[b].first == listed[a].first) ps.push_back(listed[b++].second);
+      const Id c = listed[a].first;
+      const int nx = g.size[0] + 1, ny = g.size[1] + 1;
+      const int i = int(c % nx) - 1, j = int((c / nx) % ny) - 1, k = int(c / (Id(nx) * ny)) - 1;
+      if (needs_piece_meshing(i, j, k, ps)) {
+        mesh_cube(i, j, k, ps);
+        patch.cubes.push_back(c);
+        ++stats.cut_cubes;
+      }
+      a = b;
+    }
+  }
+
+ private:
+  const Grid<3>& g;
+  std::vector<PlaneData> planes;
+  int stride = 0;
+  double tol = 0.0;
+  CubePatch* out = nullptr;
+  std::unordered_map<std::array<std::int64_t, 9>, Id, KeyHash> registry;
+  std::vector<char> on_contour;
+
+  // Per cube being meshed.
+  std::vector<int> cube_planes;
+  std::map<VKey, VertexInfo> verts;
+  std::map<std::array<int, 7>, std::vector<Crossing>> edge_cache;
+
+  int grid_support(int axis, int index) const { return axis * stride + index + 1; }
+  int plane_support(int p) const { return 3 * stride + p; }
+  bool is_plane(int s) const { return s >= 3 * stride; }
+
+  double sample(int i, int j, int k) const {
+    if (i < 0 || j < 0 || k < 0 || i >= g.size[0] || j >= g.size[1] || k >= g.size[2]) return -std::numeric_limits<double>::infinity();
+    return g.value(Eigen::Vector3i(i, j, k));
+  }
+  Vec3 grid_point(int i, int j, int k) const { return g.origin + g.spacing * Vec3(i, j, k); }
+
+  void list_cubes(int p, std::vector<std::pair<Id, int>>& listed) const {
+    const PlaneData& P = planes[std::size_t(p)];
+    const double h = g.spacing;
+    for (int iw = -1; iw < g.size[P.w]; ++iw)
+      for (int iu = -1; iu < g.size[P.u]; ++iu) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (int c = 0; c < 4; ++c) {
+          const double xu = g.origin[P.u] + h * (iu + (c & 1)), xw = g.origin[P.w] + h * (iw + (c >> 1));
+          const double xa = -(P.n[P.u] * xu + P.n[P.w] * xw + P.d) / P.n[P.ax];
+          lo = std::min(lo, xa);
+          hi = std::max(hi, xa);
+        }
+        const double m = 2 * tol / std::abs(P.n[P.ax]) + 1e-12 * h;
+        const int k0 = std::max(-1, int(std::floor((lo - m - g.origin[P.ax]) / h)) - 0);
+        const int k1 = std::min(g.size[P.ax] - 1, int(std::floor((hi + m - g.origin[P.ax]) / h)));
+        for (int ia = k0; ia <= k1; ++ia) {
+          int idx[3];
+          idx[P.u] = iu;
+          idx[P.w] = iw;
+          idx[P.ax] = ia;
+          bool above = true, below = true;
+          for (int c = 0; c < 8; ++c) {
+            const double s = P.s(grid_point(idx[0] + (c & 1), idx[1] + ((c >> 1) & 1), idx[2] + (c >> 2)));
+            above = above && s > tol;
+            below = below && s < -tol;
+          }
+          if (!above && !below) listed.push_back({mc_cube_id(g, idx[0], idx[1], idx[2]), p});
+        }
+      }
+  }
+
+  // A cube whose corners are all on one side needs meshing only if a plane through it has a
+  // contour there or the other side there.
+  bool needs_piece_meshing(int i, int j, int k, const std::vector<int>& ps) const {
+    int inside = 0;
+    bool finite = false;
+    for (int c = 0; c < 8; ++c) {
+      const double v = sample(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2));
+      inside += v >= 0.0;
+      finite = finite || std::isfinite(v);
+    }
+    if (inside != 0 && inside != 8) return true;
+    if (!finite) return false;   // settled by the sampling: no zero here
+    for (int p : ps) {
+      const PlaneData& P = planes[std::size_t(p)];
+      const int idx[3] = {i, j, k};
+      const int c = P.cell(idx[P.u], idx[P.w]);
+      if (P.cell_start[c + 1] > P.cell_start[c]) return true;
+      const P2 centre{g.origin[P.u] + g.spacing * (idx[P.u] + 0.5), g.origin[P.w] + g.spacing * (idx[P.w] + 0.5)};
+      if (P.inside(centre) != (inside == 8)) return true;
+    }
+    return false;
+  }
+
+  Id register_vertex(const std::array<std::int64_t, 9>& key, const Vec3& x, bool contour) {
+    auto [it, fresh] = registry.emplace(key, Id(out->vertices.size()));
+    if (fresh && std::getenv("XSR_DEBUG_CONFORMING")) {
+      std::fprintf(stderr, "reg %lld: %.17g %.17g %.17g key", (long long)out->vertices.size(), x[0], x[1], x[2]);
+      for (auto v : key) std::fprintf(stderr, " %lld", (long long)v);
+      std::fprintf(stderr, "\n");
+    }
+    if (fresh) {
+      out->vertices.push_back(x);
+      on_contour.push_back(contour);
+    }
+    return patch_key(it->second);
+  }
+  Id new_vertex(const Vec3& x) {
+    out->vertices.push_back(x);
+    on_contour.push_back(0);
+    return patch_key(Id(out->vertices.size()) - 1);
+  }
+
+  Vec3 position(const VKey& k) const {
+    int ga[3], gi[3], pl[3], ng = 0, np = 0;
+    for (int s : k) {
+      if (is_plane(s)) {
+        pl[np++] = s - 3 * stride;
+      } else {
+        ga[ng] = s / stride;
+        gi[ng++] = s % stride - 1;
+      }
+    }
+    Vec3 x = Vec3::Zero();
+    if (ng == 3) return grid_point(gi[0], gi[1], gi[2]);
+    if (ng == 2) {
+      const int c = 3 - ga[0] - ga[1];
+      const PlaneData& P = planes[std::size_t(pl[0])];
+      x[ga[0]] = g.origin[ga[0]] + g.spacing * gi[0];
+      x[ga[1]] = g.origin[ga[1]] + g.spacing * gi[1];
+      x[c] = -(P.n[ga[0]] * x[ga[0]] + P.n[ga[1]] * x[ga[1]] + P.d) / P.n[c];
+      return x;
+    }
+    if (ng == 1) {
+      const int a = ga[0], b = (a + 1) % 3, c = (a + 2) % 3;
+      const double xa = g.origin[a] + g.spacing * gi[0];
+      const PlaneData &P = planes[std::size_t(pl[0])], &Q = planes[std::size_t(pl[1])];
+      const double r1 = -P.d - P.n[a] * xa, r2 = -Q.d - Q.n[a] * xa;
+      const double det = P.n[b] * Q.n[c] - P.n[c] * Q.n[b];
+      if (det == 0.0) throw Unfit("two planes meet a grid plane in no point");
+      x[a] = xa;
+      x[b] = (r1 * Q.n[c] - P.n[c] * r2) / det;
+      x[c] = (P.n[b] * r2 - r1 * Q.n[b]) / det;
+      return x;
+    }
+    Eigen::Matrix3d A;
+    Vec3 r;
+    for (int t = 0; t < 3; ++t) {
+      A.row(t) = planes[std::size_t(pl[t])].n.transpose();
+      r[t] = -planes[std::size_t(pl[t])].d;
+    }
+    const double det = A.determinant();
+    if (det == 0.0) throw Unfit("three planes meet in no point");
+    return A.inverse() * r;
+  }
+
+  const VertexInfo& vertex(const VKey& k) {
+    auto it = verts.find(k);
+    if (it != verts.end()) return it->second;
+    VertexInfo v;
+    v.x = position(k);
+    for (int s : k)
+      if (is_plane(s)) v.on.push_back(s - 3 * stride);
+    for (int p : cube_planes)
+      if (std::find(v.on.begin(), v.on.end(), p) == v.on.end() && std::abs(planes[std::size_t(p)].s(v.x)) <= tol) v.on.push_back(p);
+    std::sort(v.on.begin(), v.on.end());
+    if (!v.on.empty()) {
+      const PlaneData& P = planes[std::size_t(v.on[0])];
+      v.in = P.inside(P.project(v.x));
+      const double dist = std::max(P.distance(v.x), 1e-9 * g.spacing);
+      v.f = v.in ? dist : -dist;
+    } else {
+      if (is_plane(k[2])) throw Unfit("a vertex made from a plane lies on none");
+      v.grid = true;
+      for (int a = 0; a < 3; ++a) v.ijk[a] = k[a] % stride - 1;
+      v.f = sample(v.ijk[0], v.ijk[1], v.ijk[2]);
+      v.in = v.f >= 0.0;
+    }
+    return verts.emplace(k, v).first->second;
+  }
+
+  int plane_sign(const VKey& k, int p) {
+    if (std::find(k.begin(), k.end(), plane_support(p)) != k.end()) return 0;
+    const double s = planes[std::size_t(p)].s(vertex(k).x);
+    return std::abs(s) <= tol ? 0 : (s > 0 ? 1 : -1);
+  }
+
+  // The vertex where the edge a-b meets plane p: named by the two planes both ends lie on.
+  VKey cut_vertex(const VKey& a, const VKey& b, int p) const {
+    int common[3], n = 0;
+    for (int s : a)
+      if (std::find(b.begin(), b.end(), s) != b.end()) common[n++] = s;
+    if (n < 2) throw Unfit("an edge whose ends share fewer than two planes");
+    VKey k{common[0], common[1], plane_support(p)};
+    std::sort(k.begin(), k.end());
+    return k;
+  }
+
+  // Splits the piece by plane p into its parts s >= 0 and s <= 0, each with its face on p.
+  void clip(const Piece& piece, int p, std::vector<Piece>& result) {
+    std::map<VKey, int> sign;
+    bool pos = false, neg = false;
+    for (const Face& f : piece)
+      for (const VKey& k : f.v) {
+        auto [it, fresh] = sign.emplace(k, 0);
+        if (fresh) it->second = plane_sign(k, p);
+        pos = pos || it->second > 0;
+        neg = neg || it->second < 0;
+      }
+    if (!pos || !neg) {
+      Piece same = piece;
+      for (Face& f : same) {
+        bool all_on = true;
+        for (const VKey& k : f.v) all_on = all_on && sign[k] == 0;
+        if (all_on) f.plane = p;
+      }
+      if (pos || neg) result.push_back(same);
+      return;
+    }
+    Piece plus, minus;
+    std::vector<VKey> cap;
+    for (const Face& f : piece) {
+      Face P{f.support, f.plane, f.normal, {}}, M{f.support, f.plane, f.normal, {}};
+      bool fp = false, fm = false;
+      const std::size_t m = f.v.size();
+      for (std::size_t i = 0; i < m; ++i) {
+        const VKey &a = f.v[i], &b = f.v[(i + 1) % m];
+        const int sa = sign[a], sb = sign[b];
+        fp = fp || sa > 0;
+        fm = fm || sa < 0;
+        if (sa >= 0) P.v.push_back(a);
+        if (sa <= 0) M.v.push_back(a);
+        if (sa == 0) cap.push_back(a);
+        if (sa * sb < 0) {
+          const VKey c = cut_vertex(a, b, p);
+          P.v.push_back(c);
+          M.v.push_back(c);
+          cap.push_back(c);
+        }
+      }
+      if (fp && P.v.size() >= 3) plus.push_back(P);
+      if (fm && M.v.size() >= 3) minus.push_back(M);
+    }
+    std::sort(cap.begin(), cap.end());
+    cap.erase(std::unique(cap.begin(), cap.end()), cap.end());
+    if (cap.size() >= 3) {
+      const PlaneData& P = planes[std::size_t(p)];
+      Vec3 e1, e2, c = Vec3::Zero();
+      plane_frame(P.n, e1, e2);
+      for (const VKey& k : cap) c += vertex(k).x;
+      c /= double(cap.size());
+      std::vector<std::pair<double, VKey>> by_angle;
+      for (const VKey& k : cap) {
+        const Vec3 r = vertex(k).x - c;
+        by_angle.push_back({std::atan2(r.dot(e2), r.dot(e1)), k});
+      }
+      std::sort(by_angle.begin(), by_angle.end());
+      Face up{plane_support(p), p, P.n, {}};
+      for (const auto& [angle, k] : by_angle) up.v.push_back(k);   // counter-clockwise about +n
+      Face down{plane_support(p), p, -P.n, std::vector<VKey>(up.v.rbegin(), up.v.rend())};
+      minus.push_back(up);    // the part s <= 0 lies below: its outward normal is +n
+      plus.push_back(down);
+    }
+    result.push_back(plus);
+    result.push_back(minus);
+  }
+
+  // The crossings of plane p's contours with the edge lo -> hi (on p), named only if `name`.
+  std::vector<Crossing> contour_crossings(const VKey& lo, const VKey& hi, int p, bool name) {
+    const PlaneData& P = planes[std::size_t(p)];
+    const Vec3 xl = vertex(lo).x, xh = vertex(hi).x;
+    const P2 a = P.project(xl), b = P.project(xh);
+    std::vector<Crossing> out_;
+    for (int s : P.segments_near({std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)})) {
+      const P2 c = P.q[std::size_t(s)], d = P.q[std::size_t(P.next[std::size_t(s)])];
+      if (!crosses(c, d, a, b)) continue;
+      const double ex = b.x - a.x, ey = b.y - a.y, gx = d.x - c.x, gy = d.y - c.y;
+      const double den = ex * gy - ey * gx;
+      const double acx = c.x - a.x, acy = c.y - a.y;
+      Crossing x;
+      x.t = den != 0 ? std::clamp((acx * gy - acy * gx) / den, 0.0, 1.0) : 0.5;
+      x.sp = den != 0 ? std::clamp((acx * ey - acy * ex) / den, 0.0, 1.0) : 0.5;
+      x.seg = s;
+      const Vec3 A = P.pts[std::size_t(s)], B = P.pts[std::size_t(P.next[std::size_t(s)])];
+      x.x = A + x.sp * (B - A);
+      if (name) x.id = register_vertex({1, p, s, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]}, x.x, true);
+      out_.push_back(x);
+    }
+    std::sort(out_.begin(), out_.end(), [](const Crossing& l, const Crossing& r) { return l.t != r.t ? l.t < r.t : l.seg < r.seg; });
+    return out_;
+  }
+
+  // The zero set on edge a -> b of a face (on cutting plane face_plane, or -1), ordered from a.
+  // On a face of plane p the crossings carry p's contour segments.
+  std::vector<Crossing> edge_zero(const VKey& a, const VKey& b, int face_plane) {
+    const bool forward = a < b;
+    const VKey &lo = forward ? a : b, &hi = forward ? b : a;
+    const std::array<int, 7> key{lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], face_plane};
+    auto it = edge_cache.find(key);
+    if (it == edge_cache.end()) {
+      const VertexInfo L = vertex(lo), H = vertex(hi);
+      std::vector<int> common;
+      std::set_intersection(L.on.begin(), L.on.end(), H.on.begin(), H.on.end(), std::back_inserter(common));
+      std::vector<Crossing> c;
+      if (common.empty()) {
+        if (L.in != H.in) {
+          Crossing x;
+          x.t = crossing_parameter(L.f, H.f, 0.0);
+          if (L.grid && H.grid) {
+            int axis = 0;
+            while (axis < 3 && L.ijk[axis] == H.ijk[axis]) ++axis;
+            if (axis == 3 || H.ijk[axis] != L.ijk[axis] + 1) throw Unfit("a grid edge between samples that are not neighbours");
+            x.id = mc_edge_key(g, L.ijk[0], L.ijk[1], L.ijk[2], axis);
+            x.x = grid_point(L.ijk[0], L.ijk[1], L.ijk[2]);
+            x.x[axis] += g.spacing * x.t;
+          } else {
+            x.x = L.x + x.t * (H.x - L.x);
+            x.id = register_vertex({2, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], 0, 0}, x.x, false);
+          }
+          c.push_back(x);
+        }
+      } else {
+        c = contour_crossings(lo, hi, common[0], true);
+        if (int(c.size() % 2) != int(L.in != H.in))
+          throw Unfit("the contours of section " + std::to_string(common[0]) + " and the sides of their ends disagree on an edge");
+        if (face_plane >= 0 && face_plane != common[0]) {
+          const std::vector<Crossing> own = contour_crossings(lo, hi, face_plane, false);
+          if (own.size() != c.size())
+            throw Unfit("sections " + std::to_string(common[0]) + " and " + std::to_string(face_plane) +
+                        " cross their common line at different points");
+          for (std::size_t k = 0; k < c.size(); ++k) {
+            c[k].seg = own[k].seg;
+            c[k].sp = own[k].sp;
+          }
+        }
+      }
+      it = edge_cache.emplace(key, c).first;
+    }
+    std::vector<Crossing> c = it->second;
+    if (!forward) {
+      std::reverse(c.begin(), c.end());
+      for (Crossing& x : c) x.t = 1.0 - x.t;
+    }
+    return c;
+  }
+
+  Vec3 id_position(Id id) const {
+    if (id >= patch_key(0)) return out->vertices[std::size_t(id - patch_key(0))];
+    // A grid-edge key: recompute as marching cubes does.
+    const int axis = int(id % 3);
+    Id r = id / 3;
+    const int px = g.size[0] + 2, py = g.size[1] + 2;
+    int a[3];
+    a[0] = int(r % px) - 1;
+    r /= px;
+    a[1] = int(r % py) - 1;
+    a[2] = int(r / py) - 1;
+    int b[3] = {a[0], a[1], a[2]};
+    ++b[axis];
+    const double t = crossing_parameter(sample(a[0], a[1], a[2]), sample(b[0], b[1], b[2]), 0.0);
+    Vec3 x = grid_point(a[0], a[1], a[2]);
+    x[axis] += g.spacing * t;
+    return x;
+  }
+
+  Vec3 face_centre(const Face& f) {
+    std::vector<VKey> sorted = f.v;
+    std::sort(sorted.begin(), sorted.end());
+    Vec3 c = Vec3::Zero();
+    for (const VKey& k : sorted) c += vertex(k).x;
+    return c / double(sorted.size());
+  }
+
+  // A chord between two crossings on one edge would lie along that edge (on a plane, outside
+  // its contours): it bends through a point inside the face instead.
+  Id bend(Id a, Id b, const Face& f) {
+    const Id lo = std::min(a, b), hi = std::max(a, b);
+    const Vec3 xa = id_position(lo), xb = id_position(hi), mid = 0.5 * (xa + xb), c = face_centre(f);
+    const double to_centre = (c - mid).norm();
+    const double lambda = to_centre > 0 ? std::min(0.25, 0.5 * (xb - xa).norm() / to_centre) : 0.0;
+    return register_vertex({3, lo, hi, 0, 0, 0, 0, 0, 0}, mid + lambda * (c - mid), false);
+  }
+
+  using Polyline = std::vector<Id>;   // from one crossing to another, or closed (front == back)
+
+  // The zero set of a face of no cutting plane: its crossings paired along the boundary.
+  void face_zero_set(const Face& f, std::vector<Polyline>& segments) {
+    struct Event {
+      Crossing c;
+      int edge;
+      bool in_after;
+    };
+    std::vector<Event> L;
+    const std::size_t m = f.v.size();
+    bool status = vertex(f.v[0]).in;
+    bool all_grid = m == 4;
+    for (std::size_t i = 0; i < m; ++i) {
+      all_grid = all_grid && vertex(f.v[i]).grid;
+      for (const Crossing& c : edge_zero(f.v[i], f.v[(i + 1) % m], -1)) {
+        status = !status;
+        L.push_back({c, int(i), status});
+      }
+      if (status != vertex(f.v[(i + 1) % m]).in) throw Unfit("a face's crossings do not match its corners");
+    }
+    if (L.empty()) return;
+    bool join = false;
+    if (all_grid && L.size() == 4) {
+      // Marching cubes' rule for an ambiguous square, with its corner order and sum.
+      const int a = f.support / stride, au = (a + 1) % 3, aw = (a + 2) % 3;
+      int lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX};
+      for (const VKey& k : f.v)
+        for (int t = 0; t < 3; ++t) lo[t] = std::min(lo[t], vertex(k).ijk[t]);
+      const int cu[4] = {0, 1, 1, 0}, cw[4] = {0, 0, 1, 1};
+      double v[4];
+      for (int k = 0; k < 4; ++k) {
+        int s[3] = {lo[0], lo[1], lo[2]};
+        s[au] += cu[k];
+        s[aw] += cw[k];
+        v[k] = sample(s[0], s[1], s[2]);
+      }
+      join = ((v[0] + v[1]) + (v[2] + v[3])) * 0.25 >= 0.0;
+    }
+    const std::size_t n = L.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Event &e = L[k], &e1 = L[(k + 1) % n];
+      if (join ? e.in_after : !e.in_after) continue;
+      const Event &from = join ? e1 : e, &to = join ? e : e1;
+      Polyline s{from.c.id};
+      if (from.edge == to.edge) s.push_back(bend(from.c.id, to.c.id, f));
+      s.push_back(to.c.id);
+      segments.push_back(s);
+    }
+  }
+
+  // The zero set of a face on plane p: p's contours clipped to the face, inside on the right
+  // seen from outside.
+  void cap_zero_set(const Face& f, std::vector<Polyline>& segments) {
+    const int p = f.plane;
+    const PlaneData& P = planes[std::size_t(p)];
+    const std::size_t m = f.v.size();
+    std::vector<P2> poly(m);
+    P2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+    for (std::size_t i = 0; i < m; ++i) {
+      poly[i] = P.project(vertex(f.v[i]).x);
+      lo = {std::min(lo.x, poly[i].x), std::min(lo.y, poly[i].y)};
+      hi = {std::max(hi.x, poly[i].x), std::max(hi.y, poly[i].y)};
+    }
+    auto inside_face = [&](int point) {
+      int side = 0;
+      for (std::size_t i = 0; i < m; ++i) {
+        const P2 a = poly[i], b = poly[(i + 1) % m];
+        if (a.x == b.x && a.y == b.y) continue;
+        const int s = side_of_line(a, b, P.q[std::size_t(point)]);
+        if (side == 0) side = s;
+        if (s != side) return false;
+      }
+      return side != 0;
+    };
+    // Per contour segment its crossings with the face's edges.
+    std::map<int, std::vector<Crossing>> on_segment;
+    for (std::size_t i = 0; i < m; ++i)
+      for (const Crossing& c : edge_zero(f.v[i], f.v[(i + 1) % m], p)) on_segment[c.seg].push_back(c);
+    struct Run {
+      int seg;
+      Id from, to;   // -1: the segment's start / end point
+      bool used = false;
+    };
+    std::vector<Run> runs;
+    std::map<int, std::size_t> starting;   // segment -> its run from its start point
+    for (int s : P.segments_near(lo, hi)) {
+      std::vector<Crossing>& cs = on_segment[s];
+      std::sort(cs.begin(), cs.end(), [](const Crossing& a, const Crossing& b) { return a.sp < b.sp; });
+      bool in = inside_face(s);
+      Id from = -1;
+      for (const Crossing& c : cs) {
+        if (in) {
+          if (from == -1) starting[s] = runs.size();
+          runs.push_back({s, from, c.id});
+        } else {
+          from = c.id;
+        }
+        in = !in;
+      }
+      if (in) {
+        if (from == -1) starting[s] = runs.size();
+        runs.push_back({s, from, -1});
+      }
+      if (in != inside_face(P.next[std::size_t(s)])) throw Unfit("a contour's crossings with a face do not match its points");
+    }
+    auto cvert = [&](int point) { return register_vertex({4, p, point, 0, 0, 0, 0, 0, 0}, P.pts[std::size_t(point)], true); };
+    auto orient_and_push = [&](Polyline line, int first_seg) {
+      const Vec3 d = P.pts[std::size_t(P.next[std::size_t(first_seg)])] - P.pts[std::size_t(first_seg)];
+      if (P.inward[std::size_t(first_seg)].dot(d.cross(f.normal)) < 0) std::reverse(line.begin(), line.end());
+      segments.push_back(line);
+    };
+    auto follow = [&](std::size_t r, Polyline& line, bool closed) {
+      while (true) {
+        runs[r].used = true;
+        if (runs[r].to != -1) {
+          line.push_back(runs[r].to);
+          return;
+        }
+        const int nxt = P.next[std::size_t(runs[r].seg)];
+        auto it = starting.find(nxt);
+        if (it == starting.end()) throw Unfit("a contour leaves a face where it does not cross it");
+        if (runs[it->second].used) {   // back to the start: a closed contour inside the face
+          if (!closed) throw Unfit("a contour inside a face runs into itself");
+          line.push_back(line.front());
+          return;
+        }
+        line.push_back(cvert(nxt));
+        r = it->second;
+      }
+    };
+    for (std::size_t r = 0; r < runs.size(); ++r)
+      if (runs[r].from != -1) {
+        Polyline line{runs[r].from};
+        follow(r, line, false);
+        orient_and_push(line, runs[r].seg);
+      }
+    for (std::size_t r = 0; r < runs.size(); ++r)
+      if (!runs[r].used) {
+        Polyline line{cvert(runs[r].seg)};
+        follow(r, line, true);
+        if (line.front() != line.back()) throw Unfit("an open contour inside a face");
+        orient_and_push(line, runs[r].seg);
+      }
+  }
+
+  void mesh_cube(int i, int j, int k, const std::vector<int>& ps) {
+    cube_planes = ps;
+    verts.clear();
+    edge_cache.clear();
+    Piece box;
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) {
+        const int u = (a + 1) % 3, w = (a + 2) % 3;
+        const int cu[4] = {0, 1, 1, 0}, cw[4] = {0, 0, 1, 1};
+        Face f;
+        const int lower[3] = {i, j, k};
+        f.support = grid_support(a, lower[a] + side);
+        f.normal = Vec3::Unit(a) * (side ? 1.0 : -1.0);
+        for (int c = 0; c < 4; ++c) {
+          int idx[3] = {i, j, k};
+          idx[a] += side;
+          idx[u] += cu[c];
+          idx[w] += cw[c];
+          f.v.push_back({grid_support(0, idx[0]), grid_support(1, idx[1]), grid_support(2, idx[2])});
+        }
+        if (!side) std::reverse(f.v.begin(), f.v.end());
+        box.push_back(f);
+      }
+    std::vector<Piece> pieces{box};
+    for (int p : ps) {
+      std::vector<Piece> next;
+      for (const Piece& piece : pieces) clip(piece, p, next);
+      pieces.swap(next);
+    }
+    for (const Piece& piece : pieces) mesh_piece(piece);
+  }
+
+  void mesh_piece(const Piece& piece) {
+    std::vector<Polyline> segments;
+    for (const Face& f : piece) {
+      if (f.plane >= 0) cap_zero_set(f, segments);
+      else face_zero_set(f, segments);
+    }
+    if (segments.empty()) return;
+    Vec3 centre = Vec3::Zero();
+    int count = 0;
+    for (const Face& f : piece)
+      for (const VKey& k : f.v) {
+        centre += vertex(k).x;
+        ++count;
+      }
+    centre /= double(count);
+    std::map<Id, std::size_t> from;
+    std::vector<std::vector<Id>> loops;
+    for (std::size_t s = 0; s < segments.size(); ++s) {
+      const Polyline& l = segments[s];
+      if (l.front() == l.back()) {
+        loops.push_back(Polyline(l.begin(), l.end() - 1));
+        continue;
+      }
+      if (!from.emplace(l.front(), s).second) throw Unfit("two zero-set pieces leave one crossing");
+    }
+    std::vector<char> used(segments.size(), 0);
+    for (std::size_t s = 0; s < segments.size(); ++s) {
+      if (used[s] || segments[s].front() == segments[s].back()) continue;
+      std::vector<Id> loop;
+      std::size_t c = s;
+      while (!used[c]) {
+        used[c] = 1;
+        loop.insert(loop.end(), segments[c].begin(), segments[c].end() - 1);
+        auto it = from.find(segments[c].back());
+        if (it == from.end()) throw Unfit("a zero-set loop in a piece does not close");
+        c = it->second;
+      }
+      if (c != s) throw Unfit("zero-set pieces in a piece meet wrongly");
+      loops.push_back(loop);
+    }
+    for (const auto& loop : loops) {
+      if (loop.size() < 2) throw Unfit("a degenerate zero-set loop");
+      Vec3 mean = Vec3::Zero();
+      for (Id v : loop) mean += id_position(v);
+      mean /= double(loop.size());
+      const Id apex = new_vertex(0.9 * mean + 0.1 * centre);
+      for (std::size_t a = 0; a < loop.size(); ++a) out->triangles.push_back({apex, loop[a], loop[(a + 1) % loop.size()]});
+    }
+  }
+
+ public:
+  const std::vector<char>& contour_flags() const { return on_contour; }
+};
+
+// Closed and consistently oriented: every directed edge once, and its reverse once.
+bool closed_oriented(const TriangleMesh& m) {
+  std::vector<std::pair<int, int>> e;
+  e.reserve(std::size_t(m.F.rows()) * 3);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) e.push_back({m.F(f, c), m.F(f, (c + 1) % 3)});
+  std::sort(e.begin(), e.end());
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    if (k + 1 < e.size() && e[k + 1] == e[k]) return false;
+    if (!std::binary_search(e.begin(), e.end(), std::make_pair(e[k].second, e[k].first))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, bool keep_unsupported, const WarningCallback& warn,
+                                     ConformingStats* stats) {
+  ConformingStats local;
+  ConformingStats& st = stats ? *stats : local;
+  CubePatch patch;
+  std::vector<char> contour;
+  try {
+    Extractor E(S, g);
+    E.run(patch, st);
+    contour = E.contour_flags();
+  } catch (const Unfit& e) {
+    st.fell_back = true;
+    if (warn) warn(std::string("the surface cannot hold the contours exactly (") + e.what() + "); it was extracted by marching cubes instead");
+    return marching_cubes(g);
+  }
+  TriangleMesh m = marching_cubes(g, 0.0, patch);
+  if (std::getenv("XSR_DEBUG_CONFORMING"))
+    std::fprintf(stderr, "conforming: %lld cut cubes, %zu patch triangles, %zu patch vertices, mesh %lld faces\n", (long long)st.cut_cubes,
+                 patch.triangles.size(), patch.vertices.size(), (long long)m.F.rows());
+  if (!closed_oriented(m)) {
+    st.fell_back = true;
+    if (warn) warn("the surface that holds the contours exactly came out open; it was extracted by marching cubes instead");
+    return marching_cubes(g);
+  }
+  // Components through no contour: the data do not support them.
+  const Eigen::Index first_patch = m.V.rows() - Eigen::Index(patch.vertices.size());
+  std::vector<int> parent(std::size_t(m.V.rows()));
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> root = [&](int v) {
+    while (parent[std::size_t(v)] != v) v = parent[std::size_t(v)] = parent[std::size_t(parent[std::size_t(v)])];
+    return v;
+  };
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int c = 1; c < 3; ++c) parent[std::size_t(root(m.F(f, 0)))] = root(m.F(f, c));
+  std::vector<char> supported(parent.size(), 0), is_root(parent.size(), 0);
+  for (std::size_t v = 0; v < contour.size(); ++v)
+    if (contour[v]) supported[std::size_t(root(int(first_patch + Eigen::Index(v))))] = 1;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) is_root[std::size_t(root(m.F(f, 0)))] = 1;
+  for (std::size_t v = 0; v < parent.size(); ++v)
+    if (is_root[v] && !supported[v]) ++st.unsupported;
+  if (st.unsupported == 0 || keep_unsupported) return m;
+  if (warn)
+    warn(std::to_string(st.unsupported) + " component(s) of the surface pass through no contour, so no section supports them: dropped "
+         "(keep_unsupported keeps them)");
+  std::vector<int> remap(parent.size(), -1);
+  TriangleMesh r;
+  std::vector<Eigen::Index> faces;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    if (supported[std::size_t(root(m.F(f, 0)))]) faces.push_back(f);
+  int nv = 0;
+  for (Eigen::Index f : faces)
+    for (int c = 0; c < 3; ++c)
+      if (remap[std::size_t(m.F(f, c))] < 0) remap[std::size_t(m.F(f, c))] = nv++;
+  r.V.resize(nv, 3);
+  r.N.resize(nv, 3);
+  r.F.resize(Eigen::Index(faces.size()), 3);
+  for (std::size_t v = 0; v < remap.size(); ++v)
+    if (remap[v] >= 0) {
+      r.V.row(remap[v]) = m.V.row(Eigen::Index(v));
+      r.N.row(remap[v]) = m.N.row(Eigen::Index(v));
+    }
+  for (std::size_t a = 0; a < faces.size(); ++a)
+    for (int c = 0; c < 3; ++c) r.F(Eigen::Index(a), c) = remap[std::size_t(m.F(faces[a], c))];
+  return r;
+}
+
+}  // namespace xsr
