@@ -141,6 +141,11 @@ PlaneContact plane_contact(const TriangleMesh& m, const Sections<3>& S, double e
   std::set<std::pair<int, int>> edges;
   for (int f = 0; f < m.F.rows(); ++f)
     for (int j = 0; j < 3; ++j) edges.insert(std::minmax(m.F(f, j), m.F(f, (j + 1) % 3)));
+  std::map<int, std::vector<int>> neighbours;
+  for (const auto& [a, b] : edges) {
+    neighbours[a].push_back(b);
+    neighbours[b].push_back(a);
+  }
   for (const auto& sec : S.sections) {
     const Hyperplane<3> H = sec.hyperplane();
     std::vector<double> s(std::size_t(m.V.rows()));
@@ -179,16 +184,25 @@ PlaneContact plane_contact(const TriangleMesh& m, const Sections<3>& S, double e
           found_a = found_a || (m.V.row(v).transpose() - a).norm() <= eps;
         }
         c.missing_points += !found_a;
+        // Covered: the vertices at a and at b are joined by output edges between vertices on the
+        // segment (nearly coincident vertices may come in any order along it).
         std::sort(along.begin(), along.end());
         bool covered = along.size() >= 2;
-        for (std::size_t k = 0; k + 1 < along.size(); ++k)
-          covered = covered && (along[k].second == along[k + 1].second || edges.count(std::minmax(along[k].second, along[k + 1].second)));
-        c.uncovered_segments += !covered;
-        if (!covered && std::getenv("DEBUG_COVER")) {
-          std::printf("segment %d of %d: |ab| %g, %zu along:", i, int(C.rows()), (b - a).norm(), along.size());
-          for (auto& [t, v] : along) std::printf(" (%g, %d)", t, v);
-          std::printf("\n");
+        if (covered) {
+          std::set<int> on_segment, reached{along.front().second};
+          for (const auto& [t, v] : along) on_segment.insert(v);
+          std::vector<int> todo{along.front().second};
+          while (!todo.empty()) {
+            const int v = todo.back();
+            todo.pop_back();
+            for (int w : neighbours[v])
+              if (on_segment.count(w) && reached.insert(w).second) todo.push_back(w);
+          }
+          covered = false;
+          for (const auto& [t, v] : along) covered = covered || (t >= along.back().first - 1e-6 && reached.count(v));
         }
+        c.uncovered_segments += !covered;
+
       }
   }
   return c;
@@ -217,7 +231,7 @@ TriangleMesh check_conforming_3(const Sections<3>& S, int resolution, bool check
   return m;
 }
 
-Sections<3> sphere_slices(const std::vector<Section<3>>& planes) { return slice_mesh(test::icosphere(4), planes); }
+Sections<3> sphere_slices(const std::vector<Section<3>>& planes, double r = 1.0) { return slice_mesh(test::icosphere(4, r), planes); }
 
 Section<3> plane(const Vec<3>& o, const Vec<3>& n) {
   Section<3> s;
@@ -257,8 +271,16 @@ TEST_CASE("conforming_extraction_3: three and four planes through one grid cube,
     }
   }
   SUBCASE("axis planes through rows of grid points") {
+    // Spacing 0.1 at resolution 23: z = 0 and x = 0.3 are grid planes. (Radius 0.93: no contour
+    // point on a grid line.)
+    Sections<3> S = sphere_slices({plane({0, 0, 0}, {0, 0, 1}), plane({0.3, 0, 0}, {1, 0, 0}), plane({0, -0.2, 0}, {0, 1, 0.3})}, 0.93);
+    S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));
+    check_conforming_3(S, 23);
+  }
+  SUBCASE("contour points on grid points and on grid lines") {
+    // Radius 1: the sphere's mesh has points at (+-1, 0, 0), grid points here, on the plane z = 0.
     Sections<3> S = sphere_slices({plane({0, 0, 0}, {0, 0, 1}), plane({0.3, 0, 0}, {1, 0, 0}), plane({0, -0.2, 0}, {0, 1, 0.3})});
-    S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));   // spacing 0.1 at resolution 23: z = 0 and x = 0.3 are grid planes
+    S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));
     check_conforming_3(S, 23);
   }
 }

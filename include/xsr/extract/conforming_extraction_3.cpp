@@ -17,8 +17,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -29,6 +27,7 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -140,7 +139,8 @@ struct PlaneData {
   }
 };
 
-PlaneData plane_data(const Section<3>& sec, const Grid<3>& g) {
+PlaneData plane_data(const Sections<3>& S, std::size_t index, const Grid<3>& g) {
+  const Section<3>& sec = S.sections[index];
   PlaneData P;
   const Hyperplane<3> H = sec.hyperplane();
   P.n = H.normal();
@@ -159,7 +159,19 @@ PlaneData plane_data(const Section<3>& sec, const Grid<3>& g) {
     const int first = int(P.pts.size()), m = int(C.rows());
     if (m < 3) continue;
     for (int i = 0; i < m; ++i) {
-      P.pts.push_back(C.row(i).transpose());
+      // A contour point on a grid plane would be a crossing too (two vertices at one place):
+      // it moves 1e-9 spacings along its plane, off the grid plane. (Not on another cutting
+      // plane: there it is where the two sections meet.)
+      Vec3 x = C.row(i).transpose();
+      bool on_other = false;
+      for (std::size_t o = 0; o < S.sections.size(); ++o)
+        on_other = on_other || (o != index && std::abs(S.sections[o].hyperplane().signedDistance(x)) <= 1e-9 * g.spacing);
+      for (int a = 0; a < 3 && !on_other; ++a) {
+        const double r = (x[a] - g.origin[a]) / g.spacing, off = r - std::round(r);
+        const Vec3 t = Vec3::Unit(a) - P.n[a] * P.n;
+        if (std::abs(off) < 1e-9 && t.norm() > 1e-3) x += (off < 0 ? -1.0 : 1.0) * 1e-9 * g.spacing * t / t[a];
+      }
+      P.pts.push_back(x);
       P.inward.push_back(inward[c][std::size_t(i)]);
       P.next.push_back(first + (i + 1) % m);
     }
@@ -217,6 +229,8 @@ struct Crossing {
   double t = 0.0;    // along the edge, from its first vertex
   int seg = -1;      // the contour segment (of the face's plane) it lies on, if any
   double sp = 0.0;   // along that segment
+  double k1 = 0.0, k2 = 0.0;   // how t moves with the contours' shift (e, e^2): orders crossings at one point
+  bool entering = false;       // on a face of the segment's plane: the segment enters the face here
 };
 
 struct KeyHash {
@@ -231,7 +245,7 @@ class Extractor {
  public:
   Extractor(const Sections<3>& S, const Grid<3>& grid) : g(grid) {
     stride = std::max({g.size[0], g.size[1], g.size[2]}) + 3;
-    for (const auto& sec : S.sections) planes.push_back(plane_data(sec, g));
+    for (std::size_t p = 0; p < S.sections.size(); ++p) planes.push_back(plane_data(S, p, g));
     tol = 1e-9 * g.spacing;
   }
 
@@ -266,6 +280,7 @@ class Extractor {
   CubePatch* out = nullptr;
   std::unordered_map<std::array<std::int64_t, 9>, Id, KeyHash> registry;
   std::vector<char> on_contour;
+  std::map<std::tuple<Id, Id, std::vector<VKey>>, Id> bends;
 
   // Per cube being meshed.
   std::vector<int> cube_planes;
@@ -338,11 +353,6 @@ class Extractor {
 
   Id register_vertex(const std::array<std::int64_t, 9>& key, const Vec3& x, bool contour) {
     auto [it, fresh] = registry.emplace(key, Id(out->vertices.size()));
-    if (fresh && std::getenv("XSR_DEBUG_CONFORMING")) {
-      std::fprintf(stderr, "reg %lld: %.17g %.17g %.17g key", (long long)out->vertices.size(), x[0], x[1], x[2]);
-      for (auto v : key) std::fprintf(stderr, " %lld", (long long)v);
-      std::fprintf(stderr, "\n");
-    }
     if (fresh) {
       out->vertices.push_back(x);
       on_contour.push_back(contour);
@@ -525,12 +535,22 @@ class Extractor {
       x.t = den != 0 ? std::clamp((acx * gy - acy * gx) / den, 0.0, 1.0) : 0.5;
       x.sp = den != 0 ? std::clamp((acx * ey - acy * ex) / den, 0.0, 1.0) : 0.5;
       x.seg = s;
+      if (den != 0) {   // t(shift) = t + (shift x g) / (e x g), shift x g = e g.y - e^2 g.x
+        x.k1 = gy / den;
+        x.k2 = -gx / den;
+      }
       const Vec3 A = P.pts[std::size_t(s)], B = P.pts[std::size_t(P.next[std::size_t(s)])];
-      x.x = A + x.sp * (B - A);
+      x.x = x.sp == 1.0 ? B : A + x.sp * (B - A);   // at a contour point: that point exactly
       if (name) x.id = register_vertex({1, p, s, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]}, x.x, true);
       out_.push_back(x);
     }
-    std::sort(out_.begin(), out_.end(), [](const Crossing& l, const Crossing& r) { return l.t != r.t ? l.t < r.t : l.seg < r.seg; });
+    // Crossings at one point (a contour point on the edge) are ordered as the shift orders them.
+    std::sort(out_.begin(), out_.end(), [](const Crossing& l, const Crossing& r) {
+      if (std::abs(l.t - r.t) > 1e-13) return l.t < r.t;
+      if (l.k1 != r.k1) return l.k1 < r.k1;
+      if (l.k2 != r.k2) return l.k2 < r.k2;
+      return l.seg < r.seg;
+    });
     return out_;
   }
 
@@ -622,7 +642,12 @@ class Extractor {
     const Vec3 xa = id_position(lo), xb = id_position(hi), mid = 0.5 * (xa + xb), c = face_centre(f);
     const double to_centre = (c - mid).norm();
     const double lambda = to_centre > 0 ? std::min(0.25, 0.5 * (xb - xa).norm() / to_centre) : 0.0;
-    return register_vertex({3, lo, hi, 0, 0, 0, 0, 0, 0}, mid + lambda * (c - mid), false);
+    // Named by the face too: the two faces beside a plane's edge bend the same pair apart.
+    std::vector<VKey> face = f.v;
+    std::sort(face.begin(), face.end());
+    auto [it, fresh] = bends.emplace(std::make_tuple(lo, hi, face), Id(0));
+    if (fresh) it->second = new_vertex(mid + lambda * (c - mid));
+    return it->second;
   }
 
   using Polyline = std::vector<Id>;   // from one crossing to another, or closed (front == back)
@@ -700,10 +725,17 @@ class Extractor {
       }
       return side != 0;
     };
-    // Per contour segment its crossings with the face's edges.
+    // Per contour segment its crossings with the face's edges: a segment meets a convex face in
+    // one interval, so it enters at most once and then leaves at most once.
+    double area = 0.0;
+    for (std::size_t i = 0; i < m; ++i) area += poly[i].x * poly[(i + 1) % m].y - poly[(i + 1) % m].x * poly[i].y;
+    const int inner = area > 0 ? 1 : -1;
     std::map<int, std::vector<Crossing>> on_segment;
     for (std::size_t i = 0; i < m; ++i)
-      for (const Crossing& c : edge_zero(f.v[i], f.v[(i + 1) % m], p)) on_segment[c.seg].push_back(c);
+      for (Crossing c : edge_zero(f.v[i], f.v[(i + 1) % m], p)) {
+        c.entering = side_of_line(poly[i], poly[(i + 1) % m], P.q[std::size_t(P.next[std::size_t(c.seg)])]) == inner;
+        on_segment[c.seg].push_back(c);
+      }
     struct Run {
       int seg;
       Id from, to;   // -1: the segment's start / end point
@@ -713,8 +745,10 @@ class Extractor {
     std::map<int, std::size_t> starting;   // segment -> its run from its start point
     for (int s : P.segments_near(lo, hi)) {
       std::vector<Crossing>& cs = on_segment[s];
-      std::sort(cs.begin(), cs.end(), [](const Crossing& a, const Crossing& b) { return a.sp < b.sp; });
+      std::sort(cs.begin(), cs.end(), [](const Crossing& a, const Crossing& b) { return a.entering > b.entering; });
       bool in = inside_face(s);
+      const bool fits = cs.size() <= 2 && (cs.empty() || cs[0].entering != in) && (cs.size() < 2 || !cs[1].entering);
+      if (!fits) throw Unfit("a contour segment meets a face in more than one piece");
       Id from = -1;
       for (const Crossing& c : cs) {
         if (in) {
@@ -857,6 +891,63 @@ class Extractor {
   const std::vector<char>& contour_flags() const { return on_contour; }
 };
 
+// A contour point on a grid line or on another plane's line is also a crossing there: two
+// vertices at one place (up to rounding). Each such edge is collapsed where the two vertices'
+// common neighbours are just the two triangles' third vertices (so the mesh stays a manifold);
+// its two triangles go. contour: per vertex, on a contour (the kept vertex inherits it).
+// Faces removed are marked -1.
+void collapse_short_edges(TriangleMesh& m, std::vector<char>& contour, double tol) {
+  const int nv = int(m.V.rows());
+  std::vector<std::vector<int>> faces_of(static_cast<std::size_t>(nv));
+  std::vector<std::pair<int, int>> shorts;
+  for (int f = 0; f < m.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = m.F(f, c), b = m.F(f, (c + 1) % 3);
+      faces_of[std::size_t(a)].push_back(f);
+      if (a < b && (m.V.row(a) - m.V.row(b)).cwiseAbs().maxCoeff() <= tol) shorts.push_back({a, b});
+    }
+  std::vector<char> gone(std::size_t(nv), 0);
+  for (auto [a, b] : shorts) {
+    if (gone[std::size_t(a)] || gone[std::size_t(b)]) continue;
+    std::vector<int> both, na, nb;
+    for (int f : faces_of[std::size_t(a)]) {
+      if (m.F(f, 0) < 0) continue;
+      bool has_b = false;
+      for (int c = 0; c < 3; ++c) {
+        has_b = has_b || m.F(f, c) == b;
+        if (m.F(f, c) != a) na.push_back(m.F(f, c));
+      }
+      if (has_b) both.push_back(f);
+    }
+    for (int f : faces_of[std::size_t(b)])
+      if (m.F(f, 0) >= 0)
+        for (int c = 0; c < 3; ++c)
+          if (m.F(f, c) != b) nb.push_back(m.F(f, c));
+    if (both.size() != 2) continue;
+    std::sort(na.begin(), na.end());
+    na.erase(std::unique(na.begin(), na.end()), na.end());
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    std::vector<int> common, opposite;
+    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+    for (int f : both)
+      for (int c = 0; c < 3; ++c)
+        if (m.F(f, c) != a && m.F(f, c) != b) opposite.push_back(m.F(f, c));
+    std::sort(opposite.begin(), opposite.end());
+    common.erase(std::remove_if(common.begin(), common.end(), [&](int v) { return v == a || v == b; }), common.end());
+    if (common != opposite || opposite.size() != 2 || opposite[0] == opposite[1]) continue;
+    for (int f : both) m.F.row(f).setConstant(-1);
+    for (int f : faces_of[std::size_t(b)]) {
+      if (m.F(f, 0) < 0) continue;
+      for (int c = 0; c < 3; ++c)
+        if (m.F(f, c) == b) m.F(f, c) = a;
+      faces_of[std::size_t(a)].push_back(f);
+    }
+    if (contour[std::size_t(b)]) contour[std::size_t(a)] = 1;
+    gone[std::size_t(b)] = 1;
+  }
+}
+
 // Closed and consistently oriented: every directed edge once, and its reverse once.
 bool closed_oriented(const TriangleMesh& m) {
   std::vector<std::pair<int, int>> e;
@@ -889,16 +980,23 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
     return marching_cubes(g);
   }
   TriangleMesh m = marching_cubes(g, 0.0, patch);
-  if (std::getenv("XSR_DEBUG_CONFORMING"))
-    std::fprintf(stderr, "conforming: %lld cut cubes, %zu patch triangles, %zu patch vertices, mesh %lld faces\n", (long long)st.cut_cubes,
-                 patch.triangles.size(), patch.vertices.size(), (long long)m.F.rows());
+  // Per mesh vertex: on a contour (patch vertices come last).
+  const Eigen::Index first_patch = m.V.rows() - Eigen::Index(patch.vertices.size());
+  std::vector<char> on_contour(std::size_t(m.V.rows()), 0);
+  std::copy(contour.begin(), contour.end(), on_contour.begin() + first_patch);
+  collapse_short_edges(m, on_contour, 1e-12 * g.spacing);
+  {
+    Eigen::Index kept = 0;
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      if (m.F(f, 0) >= 0) m.F.row(kept++) = m.F.row(f);
+    m.F.conservativeResize(kept, 3);
+  }
   if (!closed_oriented(m)) {
     st.fell_back = true;
     if (warn) warn("the surface that holds the contours exactly came out open; it was extracted by marching cubes instead");
     return marching_cubes(g);
   }
   // Components through no contour: the data do not support them.
-  const Eigen::Index first_patch = m.V.rows() - Eigen::Index(patch.vertices.size());
   std::vector<int> parent(std::size_t(m.V.rows()));
   std::iota(parent.begin(), parent.end(), 0);
   std::function<int(int)> root = [&](int v) {
@@ -908,20 +1006,20 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
     for (int c = 1; c < 3; ++c) parent[std::size_t(root(m.F(f, 0)))] = root(m.F(f, c));
   std::vector<char> supported(parent.size(), 0), is_root(parent.size(), 0);
-  for (std::size_t v = 0; v < contour.size(); ++v)
-    if (contour[v]) supported[std::size_t(root(int(first_patch + Eigen::Index(v))))] = 1;
+  for (std::size_t v = 0; v < on_contour.size(); ++v)
+    if (on_contour[v]) supported[std::size_t(root(int(v)))] = 1;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) is_root[std::size_t(root(m.F(f, 0)))] = 1;
   for (std::size_t v = 0; v < parent.size(); ++v)
     if (is_root[v] && !supported[v]) ++st.unsupported;
-  if (st.unsupported == 0 || keep_unsupported) return m;
-  if (warn)
+  if (st.unsupported > 0 && !keep_unsupported && warn)
     warn(std::to_string(st.unsupported) + " component(s) of the surface pass through no contour, so no section supports them: dropped "
          "(keep_unsupported keeps them)");
+  // The kept triangles and the vertices they use (collapsed ones are left out).
   std::vector<int> remap(parent.size(), -1);
   TriangleMesh r;
   std::vector<Eigen::Index> faces;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    if (supported[std::size_t(root(m.F(f, 0)))]) faces.push_back(f);
+    if (keep_unsupported || supported[std::size_t(root(m.F(f, 0)))]) faces.push_back(f);
   int nv = 0;
   for (Eigen::Index f : faces)
     for (int c = 0; c < 3; ++c)
