@@ -287,9 +287,11 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
     curves_of(R);
     empty = R.polygons.empty();
   } else {
+    ConformingStats cs;
     const TriangleMesh m = o.extraction == Extraction::conforming
-                               ? conforming_extraction_3(s.st.S, R.grid, o.keep_unsupported, later)
+                               ? conforming_extraction_3(s.st.S, R.grid, o.keep_unsupported, later, &cs)
                                : marching_cubes(R.grid);
+    if (cs.fell_back) warn_small_contours<D>(s.st.S, R.grid.spacing, later);   // marching cubes may lose them
     R.V = m.V;
     R.F = m.F;
     R.N = m.N;

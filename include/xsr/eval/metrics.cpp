@@ -8,7 +8,6 @@
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
-#include <CGAL/Polygon_mesh_slicer.h>
 #include <CGAL/Surface_mesh.h>
 #include <polyclipping/clipper.hpp>
 
@@ -238,19 +237,35 @@ Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruc
 double section_error_3(const TriangleMesh& reconstruction, const Sections<3>& s) {
   const Box<3> dom = s.domain ? *s.domain : default_domain(s);
   const double step = 1e-3 * dom.diagonal().norm();
-  const Mesh r = nonempty_surface_mesh(reconstruction, "reconstruction");
-  CGAL::Polygon_mesh_slicer<Mesh, K> slicer(r);
+  nonempty_surface_mesh(reconstruction, "reconstruction");   // the same checks as before
   auto pt = [](const Eigen::RowVector3d& p) { return K::Point_3(p.x(), p.y(), p.z()); };
+  const double on = 1e-12 * dom.diagonal().norm();
   double err = 0;
   for (std::size_t pi = 0; pi < s.sections.size(); ++pi) {
     const Section<3>& sec = s.sections[pi];
     const Eigen::Vector3d n = sec.normal.normalized();
-    std::vector<std::vector<K::Point_3>> polylines;
-    slicer(K::Plane_3(n.x(), n.y(), n.z(), -n.dot(sec.origin)), std::back_inserter(polylines));
+    // R ∩ Π triangle by triangle: vertices within `on` of Π count as on it, so an edge of R that
+    // lies in Π (a surface that holds its contours exactly) is part of the cut.
     Segments3 sr, ss;
-    for (const auto& pl : polylines)
-      for (std::size_t i = 0; i + 1 < pl.size(); ++i)
-        if (pl[i] != pl[i + 1]) sr.emplace_back(pl[i], pl[i + 1]);
+    const TriangleMesh& R = reconstruction;
+    for (Eigen::Index f = 0; f < R.F.rows(); ++f) {
+      Eigen::Vector3d x[3];
+      double d[3];
+      for (int c = 0; c < 3; ++c) {
+        x[c] = R.V.row(R.F(f, c)).transpose();
+        d[c] = n.dot(x[c] - sec.origin);
+        if (std::abs(d[c]) <= on) d[c] = 0.0;
+      }
+      std::vector<Eigen::Vector3d> cut;
+      for (int c = 0; c < 3; ++c) {
+        const int e = (c + 1) % 3;
+        if (d[c] == 0.0) cut.push_back(x[c]);
+        if ((d[c] < 0 && d[e] > 0) || (d[c] > 0 && d[e] < 0)) cut.push_back(x[c] + d[c] / (d[c] - d[e]) * (x[e] - x[c]));
+      }
+      for (std::size_t a = 0; a < cut.size(); ++a)
+        for (std::size_t b = a + 1; b < cut.size(); ++b)
+          if (cut[a] != cut[b]) sr.emplace_back(pt(cut[a].transpose()), pt(cut[b].transpose()));
+    }
     for (const auto& c : sec.contours)
       for (Eigen::Index i = 0; i < c.rows(); ++i) {
         const K::Point_3 a = pt(c.row(i)), b = pt(c.row((i + 1) % c.rows()));

@@ -54,7 +54,8 @@ Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruc
                    const WarningCallback& warn = print_warning);
 
 // How far R ∩ Π is from the input contours, max over the planes of s (world units).
-// Per plane: R is cut by Π (CGAL Polygon_mesh_slicer; open polylines allowed), both the cut
+// Per plane: R is cut by Π triangle by triangle (vertices within 1e-12 of the diagonal of Π count
+// as on it, so edges of R lying in Π are part of the cut; open pieces allowed), both the cut
 // and the input contours are sampled at a step of 1e-3 of the domain's diagonal (s.domain,
 // else default_domain(s)), and each sample's exact distance to the other side's segments gives
 // the symmetric Hausdorff distance. One side empty, the other not: the largest in-plane

@@ -241,10 +241,77 @@ struct KeyHash {
   }
 };
 
+// Two sections' contours cross their common line at points a little apart (drawn or scanned
+// data rarely agree exactly; polygons of one smooth shape cut chords): between such points the
+// two planes would give the line's points opposite sides. Each crossing of the later section is
+// moved onto the earlier section's: that point is inserted into the later contour's segment
+// (crossings paired in order along the line, the same count on both, at most max_gap apart).
+// Returns how many points were inserted and the largest move.
+std::pair<int, double> meet_on_common_lines(Sections<3>& S, double max_gap, double min_gap) {
+  struct Hit {
+    double along;
+    std::size_t contour;
+    int segment;
+    Vec3 x;
+  };
+  auto hits = [](const Section<3>& sec, const Hyperplane<3>& other, const Vec3& dir) {
+    std::vector<Hit> out;
+    for (std::size_t c = 0; c < sec.contours.size(); ++c) {
+      const Points<3>& C = sec.contours[c];
+      for (int i = 0; i < C.rows(); ++i) {
+        const Vec3 a = C.row(i).transpose(), b = C.row((i + 1) % C.rows()).transpose();
+        const double sa = other.signedDistance(a), sb = other.signedDistance(b);
+        if ((sa >= 0) == (sb >= 0)) continue;
+        const Vec3 x = a + sa / (sa - sb) * (b - a);
+        out.push_back({x.dot(dir), c, i, x});
+      }
+    }
+    std::sort(out.begin(), out.end(), [](const Hit& l, const Hit& r) { return l.along < r.along; });
+    return out;
+  };
+  // Per (section, contour): points to insert after each segment's start.
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<std::pair<int, Vec3>>> insert;
+  int count = 0;
+  double largest = 0.0;
+  for (std::size_t p = 0; p < S.sections.size(); ++p)
+    for (std::size_t q = p + 1; q < S.sections.size(); ++q) {
+      const Hyperplane<3> P = S.sections[p].hyperplane(), Q = S.sections[q].hyperplane();
+      const Vec3 dir = P.normal().cross(Q.normal());
+      if (dir.norm() < 1e-6) continue;
+      const std::vector<Hit> hp = hits(S.sections[p], Q, dir.normalized()), hq = hits(S.sections[q], P, dir.normalized());
+      if (hp.empty() || hp.size() != hq.size()) continue;
+      for (std::size_t k = 0; k < hp.size(); ++k) {
+        const double gap = (hp[k].x - hq[k].x).norm();
+        if (gap <= min_gap || gap > max_gap) continue;
+        insert[{q, hq[k].contour}].push_back({hq[k].segment, hp[k].x});
+        ++count;
+        largest = std::max(largest, gap);
+      }
+    }
+  for (auto& [key, points] : insert) {
+    Points<3>& C = S.sections[key.first].contours[key.second];
+    std::vector<Vec3> out;
+    for (int i = 0; i < C.rows(); ++i) {
+      const Vec3 a = C.row(i).transpose(), b = C.row((i + 1) % C.rows()).transpose();
+      out.push_back(a);
+      std::vector<std::pair<double, Vec3>> here;
+      for (const auto& [seg, x] : points)
+        if (seg == i) here.push_back({(x - a).dot(b - a), x});
+      std::sort(here.begin(), here.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+      for (const auto& h : here) out.push_back(h.second);
+    }
+    C.resize(Eigen::Index(out.size()), 3);
+    for (std::size_t i = 0; i < out.size(); ++i) C.row(Eigen::Index(i)) = out[i].transpose();
+  }
+  return {count, largest};
+}
+
 class Extractor {
  public:
-  Extractor(const Sections<3>& S, const Grid<3>& grid) : g(grid) {
+  Extractor(const Sections<3>& input, const Grid<3>& grid) : g(grid) {
     stride = std::max({g.size[0], g.size[1], g.size[2]}) + 3;
+    Sections<3> S = input;
+    std::tie(moved, largest_move) = meet_on_common_lines(S, 2.0 * g.spacing, 1e-9 * g.spacing);
     for (std::size_t p = 0; p < S.sections.size(); ++p) planes.push_back(plane_data(S, p, g));
     tol = 1e-9 * g.spacing;
   }
@@ -889,6 +956,8 @@ class Extractor {
 
  public:
   const std::vector<char>& contour_flags() const { return on_contour; }
+  int moved = 0;              // contour points inserted where two sections meet
+  double largest_move = 0.0;
 };
 
 // A contour point on a grid line or on another plane's line is also a crossing there: two
@@ -974,6 +1043,10 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
     Extractor E(S, g);
     E.run(patch, st);
     contour = E.contour_flags();
+    if (E.moved && warn)
+      warn("contours of different sections cross their common lines at points up to " + std::to_string(E.largest_move) +
+           " apart: the surface passes through the earlier section's point there (" + std::to_string(E.moved) +
+           " places); elsewhere it holds every contour exactly");
   } catch (const Unfit& e) {
     st.fell_back = true;
     if (warn) warn(std::string("the surface cannot hold the contours exactly (") + e.what() + "); it was extracted by marching cubes instead");
