@@ -906,9 +906,11 @@ class Extractor {
 
   void mesh_piece(const Piece& piece) {
     std::vector<Polyline> segments;
+    std::vector<int> segment_face;
     for (const Face& f : piece) {
       if (f.plane >= 0) cap_zero_set(f, segments);
       else face_zero_set(f, segments);
+      segment_face.resize(segments.size(), int(&f - piece.data()));
     }
     if (segments.empty()) return;
     Vec3 centre = Vec3::Zero();
@@ -919,12 +921,25 @@ class Extractor {
         ++count;
       }
     centre /= double(count);
+    // Loops, with the faces each loop vertex lies on (a crossing: both segments' faces).
+    struct Loop {
+      std::vector<Id> v;
+      std::vector<std::vector<int>> faces;
+    };
+    std::vector<Loop> loops;
+    auto append = [&](Loop& loop, std::size_t s) {   // the last point starts the next segment
+      for (std::size_t k = 0; k + 1 < segments[s].size(); ++k) {
+        loop.v.push_back(segments[s][k]);
+        loop.faces.push_back({segment_face[s]});
+      }
+    };
     std::map<Id, std::size_t> from;
-    std::vector<std::vector<Id>> loops;
     for (std::size_t s = 0; s < segments.size(); ++s) {
       const Polyline& l = segments[s];
       if (l.front() == l.back()) {
-        loops.push_back(Polyline(l.begin(), l.end() - 1));
+        Loop loop;
+        append(loop, s);
+        loops.push_back(loop);
         continue;
       }
       if (!from.emplace(l.front(), s).second) throw Unfit("two zero-set pieces leave one crossing");
@@ -932,27 +947,60 @@ class Extractor {
     std::vector<char> used(segments.size(), 0);
     for (std::size_t s = 0; s < segments.size(); ++s) {
       if (used[s] || segments[s].front() == segments[s].back()) continue;
-      std::vector<Id> loop;
+      Loop loop;
+      std::vector<std::size_t> starts;   // where each segment begins in the loop, and its segment
+      std::vector<std::size_t> which;
       std::size_t c = s;
       while (!used[c]) {
         used[c] = 1;
-        loop.insert(loop.end(), segments[c].begin(), segments[c].end() - 1);
+        starts.push_back(loop.v.size());
+        which.push_back(c);
+        append(loop, c);
         auto it = from.find(segments[c].back());
         if (it == from.end()) throw Unfit("a zero-set loop in a piece does not close");
         c = it->second;
       }
       if (c != s) throw Unfit("zero-set pieces in a piece meet wrongly");
+      // A segment's first point is also the previous segment's last: on both faces.
+      for (std::size_t k = 0; k < starts.size(); ++k)
+        loop.faces[starts[k]].push_back(segment_face[which[(k + starts.size() - 1) % starts.size()]]);
       loops.push_back(loop);
     }
-    for (const auto& loop : loops) {
-      if (loop.size() < 2) throw Unfit("a degenerate zero-set loop");
+    auto share_face = [](const std::vector<int>& a, const std::vector<int>& b, const std::vector<int>* c = nullptr) {
+      for (int f : a)
+        if (std::find(b.begin(), b.end(), f) != b.end() && (!c || std::find(c->begin(), c->end(), f) != c->end())) return true;
+      return false;
+    };
+    for (const Loop& loop : loops) {
+      const std::vector<Id>& v = loop.v;
+      const auto& F = loop.faces;
+      if (v.size() < 2) throw Unfit("a degenerate zero-set loop");
+      // Triangles and quadrilaterals as marching cubes makes them, where no triangle would lie
+      // in a face of the piece (the piece beside it could put one there too) and no diagonal
+      // runs along one; else a fan around a point inside the piece.
+      if (v.size() == 3 && !share_face(F[0], F[1], &F[2])) {
+        out->triangles.push_back({v[0], v[1], v[2]});
+        continue;
+      }
+      if (v.size() == 4) {
+        const bool d02 = !share_face(F[0], F[2]), d13 = !share_face(F[1], F[3]);
+        if (d02 || d13) {
+          const bool use02 = d02 && (!d13 || (id_position(v[0]) - id_position(v[2])).squaredNorm() <=
+                                                 (id_position(v[1]) - id_position(v[3])).squaredNorm());
+          const int a = use02 ? 0 : 1;
+          out->triangles.push_back({v[std::size_t(a)], v[std::size_t(a + 1)], v[std::size_t(a + 2)]});
+          out->triangles.push_back({v[std::size_t(a)], v[std::size_t(a + 2)], v[std::size_t((a + 3) % 4)]});
+          continue;
+        }
+      }
       Vec3 mean = Vec3::Zero();
-      for (Id v : loop) mean += id_position(v);
-      mean /= double(loop.size());
-      const Id apex = new_vertex(0.9 * mean + 0.1 * centre);
-      for (std::size_t a = 0; a < loop.size(); ++a) out->triangles.push_back({apex, loop[a], loop[(a + 1) % loop.size()]});
+      for (Id x : v) mean += id_position(x);
+      mean /= double(v.size());
+      const Id apex = new_vertex(0.98 * mean + 0.02 * centre);
+      for (std::size_t a = 0; a < v.size(); ++a) out->triangles.push_back({apex, v[a], v[(a + 1) % v.size()]});
     }
   }
+
 
  public:
   const std::vector<char>& contour_flags() const { return on_contour; }
