@@ -62,6 +62,11 @@ experiments: build data
 	$(BUILD)/bin/materials_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/materials_3d.md docs/3d/materials_3d.md
 	$(BUILD)/bin/materials_2d docs/2d 256
+	$(BUILD)/bin/xsr slice $(BUILD)/data/meshes/sphere.off --random 4 --seed 3 -o $(BUILD)/experiments/sphere4.json
+	$(BUILD)/bin/xsr reconstruct $(BUILD)/experiments/sphere4.json -o $(BUILD)/experiments/sphere4_grid.off --resolution 10 --extraction grid --quiet
+	$(BUILD)/bin/xsr reconstruct $(BUILD)/experiments/sphere4.json -o $(BUILD)/experiments/sphere4_conforming.off --resolution 10 --quiet
+	python3 tools/render_mesh.py $(BUILD)/experiments/sphere4_grid.off $(BUILD)/experiments/sphere4_conforming.off \
+	  docs/3d/extraction_conforming.png --view iso --size 360 --contours $(BUILD)/experiments/sphere4.json
 
 # libFuzzer harnesses (tests/fuzz/): built with clang into build-fuzz/, FUZZ_SECONDS each (150).
 .PHONY: fuzz

@@ -78,10 +78,11 @@ const OptionSpec kOptions[] = {
     {"sampling", "which samples are evaluated: 'sparse' (near the surface) or 'dense' (every one)",
      [](xsr::Options& o, py::handle h, const char* n) { o.sampling = xsr::parse_sampling(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.sampling)); }},
-    {"extraction", "2D: 'conforming' (a vertex at every interval end, no line crossed elsewhere) or 'grid' (marching squares); 3D: marching cubes",
+    {"extraction", "'conforming' (the output holds every interval / contour exactly and crosses no line / plane elsewhere) or 'grid' "
+                   "(marching squares / cubes)",
      [](xsr::Options& o, py::handle h, const char* n) { o.extraction = xsr::parse_extraction(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.extraction)); }},
-    {"keep_unsupported", "2D conforming: keep the components through no interval end (else dropped with a warning)",
+    {"keep_unsupported", "conforming: keep the components through no interval end / contour (else dropped with a warning)",
      [](xsr::Options& o, py::handle h, const char* n) { o.keep_unsupported = to_bool(h, n); },
      [](const xsr::Options& o) -> py::object { return py::bool_(o.keep_unsupported); }},
     {"far_field_tolerance", "3D: triangles smaller than this times their distance take a quadrature rule; 0 = exact",

@@ -106,6 +106,31 @@ TEST_CASE("eval --sections reports the section error and the components no line 
   CHECK(eval(two).find("\"unsupported_components\": 1") != std::string::npos);
 }
 
+TEST_CASE("eval --sections: a 3D reconstruction holds its contours (section error at rounding)") {
+  const std::string sphere = std::string(XSR_DATA_DIR) + "/meshes/sphere.off";
+  const std::string in = (scratch() / "sphere4.json").string(), out = (scratch() / "sphere4.off").string();
+  REQUIRE(xsr("slice " + sphere + " --random 4 --seed 3 -o " + in).status == 0);
+  // The section error and the unsupported count of `out`, from eval's JSON.
+  auto eval = [&](std::string& json) {
+    const std::string file = (scratch() / "eval3.out").string();
+    const std::string cmd = std::string(XSR_BINARY) + " eval " + sphere + " " + out + " --sections " + in + " > " + file + " 2> /dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream j(file);
+    json.assign(std::istreambuf_iterator<char>(j), std::istreambuf_iterator<char>());
+    const std::size_t at = json.find("\"section_error\": ");
+    REQUIRE(at != std::string::npos);
+    return std::stod(json.substr(at + 17));
+  };
+  std::string json;
+  REQUIRE(xsr("reconstruct " + in + " -o " + out + " --resolution 10 --quiet").status == 0);
+  const double conforming = eval(json);
+  CHECK(conforming >= 0.0);
+  CHECK(conforming < 1e-12);
+  CHECK(json.find("\"unsupported_components\": 0") != std::string::npos);
+  REQUIRE(xsr("reconstruct " + in + " -o " + out + " --resolution 10 --quiet --extraction grid").status == 0);
+  CHECK(eval(json) > 1e-3);
+}
+
 TEST_CASE("contours narrower than the grid spacing and an empty result are reported with a warning") {
   const std::string out = (scratch() / "small.wkt").string();
   // a short interval beside the unit cross: kept, with a warning naming it

@@ -3,12 +3,13 @@
 the docs' figures.
 
 usage: render_mesh.py MESH.off [MESH.off ...] OUT.svg|OUT.png [--view x|y|z|iso|-x|-y|...]
-                      [--size PX] [--labels "a|b|..."]
+                      [--size PX] [--labels "a|b|..."] [--contours SECTIONS.json]
 
 OUT.svg: one polygon per front-facing triangle (painter's algorithm; large for big meshes).
 OUT.png: a z-buffer raster, the meshes as panels of one image sharing one scale (zlib, no other
-module needed)."""
-import math, struct, sys, zlib
+module needed); --contours draws the sections' contours in red on every panel where no surface
+hides them (a contour on the surface shows whole, one below it is hidden)."""
+import json, math, struct, sys, zlib
 
 
 def read_off(path):
@@ -67,12 +68,13 @@ def write_png(path, W, H, rgb):
 
 def main():
     args = sys.argv[1:]
-    view, size, labels = "iso", 500, None
-    for opt in ("--view", "--size", "--labels"):
+    view, size, labels, contours = "iso", 500, None, []
+    for opt in ("--view", "--size", "--labels", "--contours"):
         if opt in args:
             k = args.index(opt); val = args[k + 1]; del args[k:k + 2]
             if opt == "--view": view = val
             elif opt == "--size": size = int(val)
+            elif opt == "--contours": contours = [c for sec in json.load(open(val))["sections"] for c in sec.get("contours", [])]
             else: labels = val.split("|")
     *meshes, out = args
     u, v, d = frame(view)
@@ -105,6 +107,22 @@ def main():
                         if z > zbuf[i]:
                             zbuf[i] = z
                             rgb[3 * i:3 * i + 3] = bytes(colour)
+        bias = 2.0 / s   # two pixels of depth: a contour on the surface is not hidden by it
+        for k in range(len(scenes)):
+            for c in contours:
+                for a, b in zip(c, c[1:] + c[:1]):
+                    pa = [sum(x * y for x, y in zip(a, e)) for e in (u, v, d)]
+                    pb = [sum(x * y for x, y in zip(b, e)) for e in (u, v, d)]
+                    (xa, ya), (xb, yb) = px(pa, k), px(pb, k)
+                    steps = int(max(abs(xb - xa), abs(yb - ya))) + 1
+                    for t in range(steps + 1):
+                        f = t / steps
+                        x, y, z = xa + f * (xb - xa), ya + f * (yb - ya), pa[2] + f * (pb[2] - pa[2])
+                        for dx in (0, 1):
+                            for dy in (0, 1):
+                                X, Y = int(x) + dx, int(y) + dy
+                                if 0 <= X < W and 0 <= Y < H and k * w <= X < (k + 1) * w and z + bias >= zbuf[Y * W + X]:
+                                    rgb[3 * (Y * W + X):3 * (Y * W + X) + 3] = bytes((220, 30, 30))
         write_png(out, W, H, rgb)
         return
     with open(out, "w") as o:

@@ -238,9 +238,10 @@ int main(int argc, char** argv) {
   add_enum(rec, "--sampling", o.sampling, &parse_sampling,
            "sparse (evaluate near the surface only) or dense (every sample, the reference)");
   add_enum(rec, "--extraction", o.extraction, &parse_extraction,
-           "2D: conforming (a vertex at every interval end, no line crossed elsewhere) or grid (marching squares); 3D: marching cubes");
+           "conforming (the output holds every interval / contour exactly and crosses no line / plane elsewhere) or grid "
+           "(marching squares / cubes)");
   rec->add_flag("--keep-unsupported", o.keep_unsupported,
-                "2D conforming: keep the components through no interval end (default: dropped with a warning)");
+                "conforming: keep the components through no interval end / contour (default: dropped with a warning)");
   rec->add_option("--far-field-tolerance", o.far_field_tolerance,
                   "3D: triangles smaller than this times their distance are summed by the far-field rule (0: exact)")
       ->capture_default_str();

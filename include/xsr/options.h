@@ -44,8 +44,8 @@ struct Options {
   Interpolation interpolation = Interpolation::hermite;
   Backend backend = Backend::cpu;
   Sampling sampling = Sampling::sparse;  // evaluate near the surface only, or every sample
-  Extraction extraction = Extraction::conforming;  // 2D: hold every interval end exactly, or marching squares
-  bool keep_unsupported = false;         // 2D conforming: keep components through no interval end (else dropped, warned)
+  Extraction extraction = Extraction::conforming;  // hold every interval end / contour exactly, or marching squares / cubes
+  bool keep_unsupported = false;         // conforming: keep components through no interval end / contour (else dropped, warned)
   double far_field_tolerance = 0.7;      // 3D: triangles smaller than this times their distance take a quadrature rule; 0 = exact
   std::string device;                    // OpenCL "platform:device" (indices); "" = the first device
   int threads = 0;                       // CPU threads, 0 = every core (at most 1024)

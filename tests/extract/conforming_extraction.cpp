@@ -12,6 +12,7 @@
 #include "../analytic_sections.h"
 #include "../mesh_checks.h"
 #include "../test_meshes.h"
+#include "xsr/eval/metrics.h"
 #include "xsr/eval/slice.h"
 #include "xsr/eval/surface_mesh.h"
 #include "xsr/io/mesh_io.h"
@@ -211,9 +212,11 @@ PlaneContact plane_contact(const TriangleMesh& m, const Sections<3>& S, double e
 bool self_intersects(const TriangleMesh& m) { return CGAL::Polygon_mesh_processing::does_self_intersect(to_surface_mesh(m)); }
 
 // Reconstructs S with the conforming extraction and checks every promise; returns the mesh.
-TriangleMesh check_conforming_3(const Sections<3>& S, int resolution, bool check_self_intersection = true) {
+TriangleMesh check_conforming_3(const Sections<3>& S, int resolution, bool check_self_intersection = true,
+                                Sampling sampling = Sampling::sparse) {
   Options o;
   o.resolution = resolution;
+  o.sampling = sampling;
   std::vector<std::string> warnings;
   o.warning = [&](const std::string& w) { warnings.push_back(w); };
   const Result<3> r = reconstruct<3>(S, o);
@@ -246,12 +249,13 @@ TEST_CASE("conforming_extraction_3: a sphere through oblique planes holds every 
   std::vector<Section<3>> planes;
   for (const auto& h : test::random_hyperplanes<3>(5, 3, 0.4)) planes.push_back(plane(-h.offset() * h.normal(), h.normal()));
   const Sections<3> S = sphere_slices(planes);
-  for (int res : {8, 17, 48}) {
+  for (int res : {8, 17, 48, 256}) {
     CAPTURE(res);
-    const TriangleMesh m = check_conforming_3(S, res);
+    const TriangleMesh m = check_conforming_3(S, res, res < 256);
     CHECK(test::euler_characteristic(m) == 2);
     CHECK(test::mesh_volume(m) > 0.0);
   }
+  check_conforming_3(S, 17, true, Sampling::dense);
   // Marching cubes on the same input misses contour points.
   Options o;
   o.resolution = 17;
@@ -292,6 +296,46 @@ TEST_CASE("conforming_extraction_3: a contour a tenth of a spacing wide is held"
   S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));
   REQUIRE(S.sections[1].contours.size() == 1);
   check_conforming_3(S, res);
+}
+
+// Analytic contours: a torus's exact circles (as polygons) on parallel planes across its ring.
+TEST_CASE("conforming_extraction_3: a torus from parallel planes, analytic contours") {
+  const double R = 1.0, r = 0.4;
+  Sections<3> S;
+  for (double z : {-0.3, -0.15, 0.0, 0.15, 0.3}) {
+    Section<3> s = plane({0, 0, z}, {0, 0.05, 1});
+    for (double rho : {R + std::sqrt(r * r - z * z), R - std::sqrt(r * r - z * z)}) {
+      Points<3> P(48, 3);
+      for (int i = 0; i < 48; ++i) {
+        const double t = 2 * M_PI * i / 48;
+        P.row(i) << rho * std::cos(t), rho * std::sin(t), z - 0.05 * rho * std::sin(t);   // on the tilted plane
+      }
+      s.contours.push_back(P);
+    }
+    S.sections.push_back(s);
+  }
+  for (int res : {8, 24, 64}) {
+    CAPTURE(res);
+    check_conforming_3(S, res);
+  }
+}
+
+TEST_CASE("conforming_extraction_3: components through no contour are dropped, or kept on request") {
+  const TriangleMesh femur = read_mesh(std::string(XSR_DATA_DIR) + "/meshes/femur.off");
+  Box<3> box;
+  for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
+  const Sections<3> S = slice_mesh(femur, random_planes<3>(box, 10, 2));
+  Options o;
+  o.resolution = 96;
+  std::vector<std::string> warnings;
+  o.warning = [&](const std::string& w) { warnings.push_back(w); };
+  const Result<3> dropped = reconstruct<3>(S, o);
+  REQUIRE(test::count_containing(warnings, "pass through no contour") == 1);
+  CHECK(unsupported_components_3(test::mesh_of(dropped), S) == 0);
+  o.keep_unsupported = true;
+  const Result<3> kept = reconstruct<3>(S, o);
+  CHECK(unsupported_components_3(test::mesh_of(kept), S) >= 1);
+  CHECK(kept.F.rows() > dropped.F.rows());
 }
 
 TEST_CASE("conforming_extraction_3: femur.off cut by 7 random planes, resolutions 32 and 96") {
