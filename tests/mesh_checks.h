@@ -1,10 +1,13 @@
 // Topology checks on triangle meshes shared by the end-to-end tests.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 #include "xsr/core/types.h"
+#include "xsr/sections/sections.h"
 
 namespace xsr::test {
 
@@ -69,6 +72,85 @@ inline TriangleMesh torus_mesh(double R, double r, int n, int m) {
       t.F.row(2 * (i * m + j) + 1) << a, c, d;
     }
   return t;
+}
+
+// How the mesh meets the planes of S, within eps: edges from one side of a plane to the other,
+// vertices on a plane but off its contours, triangles lying in a plane, contour points that are
+// no vertex, and contour segments that no chain of output edges covers.
+struct PlaneContact {
+  int crossing_edges = 0, off_contour = 0, flat_triangles = 0, missing_points = 0, uncovered_segments = 0;
+};
+
+inline PlaneContact plane_contact(const TriangleMesh& m, const Sections<3>& S, double eps) {
+  PlaneContact c;
+  std::set<std::pair<int, int>> edges;
+  for (int f = 0; f < m.F.rows(); ++f)
+    for (int j = 0; j < 3; ++j) edges.insert(std::minmax(m.F(f, j), m.F(f, (j + 1) % 3)));
+  std::map<int, std::vector<int>> neighbours;
+  for (const auto& [a, b] : edges) {
+    neighbours[a].push_back(b);
+    neighbours[b].push_back(a);
+  }
+  for (const auto& sec : S.sections) {
+    const Hyperplane<3> H = sec.hyperplane();
+    std::vector<double> s(std::size_t(m.V.rows()));
+    for (int v = 0; v < m.V.rows(); ++v) s[std::size_t(v)] = H.signedDistance(m.V.row(v).transpose());
+    for (const auto& [a, b] : edges)
+      c.crossing_edges += (s[std::size_t(a)] > eps && s[std::size_t(b)] < -eps) || (s[std::size_t(a)] < -eps && s[std::size_t(b)] > eps);
+    for (int f = 0; f < m.F.rows(); ++f) {
+      bool flat = true;
+      for (int j = 0; j < 3; ++j) flat = flat && std::abs(s[std::size_t(m.F(f, j))]) <= eps;
+      c.flat_triangles += flat;
+    }
+    auto to_segment = [](const Vec<3>& x, const Vec<3>& a, const Vec<3>& b, double* t = nullptr) {
+      const Vec<3> e = b - a;
+      const double u = std::clamp((x - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      if (t) *t = u;
+      return (a + u * e - x).norm();
+    };
+    std::vector<int> on;
+    for (int v = 0; v < m.V.rows(); ++v)
+      if (std::abs(s[std::size_t(v)]) <= eps) on.push_back(v);
+    for (int v : on) {
+      double best = 1e300;
+      for (const auto& C : sec.contours)
+        for (int i = 0; i < C.rows(); ++i)
+          best = std::min(best, to_segment(m.V.row(v).transpose(), C.row(i).transpose(), C.row((i + 1) % C.rows()).transpose()));
+      c.off_contour += best > eps;
+    }
+    for (const auto& C : sec.contours)
+      for (int i = 0; i < C.rows(); ++i) {
+        const Vec<3> a = C.row(i).transpose(), b = C.row((i + 1) % C.rows()).transpose();
+        std::vector<std::pair<double, int>> along;
+        bool found_a = false;
+        for (int v : on) {
+          double t;
+          if (to_segment(m.V.row(v).transpose(), a, b, &t) <= eps) along.push_back({t, v});
+          found_a = found_a || (m.V.row(v).transpose() - a).norm() <= eps;
+        }
+        c.missing_points += !found_a;
+        // Covered: the vertices at a and at b are joined by output edges between vertices on the
+        // segment (nearly coincident vertices may come in any order along it).
+        std::sort(along.begin(), along.end());
+        bool covered = along.size() >= 2;
+        if (covered) {
+          std::set<int> on_segment, reached{along.front().second};
+          for (const auto& [t, v] : along) on_segment.insert(v);
+          std::vector<int> todo{along.front().second};
+          while (!todo.empty()) {
+            const int v = todo.back();
+            todo.pop_back();
+            for (int w : neighbours[v])
+              if (on_segment.count(w) && reached.insert(w).second) todo.push_back(w);
+          }
+          covered = false;
+          for (const auto& [t, v] : along) covered = covered || (t >= along.back().first - 1e-6 && reached.count(v));
+        }
+        c.uncovered_segments += !covered;
+
+      }
+  }
+  return c;
 }
 
 }  // namespace xsr::test

@@ -39,6 +39,7 @@ const std::pair<const char*, const char*> option_flags[] = {
     {"backend", "--backend"},             {"device", "--device"},
     {"sampling", "--sampling"},           {"far_field_tolerance", "--far-field-tolerance"},
     {"extraction", "--extraction"},       {"keep_unsupported", "--keep-unsupported"},
+    {"remesh", "--remesh"},
     {"threads", "--threads"},             {"spacing", "--spacing"},
     {"domain_scale", "--domain-scale"},   {"max_memory_mib", "--max-memory"},
     {"max_cells", "--max-cells"},         {"plane_tolerance", "--plane-tolerance"},
@@ -209,7 +210,7 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
   const Metrics3 m = named(ref, [&] { return metrics_3(A, R); });
   std::cout << "{\"volume_ratio\": " << number(m.volume_ratio) << ", \"area_ratio\": " << number(m.area_ratio)
             << ", \"hausdorff\": " << number(m.hausdorff) << ", \"normal_angle\": " << number(m.normal_angle)
-            << ", \"normal_consistency\": " << number(m.normal_consistency);
+            << ", \"normal_consistency\": " << number(m.normal_consistency) << ", \"slivers\": " << count_slivers(R);
   if (!sections.empty()) {
     const Sections<3> S = read_sections<3>(sections, print_warning, roi);
     std::cout << ", \"section_error\": " << number(section_error_3(R, S))
@@ -242,6 +243,9 @@ int main(int argc, char** argv) {
            "(marching squares / cubes)");
   rec->add_flag("--keep-unsupported", o.keep_unsupported,
                 "conforming: keep the components through no interval end / contour (default: dropped with a warning)");
+  rec->add_option("--remesh", o.remesh,
+                  "3D: remesh to this edge length (world units; CGAL isotropic remeshing, the contours kept; 0: none)")
+      ->capture_default_str();
   rec->add_option("--far-field-tolerance", o.far_field_tolerance,
                   "3D: triangles smaller than this times their distance are summed by the far-field rule (0: exact)")
       ->capture_default_str();

@@ -44,6 +44,7 @@ void check_options(const Options& o) {
   if (o.max_cells < 1 || o.max_cells > 1000000000) bad("max_cells", "must be between 1 and 1e9", double(o.max_cells));
   if (o.threads < 0 || o.threads > 1024) bad("threads", "must be between 0 (every core) and 1024", o.threads);
   if (!(o.spacing >= 0.0) || !std::isfinite(o.spacing)) bad("spacing", "must be a finite length, or 0 for automatic", o.spacing);
+  if (!(o.remesh >= 0.0) || !std::isfinite(o.remesh)) bad("remesh", "must be a finite edge length, or 0 for none", o.remesh);
   if (!(o.far_field_tolerance >= 0.0 && o.far_field_tolerance <= 1.0))
     bad("far_field_tolerance", "must be in [0, 1] (0: every triangle exact)", o.far_field_tolerance);
   const std::pair<const char*, double> tolerances[] = {

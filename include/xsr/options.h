@@ -46,6 +46,7 @@ struct Options {
   Sampling sampling = Sampling::sparse;  // evaluate near the surface only, or every sample
   Extraction extraction = Extraction::conforming;  // hold every interval end / contour exactly, or marching squares / cubes
   bool keep_unsupported = false;         // conforming: keep components through no interval end / contour (else dropped, warned)
+  double remesh = 0.0;                   // 3D: target edge length of an isotropic remeshing that keeps the contours; 0 = none
   double far_field_tolerance = 0.7;      // 3D: triangles smaller than this times their distance take a quadrature rule; 0 = exact
   std::string device;                    // OpenCL "platform:device" (indices); "" = the first device
   int threads = 0;                       // CPU threads, 0 = every core (at most 1024)

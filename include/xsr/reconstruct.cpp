@@ -9,6 +9,7 @@
 #include "xsr/core/planar.h"
 #include "xsr/extract/conforming_extraction.h"
 #include "xsr/extract/marching_cubes.h"
+#include "xsr/extract/remesh.h"
 #include "xsr/extract/marching_simplices.h"
 #include "xsr/extract/marching_squares.h"
 #include "xsr/field/boundary_field.h"
@@ -265,6 +266,9 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
   Sections<D> S = input;
   merge_duplicate_sections<D>(S, S.source, o, warn);
   validate_sections<D>(S, S.source, o, warn);
+  if (o.remesh > 0.0 && (D == 2 || has_labels(S)))
+    throw InputError("", "remesh", D == 2 ? "is for surfaces (3D): a curve is not remeshed"
+                                          : "is not available with several materials (labels): their shared interfaces would part");
   if (has_labels(S)) {
     Result<D> R;
     R.warnings = early;
@@ -292,9 +296,16 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
                                ? conforming_extraction_3(s.st.S, R.grid, o.keep_unsupported, later, &cs)
                                : marching_cubes(R.grid);
     if (cs.fell_back) warn_small_contours<D>(s.st.S, R.grid.spacing, later);   // marching cubes may lose them
-    R.V = m.V;
-    R.F = m.F;
-    R.N = m.N;
+    if (o.remesh > 0.0 && m.F.rows() > 0) {
+      const TriangleMesh r = remesh_holding_contours(m, s.st.S, o.remesh, 1e-9 * R.domain.diagonal().norm());
+      R.V = r.V;
+      R.F = r.F;
+      R.N = r.N;
+    } else {
+      R.V = m.V;
+      R.F = m.F;
+      R.N = m.N;
+    }
     empty = m.F.rows() == 0;
   }
   R.timings.extraction = seconds_since(t);

@@ -340,4 +340,21 @@ int unsupported_components_3(const TriangleMesh& reconstruction, const Sections<
   return count;
 }
 
+int count_slivers(const TriangleMesh& m, double degrees) {
+  const double cos_limit = std::cos(degrees * M_PI / 180.0);
+  int n = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    bool sliver = false;
+    for (int c = 0; c < 3; ++c) {
+      const Vec<3> a = m.V.row(m.F(f, c)), b = m.V.row(m.F(f, (c + 1) % 3)), d = m.V.row(m.F(f, (c + 2) % 3));
+      const Vec<3> u = b - a, w = d - a;
+      const double lu = u.norm(), lw = w.norm();
+      sliver = sliver || !(lu > 0 && lw > 0) || u.dot(w) / (lu * lw) > cos_limit;
+    }
+    n += sliver;
+  }
+  return n;
+}
+
+
 }  // namespace xsr

@@ -72,4 +72,7 @@ double section_error_3(const TriangleMesh& reconstruction, const Sections<3>& s)
 int unsupported_components_2(const MultiPolygon2& reconstruction, const Sections<2>& s);
 int unsupported_components_3(const TriangleMesh& reconstruction, const Sections<3>& s);
 
+// Triangles of m whose smallest angle is below `degrees` (slivers; degenerate ones included).
+int count_slivers(const TriangleMesh& m, double degrees = 10.0);
+
 }  // namespace xsr

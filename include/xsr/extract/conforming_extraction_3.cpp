@@ -317,25 +317,22 @@ class Extractor {
   }
 
   void run(CubePatch& patch, ConformingStats& stats) {
-    // Every cube that a plane touches (within tol), with its planes.
-    std::vector<std::pair<Id, int>> listed;
-    for (int p = 0; p < int(planes.size()); ++p) list_cubes(p, listed);
-    std::sort(listed.begin(), listed.end());
-    listed.erase(std::unique(listed.begin(), listed.end()), listed.end());
+    // The cubes that some plane touches (within tol) where the surface may pass, then each
+    // with every plane that touches it.
+    std::vector<Id> needed;
+    for (int p = 0; p < int(planes.size()); ++p) find_cubes(p, needed);
+    std::sort(needed.begin(), needed.end());
+    needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
     out = &patch;
-    for (std::size_t a = 0; a < listed.size();) {
-      std::size_t b = a;
-      std::vector<int> ps;
-      while (b < listed.size() && listed[b].first == listed[a].first) ps.push_back(listed[b++].second);
-      const Id c = listed[a].first;
-      const int nx = g.size[0] + 1, ny = g.size[1] + 1;
+    const int nx = g.size[0] + 1, ny = g.size[1] + 1;
+    for (const Id c : needed) {
       const int i = int(c % nx) - 1, j = int((c / nx) % ny) - 1, k = int(c / (Id(nx) * ny)) - 1;
-      if (needs_piece_meshing(i, j, k, ps)) {
-        mesh_cube(i, j, k, ps);
-        patch.cubes.push_back(c);
-        ++stats.cut_cubes;
-      }
-      a = b;
+      std::vector<int> ps;
+      for (int p = 0; p < int(planes.size()); ++p)
+        if (touches(p, i, j, k)) ps.push_back(p);
+      mesh_cube(i, j, k, ps);
+      patch.cubes.push_back(c);
+      ++stats.cut_cubes;
     }
   }
 
@@ -364,7 +361,22 @@ class Extractor {
   }
   Vec3 grid_point(int i, int j, int k) const { return g.origin + g.spacing * Vec3(i, j, k); }
 
-  void list_cubes(int p, std::vector<std::pair<Id, int>>& listed) const {
+  // Plane p touches the cube (lower corner i, j, k) within tol.
+  bool touches(int p, int i, int j, int k) const {
+    const PlaneData& P = planes[std::size_t(p)];
+    bool above = true, below = true;
+    for (int c = 0; c < 8; ++c) {
+      const double s = P.s(grid_point(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2)));
+      above = above && s > tol;
+      below = below && s < -tol;
+    }
+    return !above && !below;
+  }
+
+  // The cubes that plane p touches where the surface may pass: corners of both sides, p's
+  // contours in the cube's column, or (corners evaluated, all one side) p's side there the
+  // other one. Corners that the sampling settled without a value (all one side) hold no zero.
+  void find_cubes(int p, std::vector<Id>& needed) const {
     const PlaneData& P = planes[std::size_t(p)];
     const double h = g.spacing;
     for (int iw = -1; iw < g.size[P.w]; ++iw)
@@ -377,45 +389,35 @@ class Extractor {
           hi = std::max(hi, xa);
         }
         const double m = 2 * tol / std::abs(P.n[P.ax]) + 1e-12 * h;
-        const int k0 = std::max(-1, int(std::floor((lo - m - g.origin[P.ax]) / h)) - 0);
+        const int k0 = std::max(-1, int(std::floor((lo - m - g.origin[P.ax]) / h)));
         const int k1 = std::min(g.size[P.ax] - 1, int(std::floor((hi + m - g.origin[P.ax]) / h)));
+        const int cell = P.cell(iu, iw);
+        const bool contour_here = P.cell_start[cell + 1] > P.cell_start[cell];
+        int side = -1;   // p's side in this column (-1: not known yet)
         for (int ia = k0; ia <= k1; ++ia) {
           int idx[3];
           idx[P.u] = iu;
           idx[P.w] = iw;
           idx[P.ax] = ia;
-          bool above = true, below = true;
-          for (int c = 0; c < 8; ++c) {
-            const double s = P.s(grid_point(idx[0] + (c & 1), idx[1] + ((c >> 1) & 1), idx[2] + (c >> 2)));
-            above = above && s > tol;
-            below = below && s < -tol;
+          if (!touches(p, idx[0], idx[1], idx[2])) continue;
+          bool need = contour_here;
+          if (!need) {
+            int inside = 0;
+            bool finite = false;
+            for (int c = 0; c < 8; ++c) {
+              const double v = sample(idx[0] + (c & 1), idx[1] + ((c >> 1) & 1), idx[2] + (c >> 2));
+              inside += v >= 0.0;
+              finite = finite || std::isfinite(v);
+            }
+            need = inside != 0 && inside != 8;
+            if (!need && finite) {
+              if (side < 0) side = P.inside({g.origin[P.u] + h * (iu + 0.5), g.origin[P.w] + h * (iw + 0.5)});
+              need = side != (inside == 8);
+            }
           }
-          if (!above && !below) listed.push_back({mc_cube_id(g, idx[0], idx[1], idx[2]), p});
+          if (need) needed.push_back(mc_cube_id(g, idx[0], idx[1], idx[2]));
         }
       }
-  }
-
-  // A cube whose corners are all on one side needs meshing only if a plane through it has a
-  // contour there or the other side there.
-  bool needs_piece_meshing(int i, int j, int k, const std::vector<int>& ps) const {
-    int inside = 0;
-    bool finite = false;
-    for (int c = 0; c < 8; ++c) {
-      const double v = sample(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2));
-      inside += v >= 0.0;
-      finite = finite || std::isfinite(v);
-    }
-    if (inside != 0 && inside != 8) return true;
-    if (!finite) return false;   // settled by the sampling: no zero here
-    for (int p : ps) {
-      const PlaneData& P = planes[std::size_t(p)];
-      const int idx[3] = {i, j, k};
-      const int c = P.cell(idx[P.u], idx[P.w]);
-      if (P.cell_start[c + 1] > P.cell_start[c]) return true;
-      const P2 centre{g.origin[P.u] + g.spacing * (idx[P.u] + 0.5), g.origin[P.w] + g.spacing * (idx[P.w] + 0.5)};
-      if (P.inside(centre) != (inside == 8)) return true;
-    }
-    return false;
   }
 
   Id register_vertex(const std::array<std::int64_t, 9>& key, const Vec3& x, bool contour) {

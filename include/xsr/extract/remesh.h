@@ -1,0 +1,20 @@
+// Isotropic remeshing that keeps the contours (docs/method.md): the conforming extraction's
+// triangles are as uneven as marching cubes' (slivers where the surface passes near a sample,
+// fans in the cubes that planes cut); CGAL's isotropic remeshing evens them out while every
+// edge that lies in a cutting plane (a contour's edge) stays a chain of edges on its segment
+// and every vertex on a plane stays where it is.
+#pragma once
+#include "xsr/core/types.h"
+#include "xsr/sections/sections.h"
+
+namespace xsr {
+
+// m: a closed triangle mesh (V #V by 3, F #F by 3); S: the sections it was reconstructed from;
+// edge_length: the target edge length (world units, > 0); on: vertices within this distance of
+// a plane of S count as on it. Returns the remeshed mesh with area-weighted unit vertex normals.
+// Edges with both ends on one plane are constrained (split along their segment, never flipped
+// or moved), vertices on a plane are fixed; the others are split, collapsed, flipped, relaxed
+// and projected back onto m (three rounds of PMP::isotropic_remeshing).
+TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S, double edge_length, double on);
+
+}  // namespace xsr

@@ -1,0 +1,72 @@
+#include "xsr/extract/remesh.h"
+
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <doctest/doctest.h>
+#include <string>
+#include <vector>
+
+#include "../mesh_checks.h"
+#include "../test_meshes.h"
+#include "xsr/eval/metrics.h"
+#include "xsr/eval/slice.h"
+#include "xsr/eval/surface_mesh.h"
+#include "xsr/reconstruct.h"
+
+using namespace xsr;
+
+namespace {
+
+Section<3> plane(const Vec<3>& o, const Vec<3>& n) {
+  Section<3> s;
+  s.origin = o;
+  s.normal = n.normalized();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("remesh: the contours are kept, the slivers go") {
+  const Sections<3> S = slice_mesh(test::icosphere(4), {plane({0.1, 0, 0}, {1, 0.2, 0.1}), plane({0, -0.2, 0.1}, {0.1, 1, -0.3}),
+                                                        plane({0, 0, 0.3}, {-0.2, 0.3, 1}), plane({0, 0, -0.4}, {0, 0, 1})});
+  Options o;
+  o.resolution = 32;
+  o.warning = [](const std::string&) {};
+  const Result<3> plain = reconstruct<3>(S, o);
+  o.remesh = 2.0 * plain.grid.spacing;
+  const Result<3> even = reconstruct<3>(S, o);
+  const TriangleMesh a = test::mesh_of(plain), b = test::mesh_of(even);
+  CHECK(test::closed_oriented_manifold(b));
+  CHECK(test::euler_characteristic(b) == 2);
+  CHECK_FALSE(CGAL::Polygon_mesh_processing::does_self_intersect(to_surface_mesh(b)));
+  const test::PlaneContact c = test::plane_contact(b, S, 1e-9 * even.domain.diagonal().norm());
+  CHECK(c.missing_points == 0);
+  CHECK(c.uncovered_segments == 0);
+  CHECK(c.off_contour == 0);
+  CHECK(c.flat_triangles == 0);
+  CHECK(section_error_3(b, S) < 1e-12);
+  const int before = count_slivers(a), after = count_slivers(b);
+  CAPTURE(before);
+  CAPTURE(after);
+  CHECK(before > 0);
+  CHECK(after * 3 < before);
+  CHECK(std::abs(test::mesh_volume(b) / test::mesh_volume(a) - 1.0) < 0.01);
+}
+
+TEST_CASE("remesh: refused for curves and for several materials") {
+  Options o;
+  o.remesh = 0.1;
+  Sections<2> lines;
+  Section<2> l;
+  l.normal = Vec<2>(0, 1);
+  Points<2> P(2, 2);
+  P << -1, 0, 1, 0;
+  l.contours.push_back(P);
+  lines.sections.push_back(l);
+  CHECK_THROWS_AS(reconstruct<2>(lines, o), InputError);
+  Sections<3> labelled = slice_mesh(test::icosphere(3), {plane({0, 0, 0}, {0, 0, 1}), plane({0, 0, 0}, {1, 0, 0})});
+  labelled.sections[0].labels.assign(labelled.sections[0].contours.size(), 2);
+  labelled.sections[1].labels.assign(labelled.sections[1].contours.size(), 2);
+  CHECK_THROWS_AS(reconstruct<3>(labelled, o), InputError);
+  o.remesh = -1;
+  CHECK_THROWS_AS(check_options(o), InputError);
+}
