@@ -296,8 +296,12 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
                                ? conforming_extraction_3(s.st.S, R.grid, o.keep_unsupported, later, &cs)
                                : marching_cubes(R.grid);
     if (cs.fell_back) warn_small_contours<D>(s.st.S, R.grid.spacing, later);   // marching cubes may lose them
-    if (o.remesh > 0.0 && m.F.rows() > 0) {
-      const TriangleMesh r = remesh_holding_contours(m, s.st.S, o.remesh, 1e-9 * R.domain.diagonal().norm());
+    int flat = 0;
+    const TriangleMesh r =
+        o.remesh > 0.0 && m.F.rows() > 0 ? remesh_holding_contours(m, s.st.S, o.remesh, 1e-9 * R.domain.diagonal().norm(), &flat) : m;
+    if (flat)
+      later("the remeshing left " + std::to_string(flat) + " triangle(s) lying in a plane; the mesh is given as extracted, not remeshed");
+    if (o.remesh > 0.0 && m.F.rows() > 0 && !flat) {
       R.V = r.V;
       R.F = r.F;
       R.N = r.N;

@@ -12,9 +12,17 @@ namespace xsr {
 // m: a closed triangle mesh (V #V by 3, F #F by 3); S: the sections it was reconstructed from;
 // edge_length: the target edge length (world units, > 0); on: vertices within this distance of
 // a plane of S count as on it. Returns the remeshed mesh with area-weighted unit vertex normals.
-// Edges with both ends on one plane are constrained (split along their segment, never flipped
-// or moved), vertices on a plane are fixed; the others are split, collapsed, flipped, relaxed
-// and projected back onto m (three rounds of PMP::isotropic_remeshing).
-TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S, double edge_length, double on);
+// Edges with both ends on one plane are constrained (split along their segment, collapsed along
+// it, never flipped or moved), the input's contour points and the points on two planes are fixed; the others are split,
+// collapsed, flipped, relaxed and projected back onto their patch of m (three rounds of
+// PMP::isotropic_remeshing). Patches (the surface between contours) that rise less than
+// edge_length from the planes keep their triangles (they would collapse into a plane); an edge
+// left between two points of one plane that is no contour edge is flipped away; a patch left
+// with a triangle in a plane is kept as it was, and the remeshing runs again (at most four
+// rounds); an edge left in a plane with both its triangles on one side is split and its middle
+// raised off the plane. flat_triangles (if given): how many triangles or edges still lie in a
+// plane after that (0 unless the remeshing had no room there).
+TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S, double edge_length, double on,
+                                     int* flat_triangles = nullptr);
 
 }  // namespace xsr
