@@ -442,7 +442,7 @@ class BadInput(unittest.TestCase):
 
     def test_defaults(self):
         d = xsr.default_options()
-        self.assertEqual(set(d), {"resolution", "field", "gradient", "interpolation", "backend", "sampling", "extraction", "keep_unsupported", "far_field_tolerance", "device",
+        self.assertEqual(set(d), {"resolution", "field", "gradient", "interpolation", "backend", "sampling", "extraction", "keep_unsupported", "remesh", "far_field_tolerance", "device",
                                   "threads", "spacing", "domain_scale", "max_memory_mib", "max_cells", "plane_tolerance",
                                   "partition_tolerance", "snap", "progress", "warning"})
         self.assertIn("resolution=%r" % d["resolution"], xsr.reconstruct.__doc__)
