@@ -6,6 +6,15 @@
 
 namespace xsr::test {
 
+// A section with no contours on the plane through o with normal n (normalised): cut a mesh
+// with it (slice_mesh) or fill it.
+inline Section<3> plane_through(const Vec<3>& o, const Vec<3>& n) {
+  Section<3> s;
+  s.origin = o;
+  s.normal = n.normalized();
+  return s;
+}
+
 // The contour of the sphere (centre c, radius r) on the plane (origin o, unit normal n), as a
 // polygon of m points; empty when the plane misses it.
 inline Section<3> sphere_section(const Vec<3>& c, double r, const Vec<3>& o, Vec<3> n, int m = 64) {

@@ -230,12 +230,6 @@ TriangleMesh octahedron_sphere(int levels) {
   for (std::size_t f = 0; f < F.size(); ++f) t.F.row(f) << F[f][0], F[f][1], F[f][2];
   return t;
 }
-Section<3> plane(const Vec<3>& o, const Vec<3>& n) {
-  Section<3> s;
-  s.origin = o;
-  s.normal = n.normalized();
-  return s;
-}
 }  // namespace
 
 // Cuts of a mesh: the plane z = 0 runs through mesh vertices and along mesh edges, x = 0
@@ -244,8 +238,8 @@ Section<3> plane(const Vec<3>& o, const Vec<3>& n) {
 TEST_CASE("degenerate 3D: planes through mesh vertices and a plane tangent to the shape") {
   const TriangleMesh sphere = octahedron_sphere(3);
   REQUIRE(test::mesh_volume(sphere) > 0);
-  Sections<3> S = slice_mesh(sphere, {plane(O, Z), plane(O, X), plane(X, Vec<3>(1, 1, 1)),
-                                      plane(0.3 * Y, Vec<3>(0.1, 1, 0.2)), plane(Z, Z)});
+  Sections<3> S = slice_mesh(sphere, {test::plane_through(O, Z), test::plane_through(O, X), test::plane_through(X, Vec<3>(1, 1, 1)),
+                                      test::plane_through(0.3 * Y, Vec<3>(0.1, 1, 0.2)), test::plane_through(Z, Z)});
   REQUIRE(S.sections.size() == 5);
   CHECK(S.sections.back().contours.empty());   // touching the pole only: an empty section
   const Result3 r = run_3d(S, 32);

@@ -130,6 +130,14 @@ TEST_CASE("conforming_extraction_2: lines that disagree at their crossing give v
 
 namespace {
 
+// Under AddressSanitizer (make test's sanitized subset) the finest grids are left out: they
+// test the same code, ten times slower.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool sanitized = true;
+#else
+constexpr bool sanitized = false;
+#endif
+
 bool self_intersects(const TriangleMesh& m) { return CGAL::Polygon_mesh_processing::does_self_intersect(to_surface_mesh(m)); }
 
 // Reconstructs S with the conforming extraction and checks every promise; returns the mesh.
@@ -157,20 +165,15 @@ TriangleMesh check_conforming_3(const Sections<3>& S, int resolution, bool check
 
 Sections<3> sphere_slices(const std::vector<Section<3>>& planes, double r = 1.0) { return slice_mesh(test::icosphere(4, r), planes); }
 
-Section<3> plane(const Vec<3>& o, const Vec<3>& n) {
-  Section<3> s;
-  s.origin = o;
-  s.normal = n.normalized();
-  return s;
-}
 
 }  // namespace
 
 TEST_CASE("conforming_extraction_3: a sphere through oblique planes holds every contour, crosses no plane elsewhere") {
   std::vector<Section<3>> planes;
-  for (const auto& h : test::random_hyperplanes<3>(5, 3, 0.4)) planes.push_back(plane(-h.offset() * h.normal(), h.normal()));
+  for (const auto& h : test::random_hyperplanes<3>(5, 3, 0.4)) planes.push_back(test::plane_through(-h.offset() * h.normal(), h.normal()));
   const Sections<3> S = sphere_slices(planes);
   for (int res : {8, 17, 48, 256}) {
+    if (sanitized && res > 48) continue;
     CAPTURE(res);
     const TriangleMesh m = check_conforming_3(S, res, res < 256);
     CHECK(test::euler_characteristic(m) == 2);
@@ -189,7 +192,7 @@ TEST_CASE("conforming_extraction_3: a sphere through oblique planes holds every 
 TEST_CASE("conforming_extraction_3: three and four planes through one grid cube, and planes through grid points") {
   SUBCASE("planes meeting inside one cube") {
     const Vec<3> c(0.13, -0.07, 0.05);
-    const Sections<3> S = sphere_slices({plane(c, {1, 0.2, 0.1}), plane(c, {0.1, 1, -0.3}), plane(c, {-0.2, 0.3, 1}), plane(c, {1, 1, 1})});
+    const Sections<3> S = sphere_slices({test::plane_through(c, {1, 0.2, 0.1}), test::plane_through(c, {0.1, 1, -0.3}), test::plane_through(c, {-0.2, 0.3, 1}), test::plane_through(c, {1, 1, 1})});
     for (int res : {8, 13, 31}) {
       CAPTURE(res);
       check_conforming_3(S, res);
@@ -198,13 +201,13 @@ TEST_CASE("conforming_extraction_3: three and four planes through one grid cube,
   SUBCASE("axis planes through rows of grid points") {
     // Spacing 0.1 at resolution 23: z = 0 and x = 0.3 are grid planes. (Radius 0.93: no contour
     // point on a grid line.)
-    Sections<3> S = sphere_slices({plane({0, 0, 0}, {0, 0, 1}), plane({0.3, 0, 0}, {1, 0, 0}), plane({0, -0.2, 0}, {0, 1, 0.3})}, 0.93);
+    Sections<3> S = sphere_slices({test::plane_through({0, 0, 0}, {0, 0, 1}), test::plane_through({0.3, 0, 0}, {1, 0, 0}), test::plane_through({0, -0.2, 0}, {0, 1, 0.3})}, 0.93);
     S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));
     check_conforming_3(S, 23);
   }
   SUBCASE("contour points on grid points and on grid lines") {
     // Radius 1: the sphere's mesh has points at (+-1, 0, 0), grid points here, on the plane z = 0.
-    Sections<3> S = sphere_slices({plane({0, 0, 0}, {0, 0, 1}), plane({0.3, 0, 0}, {1, 0, 0}), plane({0, -0.2, 0}, {0, 1, 0.3})});
+    Sections<3> S = sphere_slices({test::plane_through({0, 0, 0}, {0, 0, 1}), test::plane_through({0.3, 0, 0}, {1, 0, 0}), test::plane_through({0, -0.2, 0}, {0, 1, 0.3})});
     S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));
     check_conforming_3(S, 23);
   }
@@ -213,7 +216,7 @@ TEST_CASE("conforming_extraction_3: three and four planes through one grid cube,
 TEST_CASE("conforming_extraction_3: a contour a tenth of a spacing wide is held") {
   const int res = 24;
   const double spacing = 2.2 / (res - 1), rho = 0.05 * spacing, d = std::sqrt(1.0 - rho * rho);
-  Sections<3> S = sphere_slices({plane({0, 0, 0.1}, {0.2, 0.1, 1}), plane({d, 0, 0}, {1, 0, 0})});
+  Sections<3> S = sphere_slices({test::plane_through({0, 0, 0.1}, {0.2, 0.1, 1}), test::plane_through({d, 0, 0}, {1, 0, 0})});
   S.domain = Box<3>(Vec<3>::Constant(-1.1), Vec<3>::Constant(1.1));
   REQUIRE(S.sections[1].contours.size() == 1);
   check_conforming_3(S, res);
@@ -224,7 +227,7 @@ TEST_CASE("conforming_extraction_3: a torus from parallel planes, analytic conto
   const double R = 1.0, r = 0.4;
   Sections<3> S;
   for (double z : {-0.3, -0.15, 0.0, 0.15, 0.3}) {
-    Section<3> s = plane({0, 0, z}, {0, 0.05, 1});
+    Section<3> s = test::plane_through({0, 0, z}, {0, 0.05, 1});
     for (double rho : {R + std::sqrt(r * r - z * z), R - std::sqrt(r * r - z * z)}) {
       Points<3> P(48, 3);
       for (int i = 0; i < 48; ++i) {
@@ -241,7 +244,7 @@ TEST_CASE("conforming_extraction_3: a torus from parallel planes, analytic conto
   }
 }
 
-TEST_CASE("conforming_extraction_3: components through no contour are dropped, or kept on request") {
+TEST_CASE("conforming_extraction_3: components through no contour are dropped, or kept on request" * doctest::skip(sanitized)) {
   const TriangleMesh femur = read_mesh(std::string(XSR_DATA_DIR) + "/meshes/femur.off");
   Box<3> box;
   for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
@@ -265,6 +268,7 @@ TEST_CASE("conforming_extraction_3: femur.off cut by 7 random planes, resolution
   for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
   const Sections<3> S = slice_mesh(femur, random_planes<3>(box, 7, 5));
   for (int res : {32, 96}) {
+    if (sanitized && res > 32) continue;
     CAPTURE(res);
     check_conforming_3(S, res, res == 32);
   }

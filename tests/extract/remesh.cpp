@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "../analytic_sections.h"
 #include "../mesh_checks.h"
 #include "../test_meshes.h"
 #include "xsr/eval/metrics.h"
@@ -14,20 +15,9 @@
 
 using namespace xsr;
 
-namespace {
-
-Section<3> plane(const Vec<3>& o, const Vec<3>& n) {
-  Section<3> s;
-  s.origin = o;
-  s.normal = n.normalized();
-  return s;
-}
-
-}  // namespace
-
 TEST_CASE("remesh: the contours are kept, the slivers go") {
-  const Sections<3> S = slice_mesh(test::icosphere(4), {plane({0.1, 0, 0}, {1, 0.2, 0.1}), plane({0, -0.2, 0.1}, {0.1, 1, -0.3}),
-                                                        plane({0, 0, 0.3}, {-0.2, 0.3, 1}), plane({0, 0, -0.4}, {0, 0, 1})});
+  const Sections<3> S = slice_mesh(test::icosphere(4), {test::plane_through({0.1, 0, 0}, {1, 0.2, 0.1}), test::plane_through({0, -0.2, 0.1}, {0.1, 1, -0.3}),
+                                                        test::plane_through({0, 0, 0.3}, {-0.2, 0.3, 1}), test::plane_through({0, 0, -0.4}, {0, 0, 1})});
   Options o;
   o.resolution = 32;
   o.warning = [](const std::string&) {};
@@ -63,7 +53,7 @@ TEST_CASE("remesh: refused for curves and for several materials") {
   l.contours.push_back(P);
   lines.sections.push_back(l);
   CHECK_THROWS_AS(reconstruct<2>(lines, o), InputError);
-  Sections<3> labelled = slice_mesh(test::icosphere(3), {plane({0, 0, 0}, {0, 0, 1}), plane({0, 0, 0}, {1, 0, 0})});
+  Sections<3> labelled = slice_mesh(test::icosphere(3), {test::plane_through({0, 0, 0}, {0, 0, 1}), test::plane_through({0, 0, 0}, {1, 0, 0})});
   labelled.sections[0].labels.assign(labelled.sections[0].contours.size(), 2);
   labelled.sections[1].labels.assign(labelled.sections[1].contours.size(), 2);
   CHECK_THROWS_AS(reconstruct<3>(labelled, o), InputError);

@@ -680,14 +680,8 @@ class Extractor {
   Vec3 id_position(Id id) const {
     if (id >= patch_key(0)) return out->vertices[std::size_t(id - patch_key(0))];
     // A grid-edge key: recompute as marching cubes does.
-    const int axis = int(id % 3);
-    Id r = id / 3;
-    const int px = g.size[0] + 2, py = g.size[1] + 2;
-    int a[3];
-    a[0] = int(r % px) - 1;
-    r /= px;
-    a[1] = int(r % py) - 1;
-    a[2] = int(r / py) - 1;
+    int a[3], axis;
+    mc_edge_of_key(g, id, a, axis);
     int b[3] = {a[0], a[1], a[2]};
     ++b[axis];
     const double t = crossing_parameter(sample(a[0], a[1], a[2]), sample(b[0], b[1], b[2]), 0.0);
@@ -1026,7 +1020,8 @@ void collapse_short_edges(TriangleMesh& m, std::vector<char>& contour, double to
       if (a < b && (m.V.row(a) - m.V.row(b)).cwiseAbs().maxCoeff() <= tol) shorts.push_back({a, b});
     }
   std::vector<char> gone(std::size_t(nv), 0);
-  for (auto [a, b] : shorts) {
+  for (const auto& ab : shorts) {
+    const int a = ab.first, b = ab.second;
     if (gone[std::size_t(a)] || gone[std::size_t(b)]) continue;
     std::vector<int> both, na, nb;
     for (int f : faces_of[std::size_t(a)]) {

@@ -149,13 +149,8 @@ struct Samples {
 
   // Position and unit normal of the crossing on grid edge `k`.
   void vertex(Key k, Vec3& p, Vec3& normal) const {
-    const int axis = int(k % 3);
-    Key r = k / 3;
-    int a[3];
-    a[0] = int(r % px) - 1;
-    r /= px;
-    a[1] = int(r % py) - 1;
-    a[2] = int(r / py) - 1;
+    int a[3], axis;
+    mc_edge_of_key(g, k, a, axis);
     int b[3] = {a[0], a[1], a[2]};
     ++b[axis];
     const double va = value(a[0], a[1], a[2]), vb = value(b[0], b[1], b[2]);
@@ -291,6 +286,16 @@ std::int64_t mc_cube_id(const Grid<3>& g, int i, int j, int k) {
 
 std::int64_t mc_edge_key(const Grid<3>& g, int i, int j, int k, int axis) {
   return (((Key(k) + 1) * (g.size[1] + 2) + (j + 1)) * (g.size[0] + 2) + (i + 1)) * 3 + axis;
+}
+
+void mc_edge_of_key(const Grid<3>& g, std::int64_t key, int lower[3], int& axis) {
+  const Key px = g.size[0] + 2, py = g.size[1] + 2;
+  axis = int(key % 3);
+  Key r = key / 3;
+  lower[0] = int(r % px) - 1;
+  r /= px;
+  lower[1] = int(r % py) - 1;
+  lower[2] = int(r / py) - 1;
 }
 
 TriangleMesh marching_cubes(const Grid<3>& g, double iso) { return marching_cubes(g, iso, CubePatch{}); }

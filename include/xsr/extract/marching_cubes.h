@@ -40,6 +40,8 @@ struct CubePatch {
 // Cubes and edges are named by their lower corner (i, j, k), each from -1 (the padding).
 std::int64_t mc_cube_id(const Grid<3>& g, int i, int j, int k);
 std::int64_t mc_edge_key(const Grid<3>& g, int i, int j, int k, int axis);
+// The grid edge of a key: its lower end (from -1) and its axis.
+void mc_edge_of_key(const Grid<3>& g, std::int64_t key, int lower[3], int& axis);
 constexpr std::int64_t patch_key(std::int64_t vertex) { return (std::int64_t(1) << 60) + vertex; }
 // Marching cubes over every cube not in patch.cubes, joined with the patch's triangles.
 TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch);
