@@ -1,9 +1,10 @@
 // Plane-conforming extraction in 3D (conforming_extraction.h; docs/method.md explains it).
 //
-// Grid cubes that no cutting plane touches are left to marching cubes. Every other cube is cut
-// by its planes into convex pieces, and each piece is polygonised on its own: the zero set is
-// traced on every face of the piece and the closed loops it forms are fanned around a point
-// inside the piece. On a piece face that lies on a plane the zero set is that plane's contour,
+// Grid cubes that no cutting plane touches are left to marching cubes. A cube that a plane
+// touches and where the surface may pass is cut by its planes into convex pieces, and each
+// piece is polygonised on its own: the zero set is traced on every face of the piece, and the
+// closed loops it forms become triangles (as marching cubes makes them where none would lie in
+// a face of the piece, else a fan around a point inside the piece). On a piece face that lies on a plane the zero set is that plane's contour,
 // clipped to the face; elsewhere it is the linear interpolation of the vertex values along the
 // edges (grid samples, and on a plane the in-plane signed distance to its contours), with a
 // plane's edges crossed where its contours cross them. Everything a neighbour also sees (the
