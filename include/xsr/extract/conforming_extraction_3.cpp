@@ -24,9 +24,11 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <exception>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <tuple>
 #include <utility>
@@ -307,45 +309,52 @@ std::pair<int, double> meet_on_common_lines(Sections<3>& S, double max_gap, doub
   return {count, largest};
 }
 
+// Meshes cubes into its own patch. Several run side by side on parts of the cubes; every
+// vertex they make keeps the name it was made from (empty for a fan's centre, which no other
+// cube uses), so that the parts' vertices can be joined by name afterwards.
 class Extractor {
  public:
-  Extractor(const Sections<3>& input, const Grid<3>& grid) : g(grid) {
+  Extractor(const Grid<3>& grid, const std::vector<PlaneData>& plane_data) : g(grid), planes(plane_data) {
     stride = std::max({g.size[0], g.size[1], g.size[2]}) + 3;
-    Sections<3> S = input;
-    std::tie(moved, largest_move) = meet_on_common_lines(S, 2.0 * g.spacing, 1e-9 * g.spacing);
-    for (std::size_t p = 0; p < S.sections.size(); ++p) planes.push_back(plane_data(S, p, g));
     tol = 1e-9 * g.spacing;
   }
 
-  void run(CubePatch& patch, ConformingStats& stats) {
-    // The cubes that some plane touches (within tol) where the surface may pass, then each
-    // with every plane that touches it.
+  // The cubes that some plane touches (within tol) where the surface may pass, sorted.
+  std::vector<Id> cubes_to_mesh() const {
     std::vector<Id> needed;
     for (int p = 0; p < int(planes.size()); ++p) find_cubes(p, needed);
     std::sort(needed.begin(), needed.end());
     needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+    return needed;
+  }
+
+  // Meshes cubes[begin, end), each with every plane that touches it, into patch.
+  void run(const std::vector<Id>& cubes, std::size_t begin, std::size_t end) {
     out = &patch;
     const int nx = g.size[0] + 1, ny = g.size[1] + 1;
-    for (const Id c : needed) {
+    for (std::size_t a = begin; a < end; ++a) {
+      const Id c = cubes[a];
       const int i = int(c % nx) - 1, j = int((c / nx) % ny) - 1, k = int(c / (Id(nx) * ny)) - 1;
       std::vector<int> ps;
       for (int p = 0; p < int(planes.size()); ++p)
         if (touches(p, i, j, k)) ps.push_back(p);
       mesh_cube(i, j, k, ps);
       patch.cubes.push_back(c);
-      ++stats.cut_cubes;
     }
   }
 
+  CubePatch patch;
+  std::vector<char> on_contour;                 // per patch vertex
+  std::vector<std::vector<std::int64_t>> name;  // per patch vertex
+
  private:
   const Grid<3>& g;
-  std::vector<PlaneData> planes;
+  const std::vector<PlaneData>& planes;
   int stride = 0;
   double tol = 0.0;
   CubePatch* out = nullptr;
   std::unordered_map<std::array<std::int64_t, 9>, Id, KeyHash> registry;
-  std::vector<char> on_contour;
-  std::map<std::tuple<Id, Id, std::vector<VKey>>, Id> bends;
+  std::map<std::vector<std::int64_t>, Id> bends;
 
   // Per cube being meshed.
   std::vector<int> cube_planes;
@@ -426,13 +435,20 @@ class Extractor {
     if (fresh) {
       out->vertices.push_back(x);
       on_contour.push_back(contour);
+      name.emplace_back(key.begin(), key.end());
     }
     return patch_key(it->second);
   }
-  Id new_vertex(const Vec3& x) {
+  Id new_vertex(const Vec3& x, std::vector<std::int64_t> vertex_name = {}) {
     out->vertices.push_back(x);
     on_contour.push_back(0);
+    name.push_back(std::move(vertex_name));
     return patch_key(Id(out->vertices.size()) - 1);
+  }
+  // The name of a vertex id: a marching-cubes key, or a patch vertex's.
+  std::vector<std::int64_t> name_of(Id id) const {
+    if (id >= patch_key(0)) return name[std::size_t(id - patch_key(0))];
+    return {5, id};
   }
 
   Vec3 position(const VKey& k) const {
@@ -702,16 +718,27 @@ class Extractor {
   // A chord between two crossings on one edge would lie along that edge (on a plane, outside
   // its contours): it bends through a point inside the face instead.
   Id bend(Id a, Id b, const Face& f) {
-    const Id lo = std::min(a, b), hi = std::max(a, b);
-    const Vec3 xa = id_position(lo), xb = id_position(hi), mid = 0.5 * (xa + xb), c = face_centre(f);
-    const double to_centre = (c - mid).norm();
-    const double lambda = to_centre > 0 ? std::min(0.25, 0.5 * (xb - xa).norm() / to_centre) : 0.0;
-    // Named by the face too: the two faces beside a plane's edge bend the same pair apart.
+    std::vector<std::int64_t> na = name_of(a), nb = name_of(b);
+    if (nb < na) {
+      std::swap(na, nb);
+      std::swap(a, b);
+    }
+    // Named by both crossings and by the face: the two faces beside a plane's edge bend the
+    // same pair apart.
     std::vector<VKey> face = f.v;
     std::sort(face.begin(), face.end());
-    auto [it, fresh] = bends.emplace(std::make_tuple(lo, hi, face), Id(0));
-    if (fresh) it->second = new_vertex(mid + lambda * (c - mid));
-    return it->second;
+    std::vector<std::int64_t> key{3};
+    key.insert(key.end(), na.begin(), na.end());
+    key.insert(key.end(), nb.begin(), nb.end());
+    for (const VKey& k : face) key.insert(key.end(), k.begin(), k.end());
+    auto it = bends.find(key);
+    if (it != bends.end()) return it->second;
+    const Vec3 xa = id_position(a), xb = id_position(b), mid = 0.5 * (xa + xb), c = face_centre(f);
+    const double to_centre = (c - mid).norm();
+    const double lambda = to_centre > 0 ? std::min(0.25, 0.5 * (xb - xa).norm() / to_centre) : 0.0;
+    const Id id = new_vertex(mid + lambda * (c - mid), key);
+    bends.emplace(std::move(key), id);
+    return id;
   }
 
   using Polyline = std::vector<Id>;   // from one crossing to another, or closed (front == back)
@@ -999,10 +1026,6 @@ class Extractor {
   }
 
 
- public:
-  const std::vector<char>& contour_flags() const { return on_contour; }
-  int moved = 0;              // contour points inserted where two sections meet
-  double largest_move = 0.0;
 };
 
 // A contour point on a grid line or on another plane's line is also a crossing there: two
@@ -1086,12 +1109,56 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
   CubePatch patch;
   std::vector<char> contour;
   try {
-    Extractor E(S, g);
-    E.run(patch, st);
-    contour = E.contour_flags();
-    if (E.moved && warn)
-      warn("contours of different sections cross their common lines at points up to " + std::to_string(E.largest_move) +
-           " apart: the surface passes through the earlier section's point there (" + std::to_string(E.moved) +
+    Sections<3> met = S;
+    const auto [moved, largest_move] = meet_on_common_lines(met, 2.0 * g.spacing, 1e-9 * g.spacing);
+    std::vector<PlaneData> planes;
+    for (std::size_t p = 0; p < met.sections.size(); ++p) planes.push_back(plane_data(met, p, g));
+    // The cubes in z order, in as many runs as there are cores; their patches joined by name.
+    const std::vector<Id> cubes = Extractor(g, planes).cubes_to_mesh();
+    st.cut_cubes = std::int64_t(cubes.size());
+    const std::size_t parts = cubes.size() < 4096 ? 1 : std::min<std::size_t>(8, std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<Extractor> E;
+    for (std::size_t t = 0; t < parts; ++t) E.emplace_back(g, planes);
+    std::vector<std::exception_ptr> errors(parts);
+    auto work = [&](std::size_t t) {
+      try {
+        E[t].run(cubes, cubes.size() * t / parts, cubes.size() * (t + 1) / parts);
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < parts; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    std::map<std::vector<std::int64_t>, Id> joined;   // name -> vertex of the joined patch
+    for (Extractor& part : E) {
+      std::vector<Id> to(part.patch.vertices.size());
+      for (std::size_t v = 0; v < to.size(); ++v) {
+        const std::vector<std::int64_t>& n = part.name[v];
+        auto it = n.empty() ? joined.end() : joined.find(n);
+        if (it == joined.end()) {
+          to[v] = Id(patch.vertices.size());
+          patch.vertices.push_back(part.patch.vertices[v]);
+          contour.push_back(part.on_contour[v]);
+          if (!n.empty()) joined.emplace(n, to[v]);
+        } else {
+          to[v] = it->second;
+          if (part.on_contour[v]) contour[std::size_t(to[v])] = 1;
+        }
+      }
+      for (auto t : part.patch.triangles) {
+        for (Id& k : t)
+          if (k >= patch_key(0)) k = patch_key(to[std::size_t(k - patch_key(0))]);
+        patch.triangles.push_back(t);
+      }
+      patch.cubes.insert(patch.cubes.end(), part.patch.cubes.begin(), part.patch.cubes.end());
+    }
+    if (moved && warn)
+      warn("contours of different sections cross their common lines at points up to " + std::to_string(largest_move) +
+           " apart: the surface passes through the earlier section's point there (" + std::to_string(moved) +
            " places); elsewhere it holds every contour exactly");
   } catch (const Unfit& e) {
     st.fell_back = true;
