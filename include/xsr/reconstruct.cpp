@@ -9,9 +9,9 @@
 #include "xsr/core/planar.h"
 #include "xsr/extract/conforming_extraction.h"
 #include "xsr/extract/marching_cubes.h"
-#include "xsr/extract/remesh.h"
 #include "xsr/extract/marching_simplices.h"
 #include "xsr/extract/marching_squares.h"
+#include "xsr/extract/remesh.h"
 #include "xsr/field/boundary_field.h"
 #include "xsr/interpolate/evaluate_grid.h"
 #include "xsr/interpolate/sample_grid.h"
@@ -296,20 +296,19 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
                                ? conforming_extraction_3(s.st.S, R.grid, o.keep_unsupported, later, &cs)
                                : marching_cubes(R.grid);
     if (cs.fell_back) warn_small_contours<D>(s.st.S, R.grid.spacing, later);   // marching cubes may lose them
-    int flat = 0;
-    const TriangleMesh r =
-        o.remesh > 0.0 && m.F.rows() > 0 ? remesh_holding_contours(m, s.st.S, o.remesh, 1e-9 * R.domain.diagonal().norm(), &flat) : m;
-    if (flat)
-      later("the remeshing left " + std::to_string(flat) + " triangle(s) lying in a plane; the mesh is given as extracted, not remeshed");
-    if (o.remesh > 0.0 && m.F.rows() > 0 && !flat) {
-      R.V = r.V;
-      R.F = r.F;
-      R.N = r.N;
-    } else {
-      R.V = m.V;
-      R.F = m.F;
-      R.N = m.N;
+    const TriangleMesh* out = &m;
+    TriangleMesh remeshed;
+    if (o.remesh > 0.0 && m.F.rows() > 0) {
+      int flat = 0;
+      remeshed = remesh_holding_contours(m, s.st.S, o.remesh, 1e-9 * R.domain.diagonal().norm(), &flat);
+      if (flat)
+        later("the remeshing left " + std::to_string(flat) + " triangle(s) lying in a plane; the mesh is given as extracted, not remeshed");
+      else
+        out = &remeshed;
     }
+    R.V = out->V;
+    R.F = out->F;
+    R.N = out->N;
     empty = m.F.rows() == 0;
   }
   R.timings.extraction = seconds_since(t);
