@@ -81,12 +81,9 @@ struct Samples {
   const Grid<3>& g;
   double iso;
   int n[3];
-  Key px, py;  // padded sizes along x and y
 
   explicit Samples(const Grid<3>& grid, double level) : g(grid), iso(level) {
     for (int a = 0; a < 3; ++a) n[a] = g.size[a];
-    px = n[0] + 2;
-    py = n[1] + 2;
     find_groups();
   }
   bool in_grid(int i, int j, int k) const { return i >= 0 && j >= 0 && k >= 0 && i < n[0] && j < n[1] && k < n[2]; }
@@ -127,7 +124,7 @@ struct Samples {
         }
   }
 
-  Key key(const int s[3], int axis) const { return (((Key(s[2]) + 1) * py + (s[1] + 1)) * px + (s[0] + 1)) * 3 + axis; }
+  Key key(const int s[3], int axis) const { return mc_edge_key(g, s[0], s[1], s[2], axis); }
 
   // grad f at a sample: central differences, one-sided at the border and beside samples that
   // hold only their side (±inf, sparse sampling).
