@@ -142,10 +142,11 @@ struct PlaneData {
   }
 };
 
-PlaneData plane_data(const Sections<3>& S, std::size_t index, const Grid<3>& g) {
+// Plane `index` of S; hyperplanes: every section's.
+PlaneData plane_data(const Sections<3>& S, const std::vector<Hyperplane<3>>& hyperplanes, std::size_t index, const Grid<3>& g) {
   const Section<3>& sec = S.sections[index];
   PlaneData P;
-  const Hyperplane<3> H = sec.hyperplane();
+  const Hyperplane<3>& H = hyperplanes[index];
   P.n = H.normal();
   P.d = H.offset();
   P.n.cwiseAbs().maxCoeff(&P.ax);
@@ -167,8 +168,8 @@ PlaneData plane_data(const Sections<3>& S, std::size_t index, const Grid<3>& g) 
       // plane: there it is where the two sections meet.)
       Vec3 x = C.row(i).transpose();
       bool on_other = false;
-      for (std::size_t o = 0; o < S.sections.size(); ++o)
-        on_other = on_other || (o != index && std::abs(S.sections[o].hyperplane().signedDistance(x)) <= 1e-9 * g.spacing);
+      for (std::size_t o = 0; o < hyperplanes.size(); ++o)
+        on_other = on_other || (o != index && std::abs(hyperplanes[o].signedDistance(x)) <= 1e-9 * g.spacing);
       for (int a = 0; a < 3 && !on_other; ++a) {
         const double r = (x[a] - g.origin[a]) / g.spacing, off = r - std::round(r);
         const Vec3 t = Vec3::Unit(a) - P.n[a] * P.n;
@@ -365,10 +366,8 @@ class Extractor {
   int plane_support(int p) const { return 3 * stride + p; }
   bool is_plane(int s) const { return s >= 3 * stride; }
 
-  double sample(int i, int j, int k) const {
-    if (i < 0 || j < 0 || k < 0 || i >= g.size[0] || j >= g.size[1] || k >= g.size[2]) return -std::numeric_limits<double>::infinity();
-    return g.value(Eigen::Vector3i(i, j, k));
-  }
+  double sample(int i, int j, int k) const { return mc_sample(g, i, j, k); }
+
   Vec3 grid_point(int i, int j, int k) const { return g.origin + g.spacing * Vec3(i, j, k); }
 
   // Plane p touches the cube (lower corner i, j, k) within tol.
@@ -648,7 +647,7 @@ class Extractor {
     const std::array<int, 7> key{lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], face_plane};
     auto it = edge_cache.find(key);
     if (it == edge_cache.end()) {
-      const VertexInfo L = vertex(lo), H = vertex(hi);
+      const VertexInfo &L = vertex(lo), &H = vertex(hi);   // std::map: references stay valid
       std::vector<int> common;
       std::set_intersection(L.on.begin(), L.on.end(), H.on.begin(), H.on.end(), std::back_inserter(common));
       std::vector<Crossing> c;
@@ -656,13 +655,12 @@ class Extractor {
         if (L.in != H.in) {
           Crossing x;
           x.t = crossing_parameter(L.f, H.f, 0.0);
-          if (L.grid && H.grid) {
+          if (L.grid && H.grid) {   // marching cubes' vertex on that grid edge
             int axis = 0;
             while (axis < 3 && L.ijk[axis] == H.ijk[axis]) ++axis;
             if (axis == 3 || H.ijk[axis] != L.ijk[axis] + 1) throw Unfit("a grid edge between samples that are not neighbours");
             x.id = mc_edge_key(g, L.ijk[0], L.ijk[1], L.ijk[2], axis);
-            x.x = grid_point(L.ijk[0], L.ijk[1], L.ijk[2]);
-            x.x[axis] += g.spacing * x.t;
+            x.x = mc_edge_point(g, x.id);
           } else {
             x.x = L.x + x.t * (H.x - L.x);
             x.id = register_vertex({2, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], 0, 0}, x.x, false);
@@ -695,16 +693,7 @@ class Extractor {
   }
 
   Vec3 id_position(Id id) const {
-    if (id >= patch_key(0)) return out->vertices[std::size_t(id - patch_key(0))];
-    // A grid-edge key: recompute as marching cubes does.
-    int a[3], axis;
-    mc_edge_of_key(g, id, a, axis);
-    int b[3] = {a[0], a[1], a[2]};
-    ++b[axis];
-    const double t = crossing_parameter(sample(a[0], a[1], a[2]), sample(b[0], b[1], b[2]), 0.0);
-    Vec3 x = grid_point(a[0], a[1], a[2]);
-    x[axis] += g.spacing * t;
-    return x;
+    return id >= patch_key(0) ? out->vertices[std::size_t(id - patch_key(0))] : mc_edge_point(g, id);
   }
 
   Vec3 face_centre(const Face& f) {
@@ -1111,8 +1100,10 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
   try {
     Sections<3> met = S;
     const auto [moved, largest_move] = meet_on_common_lines(met, 2.0 * g.spacing, 1e-9 * g.spacing);
+    std::vector<Hyperplane<3>> hyperplanes;
+    for (const auto& sec : met.sections) hyperplanes.push_back(sec.hyperplane());
     std::vector<PlaneData> planes;
-    for (std::size_t p = 0; p < met.sections.size(); ++p) planes.push_back(plane_data(met, p, g));
+    for (std::size_t p = 0; p < met.sections.size(); ++p) planes.push_back(plane_data(met, hyperplanes, p, g));
     // The cubes in z order, in as many runs as there are cores; their patches joined by name.
     const std::vector<Id> cubes = Extractor(g, planes).cubes_to_mesh();
     st.cut_cubes = std::int64_t(cubes.size());

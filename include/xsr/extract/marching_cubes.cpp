@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 #include "xsr/core/error.h"
+#include "xsr/core/vertex_normals.h"
 #include "xsr/extract/marching_squares.h"
 
 namespace xsr {
@@ -87,10 +88,7 @@ struct Samples {
     find_groups();
   }
   bool in_grid(int i, int j, int k) const { return i >= 0 && j >= 0 && k >= 0 && i < n[0] && j < n[1] && k < n[2]; }
-  // Samples beyond the grid form a padding layer that is outside.
-  double value(int i, int j, int k) const {
-    return in_grid(i, j, k) ? g.value(Eigen::Vector3i(i, j, k)) : -std::numeric_limits<double>::infinity();
-  }
+  double value(int i, int j, int k) const { return mc_sample(g, i, j, k); }
   // Cubes are grouped by q = (c + 1) / 8 per axis (c from -1, the padding): the corners of
   // group q lie in the point blocks q - 1 and q. A group may be crossed only if one of those
   // blocks is stored, or they (and the padding beyond the grid) hold both signs; every other
@@ -146,13 +144,13 @@ struct Samples {
 
   // Position and unit normal of the crossing on grid edge `k`.
   void vertex(Key k, Vec3& p, Vec3& normal) const {
+    double t;
+    p = mc_edge_point(g, k, iso, &t);
     int a[3], axis;
     mc_edge_of_key(g, k, a, axis);
     int b[3] = {a[0], a[1], a[2]};
     ++b[axis];
-    const double va = value(a[0], a[1], a[2]), vb = value(b[0], b[1], b[2]);
-    const double t = crossing_parameter(va, vb, iso);
-    for (int c = 0; c < 3; ++c) p[c] = g.origin[c] + g.spacing * (double(a[c]) + (c == axis ? t : 0.0));
+    const double va = value(a[0], a[1], a[2]);
     // Towards the outside sample: the fallback, and the normal of the border cap.
     Vec3 along = Vec3::Zero();
     along[axis] = va >= iso ? 1.0 : -1.0;
@@ -277,6 +275,11 @@ void march_slab(const Samples& fd, const std::vector<Key>& skip, int k0, int k1,
 
 }  // namespace
 
+double mc_sample(const Grid<3>& g, int i, int j, int k) {
+  const bool in = i >= 0 && j >= 0 && k >= 0 && i < g.size[0] && j < g.size[1] && k < g.size[2];
+  return in ? g.value(Eigen::Vector3i(i, j, k)) : -std::numeric_limits<double>::infinity();
+}
+
 std::int64_t mc_cube_id(const Grid<3>& g, int i, int j, int k) {
   return ((Key(k) + 1) * (g.size[1] + 1) + (j + 1)) * (g.size[0] + 1) + (i + 1);
 }
@@ -293,6 +296,18 @@ void mc_edge_of_key(const Grid<3>& g, std::int64_t key, int lower[3], int& axis)
   r /= px;
   lower[1] = int(r % py) - 1;
   lower[2] = int(r / py) - 1;
+}
+
+Vec<3> mc_edge_point(const Grid<3>& g, std::int64_t key, double iso, double* t_out) {
+  int a[3], axis;
+  mc_edge_of_key(g, key, a, axis);
+  int b[3] = {a[0], a[1], a[2]};
+  ++b[axis];
+  const double t = crossing_parameter(mc_sample(g, a[0], a[1], a[2]), mc_sample(g, b[0], b[1], b[2]), iso);
+  if (t_out) *t_out = t;
+  Vec<3> p;
+  for (int c = 0; c < 3; ++c) p[c] = g.origin[c] + g.spacing * (double(a[c]) + (c == axis ? t : 0.0));
+  return p;
 }
 
 TriangleMesh marching_cubes(const Grid<3>& g, double iso) { return marching_cubes(g, iso, CubePatch{}); }
@@ -372,31 +387,19 @@ TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch
   }
   // The patch: its vertices after the centres, normals from its triangles' areas.
   const Eigen::Index patch_base = centre_base;
-  for (std::size_t v = 0; v < patch.vertices.size(); ++v) {
-    mesh.V.row(patch_base + Eigen::Index(v)) = patch.vertices[v].transpose();
-    mesh.N.row(patch_base + Eigen::Index(v)).setZero();
-  }
+  for (std::size_t v = 0; v < patch.vertices.size(); ++v) mesh.V.row(patch_base + Eigen::Index(v)) = patch.vertices[v].transpose();
   for (const auto& tri : patch.triangles) {
-    int f[3];
     for (int c = 0; c < 3; ++c) {
       if (tri[c] >= first_patch) {
         if (tri[c] - first_patch >= Key(patch.vertices.size())) throw std::logic_error("marching_cubes: patch vertex out of range");
-        f[c] = int(patch_base + (tri[c] - first_patch));
+        mesh.F(row, c) = int(patch_base + (tri[c] - first_patch));
       } else {
-        f[c] = int(std::lower_bound(keys.begin(), keys.end(), tri[c]) - keys.begin());
+        mesh.F(row, c) = int(std::lower_bound(keys.begin(), keys.end(), tri[c]) - keys.begin());
       }
-      mesh.F(row, c) = f[c];
     }
     ++row;
-    const Vec3 a = mesh.V.row(f[0]), b = mesh.V.row(f[1]), c = mesh.V.row(f[2]);
-    const Vec3 area = (b - a).cross(c - a);
-    for (int v : f)
-      if (v >= patch_base) mesh.N.row(v) += area.transpose();
   }
-  for (Eigen::Index v = patch_base; v < mesh.V.rows(); ++v) {
-    const double len = mesh.N.row(v).norm();
-    if (len > 0) mesh.N.row(v) /= len;
-  }
+  area_weighted_normals(mesh, patch_base);
   return mesh;
 }
 

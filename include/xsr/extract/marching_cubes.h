@@ -37,11 +37,17 @@ struct CubePatch {
   std::vector<std::array<std::int64_t, 3>> triangles;    // counter-clockwise seen from outside
   std::vector<Vec<3>> vertices;
 };
+// A sample's value as marching cubes reads it: samples beyond the grid (the padding layer, index
+// -1 or size) are outside (-inf).
+double mc_sample(const Grid<3>& g, int i, int j, int k);
 // Cubes and edges are named by their lower corner (i, j, k), each from -1 (the padding).
 std::int64_t mc_cube_id(const Grid<3>& g, int i, int j, int k);
 std::int64_t mc_edge_key(const Grid<3>& g, int i, int j, int k, int axis);
 // The grid edge of a key: its lower end (from -1) and its axis.
 void mc_edge_of_key(const Grid<3>& g, std::int64_t key, int lower[3], int& axis);
+// Where marching cubes puts the crossing on the grid edge of a key (at level iso; samples
+// beyond the grid count as outside), and (t) its parameter along the edge from the lower end.
+Vec<3> mc_edge_point(const Grid<3>& g, std::int64_t key, double iso = 0.0, double* t = nullptr);
 constexpr std::int64_t patch_key(std::int64_t vertex) { return (std::int64_t(1) << 60) + vertex; }
 // Marching cubes over every cube not in patch.cubes, joined with the patch's triangles.
 TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "xsr/core/vertex_normals.h"
 #include "xsr/extract/marching_squares.h"
 
 namespace xsr {
@@ -242,16 +243,8 @@ TriangleMesh mesh_of(const Marcher<3>& m, const std::vector<std::array<int, 3>>&
       out.F(Eigen::Index(t), k) = it.first->second;
     }
   out.V.resize(Eigen::Index(global.size()), 3);
-  out.N.setZero(Eigen::Index(global.size()), 3);
   for (std::size_t i = 0; i < global.size(); ++i) out.V.row(Eigen::Index(i)) = m.pos[std::size_t(global[i])].transpose();
-  for (Eigen::Index t = 0; t < out.F.rows(); ++t) {   // area-weighted
-    const Vec<3> a = out.V.row(out.F(t, 0)).transpose(), b = out.V.row(out.F(t, 1)).transpose(),
-                 c = out.V.row(out.F(t, 2)).transpose();
-    const Vec<3> n = (b - a).cross(c - a);
-    for (int k = 0; k < 3; ++k) out.N.row(out.F(t, k)) += n.transpose();
-  }
-  for (Eigen::Index i = 0; i < out.N.rows(); ++i)
-    if (out.N.row(i).norm() > 0) out.N.row(i).normalize();
+  area_weighted_normals(out);
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include <limits>
 #include <numeric>
 #include <vector>
+#include "xsr/core/vertex_normals.h"
 #include "xsr/eval/surface_mesh.h"
 
 namespace xsr {
@@ -26,7 +27,7 @@ std::vector<std::size_t> flat_patches(const SurfaceMesh& sm, const PlanesOf& pla
     std::vector<int> common;
     bool first = true;
     for (auto v : vertices_around_face(sm.halfedge(f), sm)) {
-      const std::vector<int> pv = planes_of(v);
+      const std::vector<int>& pv = planes_of(v);
       if (first) common = pv;
       else common.erase(std::remove_if(common.begin(), common.end(), [&](int k) { return std::find(pv.begin(), pv.end(), k) == pv.end(); }),
                         common.end());
@@ -121,13 +122,16 @@ TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S
       if (!std::binary_search(keep.begin(), keep.end(), patch[f])) remeshed.push_back(f);
     PMP::isotropic_remeshing(remeshed, edge_length, sm,
                              PMP::parameters::number_of_iterations(3).edge_is_constrained_map(ecm).vertex_is_constrained_map(vcm).face_patch_map(patch));
+    // The planes each vertex now lies on (flips move no vertex).
+    auto planes_now = sm.add_property_map<SurfaceMesh::Vertex_index, std::vector<int>>("v:planes").first;
+    for (auto v : sm.vertices()) planes_now[v] = vertex_planes(v);
+    auto planes_of = [&](SurfaceMesh::Vertex_index v) -> const std::vector<int>& { return planes_now[v]; };
     // A collapse onto a contour can leave an edge between two of its points that is no contour
     // edge: it lies in the plane, and so does a triangle beside it. Each such edge is flipped to
     // the edge between the two opposite vertices (off the plane).
     auto share_plane = [&](SurfaceMesh::Vertex_index a, SurfaceMesh::Vertex_index b) {
-      const std::vector<int> pa = vertex_planes(a), pb = vertex_planes(b);
-      for (int k : pa)
-        for (int l : pb)
+      for (int k : planes_of(a))
+        for (int l : planes_of(b))
           if (k == l) return true;
       return false;
     };
@@ -144,7 +148,7 @@ TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S
       }
       if (!flipped) break;
     }
-    const std::vector<std::size_t> flat = flat_patches(sm, vertex_planes, patch);
+    const std::vector<std::size_t> flat = flat_patches(sm, planes_of, patch);
     if (flat_triangles) *flat_triangles = int(flat.size());
     if (flat.empty() || round == 3) break;
     keep.insert(keep.end(), flat.begin(), flat.end());   // again, with those patches as they are
@@ -203,17 +207,11 @@ TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S
   }
   TriangleMesh r;
   r.V.resize(Eigen::Index(V.size()), 3);
-  r.N = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>::Zero(r.V.rows(), 3);
   r.F.resize(Eigen::Index(F.size()), 3);
   for (std::size_t v = 0; v < V.size(); ++v) r.V.row(Eigen::Index(v)) = V[v].transpose();
-  for (std::size_t t = 0; t < F.size(); ++t) {
+  for (std::size_t t = 0; t < F.size(); ++t)
     for (int c = 0; c < 3; ++c) r.F(Eigen::Index(t), c) = F[t][std::size_t(c)];
-    const Vec<3> p = V[std::size_t(F[t][0])], q = V[std::size_t(F[t][1])], u = V[std::size_t(F[t][2])];
-    const Vec<3> area = (q - p).cross(u - p);
-    for (int c = 0; c < 3; ++c) r.N.row(F[t][std::size_t(c)]) += area.transpose();
-  }
-  for (Eigen::Index v = 0; v < r.N.rows(); ++v)
-    if (r.N.row(v).norm() > 0) r.N.row(v).normalize();
+  area_weighted_normals(r);
   return r;
 }
 
