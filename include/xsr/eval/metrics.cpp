@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "xsr/core/error.h"
+#include "xsr/core/mesh_components.h"
 #include "xsr/eval/surface_mesh.h"
 #include "xsr/eval/slice.h"
 
@@ -317,23 +318,17 @@ int unsupported_components_2(const MultiPolygon2& reconstruction, const Sections
 int unsupported_components_3(const TriangleMesh& reconstruction, const Sections<3>& s) {
   const double tolerance = 1e-9 * default_domain(s).diagonal().norm();
   const int n = int(reconstruction.V.rows());
-  std::vector<int> parent(n);
-  for (int i = 0; i < n; ++i) parent[i] = i;
-  auto root = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
   std::vector<char> used(n, 0);
   for (int f = 0; f < reconstruction.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
-      const int a = reconstruction.F(f, k), b = reconstruction.F(f, (k + 1) % 3);
-      if (a < 0 || a >= n || b < 0 || b >= n) throw InputError("", "reconstruction", "a face index out of range");
+      const int a = reconstruction.F(f, k);
+      if (a < 0 || a >= n) throw InputError("", "reconstruction", "a face index out of range");
       used[a] = 1;
-      parent[root(a)] = root(b);
     }
+  const std::vector<int> component = vertex_components(reconstruction);
   std::vector<std::vector<Vec<3>>> components(n);
   for (int i = 0; i < n; ++i)
-    if (used[i]) components[root(i)].push_back(reconstruction.V.row(i).transpose());
+    if (used[i]) components[component[std::size_t(i)]].push_back(reconstruction.V.row(i).transpose());
   int count = 0;
   for (const auto& c : components)
     if (!c.empty() && !cut_by_any<3>(c, s, tolerance)) ++count;

@@ -21,7 +21,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <map>
 #include <exception>
@@ -34,6 +33,7 @@
 #include <utility>
 #include <vector>
 
+#include "xsr/core/mesh_components.h"
 #include "xsr/core/planar.h"
 #include "xsr/extract/conforming_extraction.h"
 #include "xsr/extract/marching_cubes.h"
@@ -1174,29 +1174,22 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
     return marching_cubes(g);
   }
   // Components through no contour: the data do not support them.
-  std::vector<int> parent(std::size_t(m.V.rows()));
-  std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> root = [&](int v) {
-    while (parent[std::size_t(v)] != v) v = parent[std::size_t(v)] = parent[std::size_t(parent[std::size_t(v)])];
-    return v;
-  };
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    for (int c = 1; c < 3; ++c) parent[std::size_t(root(m.F(f, 0)))] = root(m.F(f, c));
-  std::vector<char> supported(parent.size(), 0), is_root(parent.size(), 0);
+  const std::vector<int> component = vertex_components(m);
+  std::vector<char> supported(component.size(), 0), is_root(component.size(), 0);
   for (std::size_t v = 0; v < on_contour.size(); ++v)
-    if (on_contour[v]) supported[std::size_t(root(int(v)))] = 1;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) is_root[std::size_t(root(m.F(f, 0)))] = 1;
-  for (std::size_t v = 0; v < parent.size(); ++v)
+    if (on_contour[v]) supported[std::size_t(component[v])] = 1;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) is_root[std::size_t(component[std::size_t(m.F(f, 0))])] = 1;
+  for (std::size_t v = 0; v < component.size(); ++v)
     if (is_root[v] && !supported[v]) ++st.unsupported;
   if (st.unsupported > 0 && !keep_unsupported && warn)
     warn(std::to_string(st.unsupported) + " component(s) of the surface pass through no contour, so no section supports them: dropped "
          "(keep_unsupported keeps them)");
   // The kept triangles and the vertices they use (collapsed ones are left out).
-  std::vector<int> remap(parent.size(), -1);
+  std::vector<int> remap(component.size(), -1);
   TriangleMesh r;
   std::vector<Eigen::Index> faces;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    if (keep_unsupported || supported[std::size_t(root(m.F(f, 0)))]) faces.push_back(f);
+    if (keep_unsupported || supported[std::size_t(component[std::size_t(m.F(f, 0))])]) faces.push_back(f);
   int nv = 0;
   for (Eigen::Index f : faces)
     for (int c = 0; c < 3; ++c)
