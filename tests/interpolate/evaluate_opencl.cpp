@@ -3,10 +3,11 @@
 //
 // Tolerance: |opencl - cpu| <= 1e-9 * (1 + max|f_cpu|) at every grid point. Both backends run
 // the same double-precision formulas (mvc_element.h, compiled once as C++ and once as OpenCL C,
-// with FP contraction off on the device) in the same order over the boundary simplices; what
-// remains are last-bit differences of the device's cos (in the lift; the arctangent is
-// mvc_element.h's own, sqrt and division are correctly rounded on both) and of summation
-// order, i.e. a few ulps per term amplified at most by the condition of the normalisation.
+// with FP contraction off on the device; the kernels' four-lane forms repeat them operation for
+// operation); what remains are last-bit differences of the device's cos (in the lift; the
+// arctangent is mvc_element.h's own, sqrt and division are correctly rounded on both) and of
+// summation order (the nearer triangles' weights are added in another order than the CPU's),
+// i.e. a few ulps per term amplified at most by the condition of the normalisation.
 // Those stay orders of magnitude below 1e-9 relative; a wrong index, a lost simplex or a missing
 // early exit changes the field by far more than that.
 // Positions of extracted vertices: a crossing moves by about (field difference) / |grad F|, and
@@ -17,6 +18,7 @@
 // InputError naming the option "backend".
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -31,6 +33,7 @@
 #include "xsr/io/mesh_io.h"
 #include "xsr/interpolate/evaluate_grid.h"
 #include "xsr/interpolate/evaluator.h"
+#include "xsr/interpolate/mean_value_coordinates.h"
 #include "xsr/reconstruct.h"
 #include "xsr/eval/shapes_2.h"
 #include "xsr/eval/slice.h"
@@ -230,29 +233,48 @@ TEST_CASE("OpenCL and CPU agree on single cells, points on vertices, edges and f
       c3.f[i] = u(rng);
       c3.G.row(i) << u(rng), u(rng), u(rng);
     }
-    Grid<3> g3 = make_grid<3>(Box<3>(Vec<3>::Zero(), Vec<3>::Ones()), 5);
+    // Without far-field records (every triangle exact, one point per work item) and with them
+    // (the far passes, then four points per work item: lanes on a corner, an edge or a face
+    // take the scalar path), at the default tolerance and at one so loose that the cube's own
+    // triangles take the midpoint and 7-point rules at the farther points (too loose for the
+    // corners: there a rule replaces a triangle at its own vertex).
+    Grid<3> g3 = make_grid<3>(Box<3>(Vec<3>(-1.0, -1.0, -1.0), Vec<3>(2.0, 2.0, 2.0)), 13);
     CellBatch b3;
     b3.cell = 0;
-    for (std::int64_t i = 0; i < g3.count(); ++i) b3.points.push_back(i);
+    for (std::int64_t i = 0; i < g3.count(); ++i) {
+      const Vec<3> x = g3.point(i);
+      if ((x.array() >= 0.0).all() && (x.array() <= 1.0).all()) b3.points.push_back(i);
+    }
+    REQUIRE(b3.points.size() == 125);
+    for (double tolerance : {-1.0, Options().far_field_tolerance, 3.0}) {
+      CAPTURE(tolerance);
+      CellBoundary<3> c = c3;
+      if (tolerance >= 0.0) c.far = far_records(c.V, c.F);
+      Options o;
+      o.interpolation = how;
+      o.far_field_tolerance = std::max(tolerance, 0.0);
+      std::vector<CellBatch> v3{b3}, cl3{b3};
+      evaluate_points<3>({c}, v3, g3, 1e-12, o);
+      o.backend = Backend::opencl;
+      EvaluateStats st;
+      evaluate_points<3>({c}, cl3, g3, 1e-12, o, &st);
+      CHECK(st.device.rfind("opencl", 0) == 0);
+      CHECK(st.points == std::int64_t(b3.points.size()));
+      double m3 = 0.0;
+      for (double v : v3[0].values) m3 = std::max(m3, std::abs(v));
+      const double tol3 = relative_tolerance * (1.0 + m3);
+      REQUIRE(cl3[0].values.size() == b3.points.size());
+      for (std::size_t i = 0; i < b3.points.size(); ++i) CHECK(std::abs(v3[0].values[i] - cl3[0].values[i]) <= tol3);
+      // At the corners both return the vertex value exactly (the XSR_ON_ELEMENT path).
+      for (int m = 0; m < 8 && tolerance <= Options().far_field_tolerance; ++m) {
+        const Eigen::Vector3i ijk(4 + 4 * (m & 1), 4 + 4 * ((m >> 1) & 1), 4 + 4 * ((m >> 2) & 1));
+        const auto at = std::find(b3.points.begin(), b3.points.end(), g3.index(ijk)) - b3.points.begin();
+        REQUIRE(at < std::ptrdiff_t(b3.points.size()));
+        CHECK(cl3[0].values[std::size_t(at)] == doctest::Approx(c3.f[m]).epsilon(1e-12));
+      }
+    }
     Options o;
     o.interpolation = how;
-    std::vector<CellBatch> v3{b3}, cl3{b3};
-    evaluate_points<3>({c3}, v3, g3, 1e-12, o);
-    o.backend = Backend::opencl;
-    EvaluateStats st;
-    evaluate_points<3>({c3}, cl3, g3, 1e-12, o, &st);
-    CHECK(st.device.rfind("opencl", 0) == 0);
-    CHECK(st.points == g3.count());
-    double m3 = 0.0;
-    for (double v : v3[0].values) m3 = std::max(m3, std::abs(v));
-    const double tol3 = relative_tolerance * (1.0 + m3);
-    REQUIRE(cl3[0].values.size() == std::size_t(g3.count()));
-    for (std::int64_t i = 0; i < g3.count(); ++i) CHECK(std::abs(v3[0].values[i] - cl3[0].values[i]) <= tol3);
-    // At the corners both return the vertex value exactly (the XSR_ON_ELEMENT path).
-    for (int m = 0; m < 8; ++m) {
-      const Eigen::Vector3i ijk(4 * (m & 1), 4 * ((m >> 1) & 1), 4 * ((m >> 2) & 1));
-      CHECK(cl3[0].values[g3.index(ijk)] == doctest::Approx(c3.f[m]).epsilon(1e-12));
-    }
 
     // 2D: the unit square with its side midpoints as vertices, counter-clockwise.
     CellBoundary<2> c2;

@@ -1,0 +1,122 @@
+/* The midpoint-rule triangles of one 3D cell at a chunk of points, as passes over the cell's
+ * elements: the OpenCL twin of the CPU's tier, edge and gather passes (cell_tables_3.cpp), with
+ * the same formulas in the same order, so both backends give these weights bit for bit. The
+ * nearer triangles follow in xsr_hermite_mvc_3 (hermite_mvc.cl), which adds their weights to
+ * what these passes leave in `lambda`.
+ *
+ * Each pass runs on an NDRange (Pp / 4, rows), rows the count of its elements: a work item
+ * takes four neighbouring points of one element (triangle, edge or vertex) as double4
+ * arithmetic, which is SIMD on CPU devices (PoCL does not vectorise these loops across work
+ * items by itself) and neighbouring words for neighbouring work items on GPUs.
+ *
+ * The cells' data are concatenated, one launch sequence per chunk of one cell's points: f0, e0
+ * (and the like) are the cell's first triangle, edge, ... in the concatenated arrays, whose
+ * entries hold the cell's own (local) ids; xo is the chunk's first point.
+ * Points: X0, X1, X2 from xo, Pp each (Pp a multiple of the work-group width; the padding
+ * repeats a point). Per-element rows of Pp doubles: T (#F + 1 rows), Q (#E + 1), lambda (#V);
+ * row #F of T and row #E of Q are the pad rows, zero, that f12 and vertex_edges name for "none".
+ *   R     #F far-field records (mvc_element.h)
+ *   mid   #E by 3 edge midpoints            f12  #E by 2: the edge's two triangles (#F: none)
+ *   start, count, vertex_edges: each vertex's edges, four vertices side by side
+ *         (CellTables3: edge k of vertex 4g + l at vertex_edges[start[g] + 4k + l], k < count[g])
+ *   extra (edge, triangle) pairs beyond two triangles per edge, n_extra of them. */
+
+#define XSR_POINTS                                                                                             \
+  __global const double *restrict X0, __global const double *restrict X1, __global const double *restrict X2,   \
+      const int xo, const int Pp
+
+/* T = h A / 3 of the midpoint-rule triangles, 0 for the others (xsr_far_tier); rows nf + 1. */
+__kernel void xsr_far_T(__global const double* restrict R, const int f0, const int nf, XSR_POINTS, const double theta,
+                        __global double* restrict T) {
+  const size_t q = get_global_id(0), f = get_global_id(1);
+  if (f == (size_t)nf) { /* the pad row */
+    vstore4((double4)(0.0), q, T + f * Pp);
+    return;
+  }
+  __global const double* r = R + (f0 + f) * XSR_FAR_RECORD;
+  const double4 x0 = vload4(q, X0 + xo), x1 = vload4(q, X1 + xo), x2 = vload4(q, X2 + xo);
+  const double4 dx = r[0] - x0, dy = r[1] - x1, dz = r[2] - x2;
+  const double4 t2 = theta * theta * (dx * dx + dy * dy + dz * dz);
+  const double4 one = select((double4)(0.0), (double4)(1.0), 4.0 * r[3] < t2);
+  vstore4(one * (r[16] - (r[13] * x0 + r[14] * x1 + r[15] * x2)), q, T + f * Pp);
+}
+
+/* Q_e = K(m_e) (T_f1 + T_f2), K(m) = 1 / |m - x|^4, floored as on the CPU; rows ne + 1. */
+__kernel void xsr_far_Q(__global const double* restrict mid, __global const int* restrict f12, const int e0,
+                        const int ne, XSR_POINTS, __global const double* restrict T, __global double* restrict Q) {
+  const size_t q = get_global_id(0), e = get_global_id(1);
+  if (e == (size_t)ne) {
+    vstore4((double4)(0.0), q, Q + e * Pp);
+    return;
+  }
+  __global const double* m = mid + 3 * (e0 + e);
+  __global const int* t = f12 + 2 * (e0 + e);
+  const double4 dx = m[0] - vload4(q, X0 + xo), dy = m[1] - vload4(q, X1 + xo), dz = m[2] - vload4(q, X2 + xo);
+  const double4 m2 = dx * dx + dy * dy + dz * dz, m4 = m2 * m2;
+  const double4 w = vload4(q, T + (size_t)t[0] * Pp) + vload4(q, T + (size_t)t[1] * Pp);
+  vstore4(w / fmax(m4, 1e-280), q, Q + e * Pp);
+}
+
+/* The triangles beyond two per edge (extra[k0 ..], local ids), in the CPU's order. */
+__kernel void xsr_far_Q_extra(__global const double* restrict mid, __global const int* restrict extra, const int e0,
+                              const int k0, const int n_extra, XSR_POINTS, __global const double* restrict T,
+                              __global double* restrict Q) {
+  const size_t q = get_global_id(0);
+  int k;
+  for (k = k0; k < k0 + n_extra; ++k) {
+    const int e = extra[2 * k], f = extra[2 * k + 1];
+    __global const double* m = mid + 3 * (e0 + e);
+    const double4 dx = m[0] - vload4(q, X0 + xo), dy = m[1] - vload4(q, X1 + xo), dz = m[2] - vload4(q, X2 + xo);
+    const double4 m2 = dx * dx + dy * dy + dz * dz;
+    __global double* row = Q + (size_t)e * Pp;
+    vstore4(vload4(q, row) + vload4(q, T + (size_t)f * Pp) / fmax(m2 * m2, 1e-280), q, row);
+  }
+}
+
+/* lambda_i = the sum of Q over vertex i's edges; s0 the cell's first slice, ve0 its first
+ * vertex_edges entry. */
+__kernel void xsr_far_gather(__global const int* restrict start, __global const int* restrict count, const int s0,
+                             __global const int* restrict vertex_edges, const int ve0, const int Pp,
+                             __global const double* restrict Q, __global double* restrict lambda) {
+  const size_t q = get_global_id(0), i = get_global_id(1);
+  __global const int* e = vertex_edges + ve0 + start[s0 + i / 4] + i % 4;
+  const int n = count[s0 + i / 4];
+  double4 acc = (double4)(0.0);
+  int k;
+  for (k = 0; k < n; ++k) acc += vload4(q, Q + (size_t)e[4 * k] * Pp);
+  vstore4(acc, q, lambda + i * Pp);
+}
+
+/* F at four points from their weights (#V rows of Pp, every triangle's share added): lambda_i /
+ * their sum, then Langer & Seidel's lift, as the CPU's lift pass (the series for |lambda| < 1/8,
+ * xsr_hermite_lift otherwise) and in its order. NaN where a point has no coordinates. V, f, G
+ * from the cell's first vertex v0; out from xo. */
+__kernel void xsr_far_lift(__global const double* restrict V, __global const double* restrict f,
+                           __global const double* restrict G, const int v0, const int nv, XSR_POINTS,
+                           const int linear, __global const double* restrict lambda, __global double* restrict out) {
+  const size_t q = get_global_id(0);
+  const double4 x0 = vload4(q, X0 + xo), x1 = vload4(q, X1 + xo), x2 = vload4(q, X2 + xo);
+  double4 sum = (double4)(0.0), lin = (double4)(0.0), num = (double4)(0.0), den = (double4)(0.0);
+  int i;
+  V += 3 * v0;
+  G += 3 * v0;
+  f += v0;
+  for (i = 0; i < nv; ++i) sum += vload4(q, lambda + (size_t)i * Pp);
+  for (i = 0; i < nv; ++i) {
+    const double4 t = vload4(q, lambda + (size_t)i * Pp) / sum;
+    lin += t * f[i];
+    if (linear) continue;
+    const double4 z = 0.5 * XSR_PI * t, z2 = z * z;
+    const double4 sn =
+        z * (1.0 - z2 / 6.0 * (1.0 - z2 / 20.0 * (1.0 - z2 / 42.0 * (1.0 - z2 / 72.0 * (1.0 - z2 / 110.0)))));
+    double4 mu = sn * sn;
+    const long4 large = !(t < 0.125 && t > -0.125);
+    if (any(large)) mu = select(mu, 0.5 * (1.0 - cos(XSR_PI * t)), large);
+    const double4 h = f[i] + (G[3 * i] * (x0 - V[3 * i]) + G[3 * i + 1] * (x1 - V[3 * i + 1]) +
+                              G[3 * i + 2] * (x2 - V[3 * i + 2]));
+    num += mu * h;
+    den += mu;
+  }
+  const double4 value = linear ? lin : select(lin, num / den, den > 0.0);
+  vstore4(select(value, (double4)(NAN), !(fabs(sum) > 0.0) || !isfinite(sum)), q, out + xo);
+}
