@@ -104,9 +104,8 @@ inline double xsr_interpolate(const int dim, __global const double* V, const int
                                 R + XSR_FAR_RECORD * f0, X0 + xo, X1 + xo, X2 + xo, eps, far_field, linear, vs, ps, \
                                 scratch, p);
 
+/* 2D; 3D takes xsr_near_3 and the far passes (far_field_3.cl). */
 __kernel void xsr_hermite_mvc_2(XSR_POINT_KERNEL_ARGS) { XSR_POINT_KERNEL_BODY(2) }
-
-__kernel void xsr_hermite_mvc_3(XSR_POINT_KERNEL_ARGS) { XSR_POINT_KERNEL_BODY(3) }
 
 /* Four-lane forms of mvc_element.h's xsr_atan2_nonneg, xsr_mvc_triangle and xsr_far_rule7, for
  * four points at once: the same operations in the same order, so that each lane rounds as the
@@ -191,19 +190,21 @@ inline void xsr_far_rule74(const double4* s, double4* w) {
   }
 }
 
-/* With the far field (3D): adds the 7-point rule's and the exact weights to what the far passes
- * left in lambda (#V rows of Pp), four points per work item, from the triangles that may be near
- * some point of the points' block of `block`: near[near_start[b]] .. near[near_start[b + 1] - 1],
+/* 3D: adds the 7-point rule's and the exact weights to lambda (#V rows of Pp; zero, or what the
+ * far passes left there), four points per work item: from every triangle (all != 0; then
+ * far_field is 0 and every triangle is exact) or from those that may be near some point of the
+ * points' block of `block`: near[near_start[b]] .. near[near_start[b + 1] - 1],
  * b = ns0 + p / block (local ids; the others are midpoint-rule triangles at every point of the
  * block, listed so by the host). Lanes on a vertex or inside a triangle take the scalar
  * xsr_add_simplex, and once a lane's point lies on a triangle it takes nothing more. Offsets as
  * above. */
 __kernel void xsr_near_3(__global const double* V, const int v0, const int nv, __global const int* F, const int f0,
-                         __global const double* R, __global const int* near, __global const int* near_start,
-                         const int ns0, const int block, __global const double* X0, __global const double* X1,
+                         const int nf, __global const double* R, const int all, __global const int* near,
+                         __global const int* near_start, const int ns0, const int block, __global const double* X0, __global const double* X1,
                          __global const double* X2, const int xo, const int Pp, const double eps,
                          const double far_field, __global double* lambda) {
   const int q = (int)get_global_id(0), p0 = 4 * q, b = ns0 + p0 / block;
+  const int first = all ? 0 : near_start[b], last = all ? nf : near_start[b + 1];
   const double4 x[3] = {vload4(q, X0 + xo), vload4(q, X1 + xo), vload4(q, X2 + xo)};
   double xl[3][4];
   long4 done = (long4)(0);
@@ -213,8 +214,8 @@ __kernel void xsr_near_3(__global const double* V, const int v0, const int nv, _
   F += 3 * f0;
   R += XSR_FAR_RECORD * f0;
   const double theta2 = far_field * far_field;
-  for (k = near_start[b]; k < near_start[b + 1]; ++k) {
-    const int t = near[k];
+  for (k = first; k < last; ++k) {
+    const int t = all ? k : near[k];
     __global const double* r = R + t * XSR_FAR_RECORD;
     const double4 cx = r[0] - x[0], cy = r[1] - x[1], cz = r[2] - x[2];
     const double4 t2 = theta2 * (cx * cx + cy * cy + cz * cz); /* xsr_far_tier */

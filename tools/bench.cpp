@@ -18,6 +18,7 @@
 // Dense and exact sparse runs whose pair count exceeds --dense-pairs (default 2.5e9) are not
 // run: a dense time is then estimated from its count of pairs and the dense throughput
 // measured on the same input at the highest resolution run, and marked "est.".
+// The OpenCL program is built before the first row (once per process, not a cost per grid).
 // Inputs (Debian's libcgal-demo meshes, make data): femur.off cut by 7 random planes,
 // elephant.off by 20 random planes, hand.off by 60 planes spread along its length.
 // --throughput runs the Google Benchmark interpolation throughput instead (pairs per second of
@@ -25,6 +26,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -161,6 +163,16 @@ int table(const std::string& dir, const std::vector<int>& resolutions, double de
   } catch (const std::exception& e) {
     std::fprintf(stderr, "xsr_bench: %s (run make data)\n", e.what());
     return 2;
+  }
+  // The OpenCL program is built (PoCL: loaded from its cache) once per process, at the first
+  // evaluation: do that before the first timed row.
+  if (std::find(backends.begin(), backends.end(), Backend::opencl) != backends.end() && !inputs.empty()) {
+    Row warm{"", ""};
+    try {
+      run(inputs[0].sections, 8, Sampling::sparse, far_tolerance, Backend::opencl, warm);
+    } catch (const std::exception&) {
+      // the rows report it
+    }
   }
   std::printf("| input | resolution | mode | backend | samples summed | pairs | interpolation s | cpu s | storage MiB | "
               "dense / this | dense / this, cpu | max abs(F - exact) / diagonal | wrong sides |\n"

@@ -91,14 +91,13 @@ struct DeviceProgram {
   cl::Device device;
   cl::CommandQueue queue;
   cl::Program program;
-  cl::Kernel kernel[2];   // D = 2, D = 3 (hermite_mvc.cl)
-  cl::Kernel near_3;                                         // hermite_mvc.cl, with the far field
+  cl::Kernel mvc_2, near_3;                                      // hermite_mvc.cl
   cl::Kernel far_T, far_Q, far_Q_extra, far_gather, far_lift;   // far_field_3.cl
   std::string name;       // "platform / device"
   int compute_units = 0;
   std::size_t max_alloc = 0;
   std::size_t local = 1;  // work-group size of the launches (1: the driver's choice)
-  bool cpu_device = false;   // a CPU device: small chunks, point-major weights without the far field
+  bool cpu_device = false;   // a CPU device: small chunks of points, point-major weights in 2D
 };
 
 // The device options/env name, checked; InputError for every way of naming no usable device.
@@ -162,8 +161,7 @@ DeviceProgram& device_program(const Options& options) {
     const std::string log = dp->program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device);
     throw std::runtime_error("OpenCL: building the kernels for " + name + " failed:\n" + log);
   }
-  dp->kernel[0] = cl::Kernel(dp->program, "xsr_hermite_mvc_2");
-  dp->kernel[1] = cl::Kernel(dp->program, "xsr_hermite_mvc_3");
+  dp->mvc_2 = cl::Kernel(dp->program, "xsr_hermite_mvc_2");
   dp->far_T = cl::Kernel(dp->program, "xsr_far_T");
   dp->far_Q = cl::Kernel(dp->program, "xsr_far_Q");
   dp->far_Q_extra = cl::Kernel(dp->program, "xsr_far_Q_extra");
@@ -171,7 +169,7 @@ DeviceProgram& device_program(const Options& options) {
   dp->far_lift = cl::Kernel(dp->program, "xsr_far_lift");
   dp->near_3 = cl::Kernel(dp->program, "xsr_near_3");
   std::size_t wg = 64;
-  for (const cl::Kernel* k : {&dp->kernel[0], &dp->kernel[1], &dp->near_3, &dp->far_T, &dp->far_Q, &dp->far_Q_extra,
+  for (const cl::Kernel* k : {&dp->mvc_2, &dp->near_3, &dp->far_T, &dp->far_Q, &dp->far_Q_extra,
                               &dp->far_gather, &dp->far_lift})
     wg = std::min(wg, k->getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device));
   dp->local = wg >= 64 ? 64 : 1;
@@ -375,7 +373,6 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
     // The weights, and T and Q of the far passes, reused chunk after chunk (the queue is in order).
     const cl::Buffer lambda(cx, CL_MEM_READ_WRITE, sizeof(double) * most_weights);
     const cl::Buffer T(cx, CL_MEM_READ_WRITE, sizeof(double) * most_T), Q(cx, CL_MEM_READ_WRITE, sizeof(double) * most_Q);
-    cl::Kernel& kernel = dp->kernel[D - 2];
     for (const Chunk& ch : chunks) {
       const CellRange& r = ranges[std::size_t(ch.range)];
       const int xo = int(ch.xo), Pp = ch.Pp;
@@ -387,31 +384,36 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
       auto launch = [&](cl::Kernel& k, const cl::NDRange& global, const cl::NDRange& local) {
         dp->queue.enqueueNDRangeKernel(k, cl::NullRange, global, local);
       };
-      if (r.far) {
-        set_args(dp->far_T, bR, r.f0, r.nf, x0, x1, x2, xo, Pp, theta, T);
-        launch(dp->far_T, cl::NDRange(quads, std::size_t(r.nf + 1)), group);
-        set_args(dp->far_Q, bmid, bf12, r.e0, r.ne, x0, x1, x2, xo, Pp, T, Q);
-        launch(dp->far_Q, cl::NDRange(quads, std::size_t(r.ne + 1)), group);
-        if (r.nk > 0) {
-          set_args(dp->far_Q_extra, bmid, bextra, r.e0, r.k0, r.nk, x0, x1, x2, xo, Pp, T, Q);
-          launch(dp->far_Q_extra, cl::NDRange(quads), group4);
+      if (D == 3) {
+        // 3D: the far passes (or zero weights), the nearer triangles (or every one), then the
+        // lift, four points at a time.
+        if (r.far) {
+          set_args(dp->far_T, bR, r.f0, r.nf, x0, x1, x2, xo, Pp, theta, T);
+          launch(dp->far_T, cl::NDRange(quads, std::size_t(r.nf + 1)), group);
+          set_args(dp->far_Q, bmid, bf12, r.e0, r.ne, x0, x1, x2, xo, Pp, T, Q);
+          launch(dp->far_Q, cl::NDRange(quads, std::size_t(r.ne + 1)), group);
+          if (r.nk > 0) {
+            set_args(dp->far_Q_extra, bmid, bextra, r.e0, r.k0, r.nk, x0, x1, x2, xo, Pp, T, Q);
+            launch(dp->far_Q_extra, cl::NDRange(quads), group4);
+          }
+          set_args(dp->far_gather, bstart, bcount, r.s0, bedges, r.ve0, Pp, Q, lambda);
+          launch(dp->far_gather, cl::NDRange(quads, std::size_t(r.nv)), group);
+        } else {
+          dp->queue.enqueueFillBuffer(lambda, 0.0, 0, sizeof(double) * std::size_t(r.nv) * std::size_t(Pp));
         }
-        set_args(dp->far_gather, bstart, bcount, r.s0, bedges, r.ve0, Pp, Q, lambda);
-        launch(dp->far_gather, cl::NDRange(quads, std::size_t(r.nv)), group);
-        // The nearer triangles, then the lift, four points at a time.
-        set_args(dp->near_3, bV, r.v0, r.nv, bF, r.f0, bR, bnear, bnear_start, ch.ns0, std::max(ch.width, 8), x0, x1,
-                 x2, xo, Pp, eps, theta, lambda);
+        set_args(dp->near_3, bV, r.v0, r.nv, bF, r.f0, r.nf, bR, int(!r.far), bnear, bnear_start, ch.ns0,
+                 std::max(ch.width, 8), x0, x1, x2, xo, Pp, eps, r.far ? theta : 0.0, lambda);
         launch(dp->near_3, cl::NDRange(quads), group4);
         set_args(dp->far_lift, bV, bf, bG, r.v0, r.nv, x0, x1, x2, xo, Pp, linear, lambda, out);
         launch(dp->far_lift, cl::NDRange(quads), group4);
       } else {
-        // The weights' layout: point-major on CPU devices, where a work item runs alone through
-        // its loop; vertex-major on GPUs, where neighbouring work items then touch
-        // neighbouring words.
+        // 2D: a point per work item. The weights' layout: point-major on CPU devices, where a
+        // work item runs alone through its loop; vertex-major on GPUs, where neighbouring work
+        // items then touch neighbouring words.
         const int vs = dp->cpu_device ? 1 : Pp, ps = dp->cpu_device ? r.nv : 1;
-        set_args(kernel, bV, r.v0, r.nv, bF, r.f0, r.nf, bf, bG, bR, x0, x1, x2, xo, ch.P, eps, 0.0, linear, vs, ps,
-                 lambda, out);
-        launch(kernel, cl::NDRange(std::size_t(Pp)), group1);
+        set_args(dp->mvc_2, bV, r.v0, r.nv, bF, r.f0, r.nf, bf, bG, bR, x0, x1, x2, xo, ch.P, eps, 0.0, linear, vs,
+                 ps, lambda, out);
+        launch(dp->mvc_2, cl::NDRange(std::size_t(Pp)), group1);
       }
       if (options.progress) {
         // Progress needs the work done: wait for it every percent.
