@@ -191,20 +191,21 @@ inline void xsr_far_rule74(const double4* s, double4* w) {
 }
 
 /* 3D: adds the 7-point rule's and the exact weights to lambda (#V rows of Pp; zero, or what the
- * far passes left there), four points per work item: from every triangle (all != 0; then
- * far_field is 0 and every triangle is exact) or from those that may be near some point of the
- * points' block of `block`: near[near_start[b]] .. near[near_start[b + 1] - 1],
- * b = ns0 + p / block (local ids; the others are midpoint-rule triangles at every point of the
+ * far passes left there), four points per work item: from every triangle (all != 0, with
+ * far_field 0: every triangle exact; or near_range[2b] < 0) or from those that may be near some
+ * point of the points' block of `block`: near[near_range[2b]] .. near[near_range[2b + 1] - 1],
+ * b = nb0 + p / block (local ids; the others are midpoint-rule triangles at every point of the
  * block, listed so by the host). Lanes on a vertex or inside a triangle take the scalar
  * xsr_add_simplex, and once a lane's point lies on a triangle it takes nothing more. Offsets as
  * above. */
 __kernel void xsr_near_3(__global const double* V, const int v0, const int nv, __global const int* F, const int f0,
                          const int nf, __global const double* R, const int all, __global const int* near,
-                         __global const int* near_start, const int ns0, const int block, __global const double* X0, __global const double* X1,
+                         __global const int* near_range, const int nb0, const int block, __global const double* X0, __global const double* X1,
                          __global const double* X2, const int xo, const int Pp, const double eps,
                          const double far_field, __global double* lambda) {
-  const int q = (int)get_global_id(0), p0 = 4 * q, b = ns0 + p0 / block;
-  const int first = all ? 0 : near_start[b], last = all ? nf : near_start[b + 1];
+  const int q = (int)get_global_id(0), p0 = 4 * q, b = nb0 + p0 / block;
+  const int every = all || near_range[2 * b] < 0;
+  const int first = every ? 0 : near_range[2 * b], last = every ? nf : near_range[2 * b + 1];
   const double4 x[3] = {vload4(q, X0 + xo), vload4(q, X1 + xo), vload4(q, X2 + xo)};
   double xl[3][4];
   long4 done = (long4)(0);
@@ -215,7 +216,7 @@ __kernel void xsr_near_3(__global const double* V, const int v0, const int nv, _
   R += XSR_FAR_RECORD * f0;
   const double theta2 = far_field * far_field;
   for (k = first; k < last; ++k) {
-    const int t = all ? k : near[k];
+    const int t = every ? k : near[k];
     __global const double* r = R + t * XSR_FAR_RECORD;
     const double4 cx = r[0] - x[0], cy = r[1] - x[1], cz = r[2] - x[2];
     const double4 t2 = theta2 * (cx * cx + cy * cy + cz * cz); /* xsr_far_tier */

@@ -213,15 +213,16 @@ cl::Buffer upload(const cl::Context& context, const std::vector<T>& v) {
                     const_cast<T*>(v.empty() ? &none : v.data()));
 }
 
-// Appends the triangles that may be nearer than the midpoint rule's distance (xsr_far_tier) to
-// some point of each block of `block` points of X[.][xo .. xo + Pp), block by block:
-// near[start[b]] .. near[start[b + 1] - 1]. The others take the midpoint rule at every point of
+// Appends, for each block of `block` points of X[.][xo .. xo + Pp), the triangles that may be
+// nearer than the midpoint rule's distance (xsr_far_tier) to some point of the block: block b's
+// are near[range[2b]] .. near[range[2b + 1] - 1], and range[2b] = -1 stands for every triangle
+// (when more than half would be listed). The others take the midpoint rule at every point of
 // the block, and the far passes have summed them. A block's points lie in a ball (centre c,
 // radius rho), so a triangle whose centroid is r from c is at least r - rho from each; the
 // margins (1e-12 of r + rho, a factor 1 - 1e-9) keep the per-point test, rounded otherwise, on
 // the same side.
 void near_lists(const std::vector<double>& R, int nf, const std::vector<double> (&X)[3], std::int64_t xo,
-                std::int64_t Pp, std::int64_t block, double theta, std::vector<int>& near, std::vector<int>& start) {
+                std::int64_t Pp, std::int64_t block, double theta, std::vector<int>& near, std::vector<int>& range) {
   for (std::int64_t b0 = xo; b0 < xo + Pp; b0 += block) {
     double lo[3], hi[3], c[3], rho2 = 0.0;
     for (int a = 0; a < 3; ++a) {
@@ -232,13 +233,19 @@ void near_lists(const std::vector<double>& R, int nf, const std::vector<double> 
       rho2 += 0.25 * (hi[a] - lo[a]) * (hi[a] - lo[a]);
     }
     const double rho = std::sqrt(rho2), t2 = theta * theta * (1.0 - 1e-9);
+    const std::size_t begin = near.size();
     for (int f = 0; f < nf; ++f) {
       const double* r = R.data() + std::size_t(f) * XSR_FAR_RECORD;
       const double dx = r[0] - c[0], dy = r[1] - c[1], dz = r[2] - c[2];
       const double r_c = std::sqrt(dx * dx + dy * dy + dz * dz), gap = r_c - rho - 1e-12 * (r_c + rho);
       if (!(gap > 0.0 && 4.0 * r[3] < t2 * gap * gap)) near.push_back(f);
     }
-    start.push_back(int(near.size()));
+    if (2 * (near.size() - begin) > std::size_t(nf)) {
+      near.resize(begin);
+      range.insert(range.end(), {-1, -1});
+    } else {
+      range.insert(range.end(), {int(begin), int(near.size())});
+    }
   }
 }
 
@@ -269,112 +276,87 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   const int linear = int(options.interpolation == Interpolation::linear);
   const double theta = options.far_field_tolerance;
 
-  // Every cell with points, its data appended to one array per kind (uploaded once), and its
-  // points cut into chunks (one launch sequence each), so that many small cells cost no more
-  // than their work.
+  // The cells with points, their data appended to one array per kind, and their points cut into
+  // chunks (one sequence of launches each). A wave of chunks is uploaded at once and launched
+  // without waiting, so that many small cells cost no more than their work; waves keep the
+  // host and device arrays bounded however large the grid.
   struct CellRange {
     int v0 = 0, nv = 0, f0 = 0, nf = 0, e0 = 0, ne = 0, s0 = 0, ve0 = 0, k0 = 0, nk = 0;
     bool far = false;
   };
   struct Chunk {
-    int batch, range, P, Pp, width, ns0;
+    int batch, range, P, Pp, width, nb0;   // nb0: the chunk's first block in near_range
     std::int64_t begin, xo;
   };
-  std::vector<double> V, f, G, R, mid, X[3];
-  std::vector<int> F, f12, start, count, vertex_edges, extra, near, near_start{0};
-  std::vector<CellRange> ranges;
-  std::vector<Chunk> chunks;
-  std::size_t most_weights = 1, most_T = 1, most_Q = 1;
-  for (std::size_t bi = 0; bi < batches.size(); ++bi) {
-    CellBatch& batch = batches[bi];
-    const CellBoundary<D>& c = cells[std::size_t(batch.cell)];
-    batch.values.resize(batch.points.size());
+  struct Wave {
+    std::vector<double> V, f, G, R, mid, X[3];
+    std::vector<int> F, f12, start, count, vertex_edges, extra, near, near_range;
+    std::vector<CellRange> ranges;
+    std::vector<Chunk> chunks;
+    std::size_t most_weights = 1, most_T = 1, most_Q = 1;
+  } w;
+  constexpr std::size_t wave_points = std::size_t(1) << 20, wave_near = std::size_t(1) << 25;
+
+  // Appends cell c's data to the wave; returns its range.
+  auto add_cell = [&](const CellBoundary<D>& c) {
     const int nv = int(c.V.rows()), nf = int(c.F.rows());
-    if (nv == 0 || nf == 0 || batch.points.empty()) {   // no boundary, no coordinates (as mean_value_coordinates)
-      for (double& v : batch.values) v = std::nan("");
-      continue;
-    }
     CellRange r;
-    r.v0 = int(V.size() / D);
+    r.v0 = int(w.V.size() / D);
     r.nv = nv;
-    r.f0 = int(F.size() / D);
+    r.f0 = int(w.F.size() / D);
     r.nf = nf;
-    V.insert(V.end(), c.V.data(), c.V.data() + c.V.size());   // row-major: as is
-    F.insert(F.end(), c.F.data(), c.F.data() + c.F.size());
-    f.insert(f.end(), c.f.data(), c.f.data() + c.f.size());
-    G.insert(G.end(), c.G.data(), c.G.data() + c.G.size());
+    w.V.insert(w.V.end(), c.V.data(), c.V.data() + c.V.size());   // row-major: as is
+    w.F.insert(w.F.end(), c.F.data(), c.F.data() + c.F.size());
+    w.f.insert(w.f.end(), c.f.data(), c.f.data() + c.f.size());
+    w.G.insert(w.G.end(), c.G.data(), c.G.data() + c.G.size());
     // The far field (3D with records and a positive tolerance): the midpoint-rule triangles by
     // the passes of far_field_3.cl over the cell's edges (cell_tables_3), the rest per point.
     const bool has_records = D == 3 && c.far.size() == std::size_t(nf) * XSR_FAR_RECORD;
     r.far = has_records && theta > 0.0;
-    if (has_records) R.insert(R.end(), c.far.begin(), c.far.end());
-    else R.resize(std::size_t(r.f0 + nf) * XSR_FAR_RECORD, 0.0);
+    if (has_records) w.R.insert(w.R.end(), c.far.begin(), c.far.end());
+    else w.R.resize(std::size_t(r.f0 + nf) * XSR_FAR_RECORD, 0.0);
     if constexpr (D == 3)
       if (r.far) {
         const CellTables3 t = cell_tables_3(c);
-        r.e0 = int(f12.size() / 2);
+        r.e0 = int(w.f12.size() / 2);
         r.ne = t.ne;
         for (int e = 0; e < t.ne; ++e) {
-          mid.insert(mid.end(), {t.mx[std::size_t(e)], t.my[std::size_t(e)], t.mz[std::size_t(e)]});
-          f12.insert(f12.end(), {t.f1[std::size_t(e)], t.f2[std::size_t(e)]});
+          w.mid.insert(w.mid.end(), {t.mx[std::size_t(e)], t.my[std::size_t(e)], t.mz[std::size_t(e)]});
+          w.f12.insert(w.f12.end(), {t.f1[std::size_t(e)], t.f2[std::size_t(e)]});
         }
-        r.s0 = int(start.size());
-        start.insert(start.end(), t.start.begin(), t.start.end());
-        count.insert(count.end(), t.count.begin(), t.count.end());
-        r.ve0 = int(vertex_edges.size());
-        vertex_edges.insert(vertex_edges.end(), t.vertex_edges.begin(), t.vertex_edges.end());
-        r.k0 = int(extra.size() / 2);
+        r.s0 = int(w.start.size());
+        w.start.insert(w.start.end(), t.start.begin(), t.start.end());
+        w.count.insert(w.count.end(), t.count.begin(), t.count.end());
+        r.ve0 = int(w.vertex_edges.size());
+        w.vertex_edges.insert(w.vertex_edges.end(), t.vertex_edges.begin(), t.vertex_edges.end());
+        r.k0 = int(w.extra.size() / 2);
         r.nk = int(t.extra.size());
-        for (const auto& [e, g] : t.extra) extra.insert(extra.end(), {e, g});
+        for (const auto& [e, g] : t.extra) w.extra.insert(w.extra.end(), {e, g});
       }
-    const int range = int(ranges.size());
-    ranges.push_back(r);
-
-    // Points per launch: the weights (#V rows; with the far field also T and Q, #F + #E + 2
-    // rows) within the budget, in whole work groups of `width` points and a multiple of 8.
-    const std::int64_t n = std::int64_t(batch.points.size());
-    const std::size_t rows = std::size_t(nv) + (r.far ? std::size_t(nf + r.ne + 2) : 0);
-    const std::int64_t width = dp->local > 1 ? std::min<std::int64_t>(std::int64_t(dp->local), (n + 7) / 8 * 8) : 1;
-    const std::int64_t quantum = std::max<std::int64_t>(width, 8);
-    const std::int64_t fit = std::int64_t(budget / (sizeof(double) * rows)) / quantum * quantum;
-    const std::int64_t Pp = std::max(quantum, std::min(fit, (n + quantum - 1) / quantum * quantum));
-    most_weights = std::max(most_weights, std::size_t(nv) * std::size_t(Pp));
-    if (r.far) {
-      most_T = std::max(most_T, std::size_t(nf + 1) * std::size_t(Pp));
-      most_Q = std::max(most_Q, std::size_t(r.ne + 1) * std::size_t(Pp));
-    }
-    for (std::int64_t b = 0; b < n; b += Pp) {
-      Chunk ch{int(bi), range, int(std::min(Pp, n - b)), int(Pp), int(width), int(near_start.size() - 1), b,
-               std::int64_t(X[0].size())};
-      // Positions computed by the host, exactly as the CPU backend computes them; the padding
-      // repeats the last point.
-      for (std::int64_t k = 0; k < Pp; ++k) {
-        const Vec<D> x = grid.point(batch.points[std::size_t(b + std::min<std::int64_t>(k, ch.P - 1))]);
-        for (int a = 0; a < 3; ++a) X[a].push_back(a < D ? x[a] : 0.0);
-      }
-      if (r.far) near_lists(c.far, nf, X, ch.xo, Pp, quantum, theta, near, near_start);
-      chunks.push_back(ch);
-    }
-  }
-  if (chunks.empty()) return;
-  if (std::max({X[0].size(), V.size(), R.size(), near.size()}) > std::size_t(std::numeric_limits<int>::max()))
-    throw InputError("", "backend", "opencl: this grid is too large for one evaluation; use the cpu backend");
+    w.ranges.push_back(r);
+    return r;
+  };
 
   std::int64_t done_pairs = 0;
   int last_percent = -1;
-  try {
+  // Uploads the wave, enqueues its chunks, reads the results into the batches; empties it.
+  auto flush = [&] {
+    if (w.chunks.empty()) return;
+    if (std::max({w.V.size(), w.R.size(), w.vertex_edges.size()}) > std::size_t(std::numeric_limits<int>::max()))
+      throw InputError("", "backend", "opencl: a cell is too large for this backend; use the cpu backend");
     const cl::Context& cx = dp->context;
-    const cl::Buffer bV = upload(cx, V), bF = upload(cx, F), bf = upload(cx, f), bG = upload(cx, G), bR = upload(cx, R);
-    const cl::Buffer bmid = upload(cx, mid), bf12 = upload(cx, f12), bstart = upload(cx, start),
-                     bcount = upload(cx, count), bedges = upload(cx, vertex_edges), bextra = upload(cx, extra);
-    const cl::Buffer x0 = upload(cx, X[0]), x1 = upload(cx, X[1]), x2 = upload(cx, X[2]);
-    const cl::Buffer bnear = upload(cx, near), bnear_start = upload(cx, near_start);
-    const cl::Buffer out(cx, CL_MEM_WRITE_ONLY, sizeof(double) * X[0].size());
+    const cl::Buffer bV = upload(cx, w.V), bF = upload(cx, w.F), bf = upload(cx, w.f), bG = upload(cx, w.G),
+                     bR = upload(cx, w.R);
+    const cl::Buffer bmid = upload(cx, w.mid), bf12 = upload(cx, w.f12), bstart = upload(cx, w.start),
+                     bcount = upload(cx, w.count), bedges = upload(cx, w.vertex_edges), bextra = upload(cx, w.extra);
+    const cl::Buffer x0 = upload(cx, w.X[0]), x1 = upload(cx, w.X[1]), x2 = upload(cx, w.X[2]);
+    const cl::Buffer bnear = upload(cx, w.near), bnear_range = upload(cx, w.near_range);
+    const cl::Buffer out(cx, CL_MEM_WRITE_ONLY, sizeof(double) * w.X[0].size());
     // The weights, and T and Q of the far passes, reused chunk after chunk (the queue is in order).
-    const cl::Buffer lambda(cx, CL_MEM_READ_WRITE, sizeof(double) * most_weights);
-    const cl::Buffer T(cx, CL_MEM_READ_WRITE, sizeof(double) * most_T), Q(cx, CL_MEM_READ_WRITE, sizeof(double) * most_Q);
-    for (const Chunk& ch : chunks) {
-      const CellRange& r = ranges[std::size_t(ch.range)];
+    const cl::Buffer lambda(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_weights);
+    const cl::Buffer T(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_T), Q(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_Q);
+    for (const Chunk& ch : w.chunks) {
+      const CellRange& r = w.ranges[std::size_t(ch.range)];
       const int xo = int(ch.xo), Pp = ch.Pp;
       // The far passes take four points per work item (far_field_3.cl).
       const std::size_t quads = std::size_t(Pp / 4);
@@ -401,7 +383,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
         } else {
           dp->queue.enqueueFillBuffer(lambda, 0.0, 0, sizeof(double) * std::size_t(r.nv) * std::size_t(Pp));
         }
-        set_args(dp->near_3, bV, r.v0, r.nv, bF, r.f0, r.nf, bR, int(!r.far), bnear, bnear_start, ch.ns0,
+        set_args(dp->near_3, bV, r.v0, r.nv, bF, r.f0, r.nf, bR, int(!r.far), bnear, bnear_range, ch.nb0,
                  std::max(ch.width, 8), x0, x1, x2, xo, Pp, eps, r.far ? theta : 0.0, lambda);
         launch(dp->near_3, cl::NDRange(quads), group4);
         set_args(dp->far_lift, bV, bf, bG, r.v0, r.nv, x0, x1, x2, xo, Pp, linear, lambda, out);
@@ -426,10 +408,56 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
         }
       }
     }
-      std::vector<double> values(X[0].size());
+    std::vector<double> values(w.X[0].size());
     dp->queue.enqueueReadBuffer(out, CL_TRUE, 0, sizeof(double) * values.size(), values.data());
-    for (const Chunk& ch : chunks)
+    for (const Chunk& ch : w.chunks)
       std::copy_n(values.begin() + ch.xo, ch.P, batches[std::size_t(ch.batch)].values.begin() + ch.begin);
+    w = Wave();
+  };
+
+  try {
+    for (std::size_t bi = 0; bi < batches.size(); ++bi) {
+      CellBatch& batch = batches[bi];
+      const CellBoundary<D>& c = cells[std::size_t(batch.cell)];
+      batch.values.resize(batch.points.size());
+      const int nv = int(c.V.rows()), nf = int(c.F.rows());
+      if (nv == 0 || nf == 0 || batch.points.empty()) {   // no boundary, no coordinates (as mean_value_coordinates)
+        for (double& v : batch.values) v = std::nan("");
+        continue;
+      }
+      CellRange r = add_cell(c);
+
+      // Points per launch: the weights (#V rows; with the far field also T and Q, #F + #E + 2
+      // rows) within the budget, in whole work groups of `width` points and a multiple of 8.
+      const std::int64_t n = std::int64_t(batch.points.size());
+      const std::size_t rows = std::size_t(nv) + (r.far ? std::size_t(nf + r.ne + 2) : 0);
+      const std::int64_t width = dp->local > 1 ? std::min<std::int64_t>(std::int64_t(dp->local), (n + 7) / 8 * 8) : 1;
+      const std::int64_t quantum = std::max<std::int64_t>(width, 8);
+      const std::int64_t fit = std::int64_t(budget / (sizeof(double) * rows)) / quantum * quantum;
+      const std::int64_t Pp = std::max(quantum, std::min(fit, (n + quantum - 1) / quantum * quantum));
+      for (std::int64_t b = 0; b < n; b += Pp) {
+        if (w.X[0].size() >= wave_points || w.near.size() >= wave_near) {
+          flush();
+          r = add_cell(c);
+        }
+        w.most_weights = std::max(w.most_weights, std::size_t(nv) * std::size_t(Pp));
+        if (r.far) {
+          w.most_T = std::max(w.most_T, std::size_t(nf + 1) * std::size_t(Pp));
+          w.most_Q = std::max(w.most_Q, std::size_t(r.ne + 1) * std::size_t(Pp));
+        }
+        Chunk ch{int(bi), int(w.ranges.size() - 1), int(std::min(Pp, n - b)), int(Pp), int(width),
+                 int(w.near_range.size() / 2), b, std::int64_t(w.X[0].size())};
+        // Positions computed by the host, exactly as the CPU backend computes them; the
+        // padding repeats the last point.
+        for (std::int64_t k = 0; k < Pp; ++k) {
+          const Vec<D> x = grid.point(batch.points[std::size_t(b + std::min<std::int64_t>(k, ch.P - 1))]);
+          for (int a = 0; a < 3; ++a) w.X[a].push_back(a < D ? x[a] : 0.0);
+        }
+        if (r.far) near_lists(c.far, nf, w.X, ch.xo, Pp, quantum, theta, w.near, w.near_range);
+        w.chunks.push_back(ch);
+      }
+    }
+    flush();
   } catch (const cl::Error& e) {
     throw std::runtime_error(error_text(e) + " on " + dp->name);
   }
