@@ -1,7 +1,7 @@
 # Embeds the OpenCL kernels into the binary (docs/performance.md): generates
-# ${CMAKE_BINARY_DIR}/generated/xsr/kernels.h holding include/xsr/interpolate/mvc_element.h followed by
-# kernels/*.cl as one string, xsr::kernels::source. The per-element mathematics thus comes from
-# the very header the CPU backend includes, so the two cannot drift.
+# ${CMAKE_BINARY_DIR}/generated/xsr/kernels.h holding include/xsr/interpolate/mvc_element.h and
+# mvc_element4.h followed by kernels/*.cl as one string, xsr::kernels::source. The per-element
+# mathematics thus comes from the very headers the CPU backend includes, so the two cannot drift.
 #
 # Two roles in one file:
 #  - included from CMakeLists.txt (after target xsr exists): adds the rule that regenerates the
@@ -35,7 +35,8 @@ endif()
 # Configure mode.
 file(GLOB XSR_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
 list(SORT XSR_KERNEL_SOURCES)
-set(XSR_KERNEL_INPUTS ${CMAKE_SOURCE_DIR}/include/xsr/interpolate/mvc_element.h ${XSR_KERNEL_SOURCES})
+set(XSR_KERNEL_INPUTS ${CMAKE_SOURCE_DIR}/include/xsr/interpolate/mvc_element.h
+    ${CMAKE_SOURCE_DIR}/include/xsr/interpolate/mvc_element4.h ${XSR_KERNEL_SOURCES})
 set(XSR_KERNELS_HEADER ${CMAKE_BINARY_DIR}/generated/xsr/kernels.h)
 string(REPLACE ";" "|" XSR_KERNEL_INPUTS_ARG "${XSR_KERNEL_INPUTS}")
 add_custom_command(

@@ -107,97 +107,14 @@ inline double xsr_interpolate(const int dim, __global const double* V, const int
 /* 2D; 3D takes xsr_near_3 and the far passes (far_field_3.cl). */
 __kernel void xsr_hermite_mvc_2(XSR_POINT_KERNEL_ARGS) { XSR_POINT_KERNEL_BODY(2) }
 
-/* Four-lane forms of mvc_element.h's xsr_atan2_nonneg, xsr_mvc_triangle and xsr_far_rule7, for
- * four points at once: the same operations in the same order, so that each lane rounds as the
- * scalar function does (the consistency tests compare both backends). */
-inline double4 xsr_atan2_nonneg4(const double4 y, const double4 x) {
-  const long4 swap = y > x;
-  const double4 t = select(y / x, x / y, swap);
-  const int4 k = select((int4)(0), convert_int4(8.0 * t + 0.5), convert_int4(t <= 1.0)); /* NaN: 0 */
-  const double4 c = 0.125 * convert_double4(k);
-  const double4 r = (t - c) / (1.0 + t * c), r2 = r * r;
-  const double4 p =
-      1.0 - r2 * (1.0 / 3 - r2 * (1.0 / 5 - r2 * (1.0 / 7 - r2 * (1.0 / 9 - r2 * (1.0 / 11 - r2 * (1.0 / 13))))));
-  const double4 base = (double4)(xsr_atan_eighths[k.x], xsr_atan_eighths[k.y], xsr_atan_eighths[k.z],
-                                 xsr_atan_eighths[k.w]);
-  const double4 a = base + r * p;
-  return select(a, 0.5 * XSR_PI - a, swap);
-}
-
-/* s: the triangle's vertices minus the points (vertex j, component a at s[3j + a]). Returns the
- * lanes where the point lies on a vertex or inside the triangle (xsr_mvc_triangle's
- * XSR_ON_ELEMENT: the caller takes the scalar function there); w holds the other lanes' weights,
- * 0 where the scalar function skips the triangle (XSR_SKIP). */
-inline long4 xsr_mvc_triangle4(const double4* s, double4* w, const double eps) {
-  double4 d[3], u[9], theta[3], sth[3], cth[3], c[3], sn[3];
-  double4 h = (double4)(0.0), ch = (double4)(1.0), sh = (double4)(0.0);
-  long4 special = (long4)(0), skip;
-  int i;
-  for (i = 0; i < 3; ++i) {
-    d[i] = sqrt(s[3 * i] * s[3 * i] + s[3 * i + 1] * s[3 * i + 1] + s[3 * i + 2] * s[3 * i + 2]);
-    special |= d[i] <= eps;
-    u[3 * i] = s[3 * i] / d[i]; u[3 * i + 1] = s[3 * i + 1] / d[i]; u[3 * i + 2] = s[3 * i + 2] / d[i];
-  }
-  for (i = 0; i < 3; ++i) { /* xsr_mvc_edge of the edge opposite vertex i, then the angle sums */
-    const double4* a = u + 3 * ((i + 1) % 3);
-    const double4* b = u + 3 * ((i + 2) % 3);
-    const double4 dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-    const double4 px = a[0] + b[0], py = a[1] + b[1], pz = a[2] + b[2];
-    const double4 l = sqrt(dx * dx + dy * dy + dz * dz), m = sqrt(px * px + py * py + pz * pz);
-    const double4 phi = xsr_atan2_nonneg4(l, m);
-    const double4 cphi = 0.5 * m, sphi = 0.5 * l, cprev = ch;
-    theta[i] = 2.0 * phi;
-    sth[i] = 0.5 * l * m;
-    cth[i] = 0.25 * (m * m - l * l);
-    h += phi;
-    ch = cprev * cphi - sh * sphi;
-    sh = cprev * sphi + sh * cphi;
-  }
-  special |= XSR_PI - h < 1e-9;
-  const double4 det = u[0] * (u[4] * u[8] - u[5] * u[7]) - u[1] * (u[3] * u[8] - u[5] * u[6]) +
-                      u[2] * (u[3] * u[7] - u[4] * u[6]);
-  skip = fabs(det) <= 1e-14;
-  const double4 sgn = select((double4)(1.0), (double4)(-1.0), det < 0.0);
-  for (i = 0; i < 3; ++i) {
-    const double4 denom = sth[(i + 1) % 3] * sth[(i + 2) % 3];
-    skip |= fabs(denom) <= 1e-300;
-    c[i] = 2.0 * sh * (sh * cth[i] - ch * sth[i]) / denom - 1.0;
-    c[i] = select(c[i], (double4)(1.0), c[i] > 1.0);
-    c[i] = select(c[i], (double4)(-1.0), c[i] < -1.0);
-    sn[i] = sgn * sqrt(1.0 - c[i] * c[i]);
-    skip |= fabs(sn[i]) <= 1e-9;
-  }
-  for (i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3;
-    w[i] = (theta[i] - c[a] * theta[b] - c[b] * theta[a]) / (d[i] * sth[a] * sn[b]);
-    w[i] = select(w[i], (double4)(0.0), skip | special);
-  }
-  return special;
-}
-
-inline void xsr_far_rule74(const double4* s, double4* w) {
-  const double4 det = s[0] * (s[4] * s[8] - s[5] * s[7]) - s[1] * (s[3] * s[8] - s[5] * s[6]) +
-                      s[2] * (s[3] * s[7] - s[4] * s[6]);
-  int q;
-  w[0] = (double4)(0.0); w[1] = (double4)(0.0); w[2] = (double4)(0.0);
-  for (q = 0; q < 7; ++q) {
-    const double b0 = xsr_rule7[q][1], b1 = xsr_rule7[q][2], b2 = xsr_rule7[q][3];
-    const double4 yx = b0 * s[0] + b1 * s[3] + b2 * s[6], yy = b0 * s[1] + b1 * s[4] + b2 * s[7],
-                  yz = b0 * s[2] + b1 * s[5] + b2 * s[8];
-    const double4 r2 = yx * yx + yy * yy + yz * yz;
-    const double4 k = xsr_rule7[q][0] * det / (r2 * r2);
-    w[0] += k * b0; w[1] += k * b1; w[2] += k * b2;
-  }
-}
-
 /* 3D: adds the 7-point rule's and the exact weights to lambda (#V rows of Pp; zero, or what the
  * far passes left there), four points per work item: from every triangle (all != 0, with
  * far_field 0: every triangle exact; or near_range[2b] < 0) or from those that may be near some
  * point of the points' block of `block`: near[near_range[2b]] .. near[near_range[2b + 1] - 1],
  * b = nb0 + p / block (local ids; the others are midpoint-rule triangles at every point of the
- * block, listed so by the host). Lanes on a vertex or inside a triangle take the scalar
- * xsr_add_simplex, and once a lane's point lies on a triangle it takes nothing more. Offsets as
- * above. */
+ * block, listed so by the host). The rules and the exact formula are mvc_element4.h's four-lane
+ * forms; lanes on a vertex or inside a triangle take the scalar xsr_add_simplex, and once a
+ * lane's point lies on a triangle it takes nothing more. Offsets as above. */
 __kernel void xsr_near_3(__global const double* V, const int v0, const int nv, __global const int* F, const int f0,
                          const int nf, __global const double* R, const int all, __global const int* near,
                          __global const int* near_range, const int nb0, const int block, __global const double* X0, __global const double* X1,

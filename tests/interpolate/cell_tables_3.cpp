@@ -26,27 +26,39 @@ std::vector<CellBoundary<3>> sphere_cells(int k, unsigned seed, Box<3>& domain) 
   return cell_boundaries_with_field<3>(B, boundary_field<3>(P, B, S, o));
 }
 
-// hermite_mvc_3 against hermite_mvc at x, relative to the cell's largest |f|.
+// hermite_mvc_3x4 against hermite_mvc, relative to the cell's largest |f|. Points are queued and
+// evaluated four at a time, so a group mixes points on faces, edges, vertices and inside.
 struct Agreement {
   double worst = 0.0;
   int points = 0, nan_mismatch = 0;
+  std::vector<Vec<3>> queue;
   void add(const CellBoundary<3>& c, const CellTables3& t, const Vec<3>& x, Interpolation how, double far,
            Scratch3& s) {
-    Eigen::VectorXd lambda;
-    const double ref = hermite_mvc<3>(c, x, how, 1e-12, lambda, far);
-    const double fast = hermite_mvc_3(c, t, x, how, 1e-12, far, s);
-    ++points;
-    if (std::isnan(ref) || std::isnan(fast)) {
-      nan_mismatch += std::isnan(ref) != std::isnan(fast);
-      return;
+    queue.push_back(x);
+    if (queue.size() == 4) flush(c, t, how, far, s);
+  }
+  void flush(const CellBoundary<3>& c, const CellTables3& t, Interpolation how, double far, Scratch3& s) {
+    if (queue.empty()) return;
+    while (queue.size() < 4) queue.push_back(queue.back());
+    double fast[4];
+    hermite_mvc_3x4(c, t, queue.data(), how, 1e-12, far, s, fast);
+    for (int l = 0; l < 4; ++l) {
+      Eigen::VectorXd lambda;
+      const double ref = hermite_mvc<3>(c, queue[std::size_t(l)], how, 1e-12, lambda, far);
+      ++points;
+      if (std::isnan(ref) || std::isnan(fast[l])) {
+        nan_mismatch += std::isnan(ref) != std::isnan(fast[l]);
+        continue;
+      }
+      worst = std::max(worst, std::abs(ref - fast[l]) / (1.0 + c.f.cwiseAbs().maxCoeff()));
     }
-    worst = std::max(worst, std::abs(ref - fast) / (1.0 + c.f.cwiseAbs().maxCoeff()));
+    queue.clear();
   }
 };
 
 }  // namespace
 
-TEST_CASE("cell_tables_3: the CPU passes give hermite_mvc's field, exact and with the far field") {
+TEST_CASE("cell_tables_3: the CPU passes give hermite_mvc's field at four points at once, exact and with the far field") {
   Box<3> domain;
   const std::vector<CellBoundary<3>> cells = sphere_cells(5, 11, domain);
   std::vector<CellBoundary<3>> with_far = cells;
@@ -77,6 +89,7 @@ TEST_CASE("cell_tables_3: the CPU passes give hermite_mvc's field, exact and wit
           for (double t : {1e-9, 1e-4, 0.1, 0.5, 0.9})
             a.add(c, tables[ci], (1.0 - t) * q + t * Vec<3>(p0 + b1 * (p1 - p0) + b2 * (p2 - p0)), how, far, s);
         }
+        a.flush(c, tables[ci], how, far, s);
       }
       MESSAGE(a.points << " points, max |fast - reference| / (1 + max |f|) = " << a.worst);
       CHECK(a.points > 1000);

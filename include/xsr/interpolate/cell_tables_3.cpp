@@ -5,6 +5,12 @@
 
 // The passes over arrays are compiled twice on x86-64 with GCC, for AVX2 and for the
 // baseline, and the loader picks the one the processor runs (the build stays portable).
+// The four-lane values (mvc_element4.h) are 32-byte vectors; GCC notes that passing them would
+// change the ABI without AVX, but they never cross a call that is not inlined.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define XSR_VECTORISE __attribute__((target_clones("avx2", "default")))
 #else
@@ -12,7 +18,17 @@
 #endif
 
 namespace xsr {
+namespace element {
+#include "xsr/interpolate/mvc_element4.h"
+}  // namespace element
+
 namespace {
+
+using element::xsr_any4;
+using element::xsr_d4;
+using element::XSR_D4;
+using element::xsr_m4;
+using element::xsr_select4;
 
 // Each triangle's tier (xsr_far_tier: 1 midpoint rule, 2 seven-point rule, 0 exact) and, for
 // tier 1, T = h A / 3 (xsr_far_midpoint's c); 0 otherwise.
@@ -56,28 +72,53 @@ XSR_VECTORISE void gather_pass(int slices, const int* __restrict start, const in
   }
 }
 
-// The 7-point rule (xsr_far_rule7) for the listed triangles, from their quadrature points
-// (CellTables3::q*) and det = 6 (a . v0 - a . x); the weights go to w0, w1, w2 by list entry.
-XSR_VECTORISE void rule7_pass(int n, const int* __restrict list, int nf, const double* __restrict qx,
-                              const double* __restrict qy, const double* __restrict qz, const double* __restrict ax,
-                              const double* __restrict ay, const double* __restrict az, const double* __restrict av,
-                              double x0, double x1, double x2, double* __restrict w0, double* __restrict w1,
-                              double* __restrict w2) {
+// The nearer triangles (list[0 .. n)) at four points at once: the 7-point rule and the exact
+// formula as mvc_element4.h's four-lane forms, added to each point's lambda. tier: the four
+// points' tiers (tier[l * nf + f]), or null for "every triangle exact". A lane whose point is on
+// a vertex or inside a triangle takes the scalar formula, and from then on nothing more (its
+// coordinates are that triangle's).
+XSR_VECTORISE void near_pass(const CellBoundary<3>& c, const int* __restrict list, int n, const double* __restrict tier,
+                             const Vec<3>* x, double eps, double* const* lambda) {
+  const int nf = int(c.F.rows()), nv = int(c.V.rows());
+  const xsr_d4 X[3] = {{x[0][0], x[1][0], x[2][0], x[3][0]},
+                       {x[0][1], x[1][1], x[2][1], x[3][1]},
+                       {x[0][2], x[1][2], x[2][2], x[3][2]}};
+  xsr_m4 done = XSR_D4(0.0) != XSR_D4(0.0);
   for (int k = 0; k < n; ++k) {
     const int f = list[k];
-    const double det = 6.0 * (av[f] - (ax[f] * x0 + ay[f] * x1 + az[f] * x2));
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-    for (int q = 0; q < 7; ++q) {
-      const double dx = qx[q * nf + f] - x0, dy = qy[q * nf + f] - x1, dz = qz[q * nf + f] - x2;
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const double kq = element::xsr_rule7[q][0] * det / (r2 * r2);
-      s0 += kq * element::xsr_rule7[q][1];
-      s1 += kq * element::xsr_rule7[q][2];
-      s2 += kq * element::xsr_rule7[q][3];
+    xsr_m4 rule7 = done & ~done, exact = ~done;   // every triangle exact without tiers
+    if (tier) {
+      const xsr_d4 tv = {tier[f], tier[nf + f], tier[2 * nf + f], tier[3 * nf + f]};
+      rule7 = ~done & (tv == 2.0);
+      exact = ~done & (tv == 0.0);
     }
-    w0[k] = s0;
-    w1[k] = s1;
-    w2[k] = s2;
+    if (!xsr_any4(rule7 | exact)) continue;
+    const int v[3] = {c.F(f, 0), c.F(f, 1), c.F(f, 2)};
+    xsr_d4 s[9], w[3], sum[3] = {XSR_D4(0.0), XSR_D4(0.0), XSR_D4(0.0)};
+    for (int j = 0; j < 3; ++j)
+      for (int a = 0; a < 3; ++a) s[3 * j + a] = c.V(v[j], a) - X[a];
+    if (xsr_any4(rule7)) {
+      element::xsr_far_rule74(s, w);
+      for (int j = 0; j < 3; ++j) sum[j] = xsr_select4(sum[j], w[j], rule7);
+    }
+    if (xsr_any4(exact)) {
+      const xsr_m4 special = element::xsr_mvc_triangle4(s, w, eps) & exact;
+      for (int j = 0; j < 3; ++j) sum[j] = xsr_select4(sum[j], w[j], exact & ~special);
+      for (int l = 0; l < 4; ++l)
+        if (special[l]) {
+          double sl[9], wl[3];
+          for (int q = 0; q < 9; ++q) sl[q] = s[q][l];
+          const int status = element::xsr_mvc_triangle(sl, wl, eps);
+          if (status == XSR_ON_ELEMENT) {
+            std::fill(lambda[l], lambda[l] + nv, 0.0);
+            done[l] = -1;
+          }
+          if (status != XSR_SKIP)
+            for (int j = 0; j < 3; ++j) lambda[l][v[j]] += wl[j];
+        }
+    }
+    for (int j = 0; j < 3; ++j)
+      for (int l = 0; l < 4; ++l) lambda[l][v[j]] += sum[j][l];
   }
 }
 
@@ -162,18 +203,6 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
         t.vertex_edges.push_back(i < t.nv && k < around[std::size_t(i)].size() ? around[std::size_t(i)][k] : t.ne);
       }
   }
-  // The 7-point rule's points, point q of triangle f at q * nf + f.
-  t.qx.resize(std::size_t(7 * t.nf));
-  t.qy.resize(t.qx.size());
-  t.qz.resize(t.qx.size());
-  for (int f = 0; f < t.nf; ++f)
-    for (int q = 0; q < 7; ++q) {
-      const double* b = element::xsr_rule7[q] + 1;
-      const std::size_t k = std::size_t(q * t.nf + f);
-      t.qx[k] = b[0] * c.V(c.F(f, 0), 0) + b[1] * c.V(c.F(f, 1), 0) + b[2] * c.V(c.F(f, 2), 0);
-      t.qy[k] = b[0] * c.V(c.F(f, 0), 1) + b[1] * c.V(c.F(f, 1), 1) + b[2] * c.V(c.F(f, 2), 1);
-      t.qz[k] = b[0] * c.V(c.F(f, 0), 2) + b[1] * c.V(c.F(f, 1), 2) + b[2] * c.V(c.F(f, 2), 2);
-    }
   for (int i = 0; i < t.nv; ++i) {
     t.vx.push_back(c.V(i, 0)); t.vy.push_back(c.V(i, 1)); t.vz.push_back(c.V(i, 2));
     t.gx.push_back(c.G(i, 0)); t.gy.push_back(c.G(i, 1)); t.gz.push_back(c.G(i, 2));
@@ -181,125 +210,80 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
   return t;
 }
 
-double hermite_mvc_3(const CellBoundary<3>& c, const CellTables3& t, const Vec<3>& x, Interpolation how, double eps,
-                     double far_field, Scratch3& s) {
+void hermite_mvc_3x4(const CellBoundary<3>& c, const CellTables3& t, const Vec<3>* x, Interpolation how, double eps,
+                     double far_field, Scratch3& s, double* out) {
   const int nv = t.nv, nf = t.nf, ne = t.ne;
+  const std::size_t stride = std::size_t(4 * t.slices);
   if (s.tables != &t) {
     s.tables = &t;
-    s.Q.assign(std::size_t(ne) + 1, 0.0); s.T.assign(std::size_t(nf) + 1, 0.0); s.tier.resize(std::size_t(nf));
-    s.lambda.resize(std::size_t(4 * t.slices)); s.w.resize(std::size_t(3 * nf));
-    s.near.resize(std::size_t(nf)); s.rule7.resize(std::size_t(nf)); s.mu.resize(std::size_t(nv)); s.h.resize(std::size_t(nv));
-    s.vd.resize(std::size_t(nv)); s.vu.resize(std::size_t(3 * nv)); s.edge.resize(std::size_t(3 * ne));
-    s.vstamp.assign(std::size_t(nv), 0); s.estamp.assign(std::size_t(ne), 0);
-    s.stamp = 0;
+    s.Q.assign(std::size_t(ne) + 1, 0.0); s.T.assign(std::size_t(nf) + 1, 0.0); s.tier.resize(std::size_t(4 * nf));
+    s.lambda.resize(4 * stride); s.near.resize(std::size_t(nf)); s.mu.resize(std::size_t(nv)); s.h.resize(std::size_t(nv));
   }
-  if (++s.stamp == 0) {   // the stamps wrapped around: forget every cached value
-    std::fill(s.vstamp.begin(), s.vstamp.end(), 0);
-    std::fill(s.estamp.begin(), s.estamp.end(), 0);
-    s.stamp = 1;
-  }
+  double* lambda[4];
+  for (int l = 0; l < 4; ++l) lambda[l] = s.lambda.data() + std::size_t(l) * stride;
   const bool far = far_field > 0.0 && int(t.cx.size()) == nf;
-  double* lambda = s.lambda.data();
-  int n0 = 0, n7 = 0;   // the exact and the 7-point triangles, listed in s.near and s.rule7
+  int n = 0;   // the nearer triangles of some point, listed in s.near
   if (far) {
-    tier_pass(nf, t.cx.data(), t.cy.data(), t.cz.data(), t.d2.data(), t.ax.data(), t.ay.data(), t.az.data(),
-              t.av.data(), far_field, x[0], x[1], x[2], s.T.data(), s.tier.data());
-    edge_pass(ne, t.mx.data(), t.my.data(), t.mz.data(), t.f1.data(), t.f2.data(), s.T.data(), x[0], x[1], x[2],
-              s.Q.data());
-    for (const auto& [e, f] : t.extra) {
-      const double dx = t.mx[std::size_t(e)] - x[0], dy = t.my[std::size_t(e)] - x[1], dz = t.mz[std::size_t(e)] - x[2];
-      const double m2 = dx * dx + dy * dy + dz * dz;
-      s.Q[std::size_t(e)] += s.T[std::size_t(f)] / std::max(m2 * m2, 1e-280);
+    for (int l = 0; l < 4; ++l) {
+      double* tier = s.tier.data() + std::size_t(l) * std::size_t(nf);
+      tier_pass(nf, t.cx.data(), t.cy.data(), t.cz.data(), t.d2.data(), t.ax.data(), t.ay.data(), t.az.data(),
+                t.av.data(), far_field, x[l][0], x[l][1], x[l][2], s.T.data(), tier);
+      edge_pass(ne, t.mx.data(), t.my.data(), t.mz.data(), t.f1.data(), t.f2.data(), s.T.data(), x[l][0], x[l][1],
+                x[l][2], s.Q.data());
+      for (const auto& [e, f] : t.extra) {
+        const double dx = t.mx[std::size_t(e)] - x[l][0], dy = t.my[std::size_t(e)] - x[l][1],
+                     dz = t.mz[std::size_t(e)] - x[l][2];
+        const double m2 = dx * dx + dy * dy + dz * dz;
+        s.Q[std::size_t(e)] += s.T[std::size_t(f)] / std::max(m2 * m2, 1e-280);
+      }
+      gather_pass(t.slices, t.start.data(), t.count.data(), t.vertex_edges.data(), s.Q.data(), lambda[l]);
     }
-    gather_pass(t.slices, t.start.data(), t.count.data(), t.vertex_edges.data(), s.Q.data(), lambda);
+    const double* tier = s.tier.data();
     for (int f = 0; f < nf; ++f) {   // branch-free compaction
-      const double tier = s.tier[std::size_t(f)];
-      s.rule7[std::size_t(n7)] = f;
-      n7 += tier == 2.0;
-      s.near[std::size_t(n0)] = f;
-      n0 += tier == 0.0;
-    }
-    double *w0 = s.w.data(), *w1 = w0 + n7, *w2 = w1 + n7;
-    rule7_pass(n7, s.rule7.data(), nf, t.qx.data(), t.qy.data(), t.qz.data(), t.ax.data(), t.ay.data(), t.az.data(),
-               t.av.data(), x[0], x[1], x[2], w0, w1, w2);
-    for (int k = 0; k < n7; ++k) {
-      const int f = s.rule7[std::size_t(k)];
-      lambda[c.F(f, 0)] += w0[k];
-      lambda[c.F(f, 1)] += w1[k];
-      lambda[c.F(f, 2)] += w2[k];
+      s.near[std::size_t(n)] = f;
+      n += (tier[f] != 1.0) | (tier[nf + f] != 1.0) | (tier[2 * nf + f] != 1.0) | (tier[3 * nf + f] != 1.0);
     }
   } else {
-    std::fill(lambda, lambda + nv, 0.0);
-    for (int f = 0; f < nf; ++f) s.near[std::size_t(n0++)] = f;
+    for (int l = 0; l < 4; ++l) std::fill(lambda[l], lambda[l] + nv, 0.0);
+    for (int f = 0; f < nf; ++f) s.near[std::size_t(n++)] = f;
   }
+  near_pass(c, s.near.data(), n, far ? s.tier.data() : nullptr, x, eps, lambda);
 
-  // Near triangles, in F's order as hermite_mvc; each vertex's and each edge's share once.
-  bool on_element = false;
-  for (int k = 0; k < n0; ++k) {
-    const int f = s.near[std::size_t(k)];
-    const int v[3] = {c.F(f, 0), c.F(f, 1), c.F(f, 2)};
-    double w[3];
-    double d[3], u[9], e[9];
-    for (int j = 0; j < 3; ++j) {
-      const int i = v[j];
-      if (s.vstamp[std::size_t(i)] != s.stamp) {
-        const double sx = c.V(i, 0) - x[0], sy = c.V(i, 1) - x[1], sz = c.V(i, 2) - x[2];
-        const double di = std::sqrt(sx * sx + sy * sy + sz * sz);
-        if (di <= eps) {   // x on vertex i: its coordinates are those of the vertex
-          std::fill(lambda, lambda + nv, 0.0);
-          lambda[i] = 1.0;
-          on_element = true;
-          break;
-        }
-        s.vd[std::size_t(i)] = di;
-        s.vu[std::size_t(3 * i)] = sx / di; s.vu[std::size_t(3 * i + 1)] = sy / di; s.vu[std::size_t(3 * i + 2)] = sz / di;
-        s.vstamp[std::size_t(i)] = s.stamp;
-      }
-      d[j] = s.vd[std::size_t(i)];
-      for (int a = 0; a < 3; ++a) u[3 * j + a] = s.vu[std::size_t(3 * i + a)];
+  for (int l = 0; l < 4; ++l) {
+    double* lam = lambda[l];
+    double sum = 0.0;
+    for (int i = 0; i < nv; ++i) sum += lam[i];
+    if (!(std::fabs(sum) > 0.0) || !std::isfinite(sum)) {
+      out[l] = std::nan("");
+      continue;
     }
-    if (on_element) break;
-    static const int opposite[3] = {1, 2, 0};   // the edge opposite vertex i: v1v2, v2v0, v0v1
-    for (int i = 0; i < 3; ++i) {
-      const int edge = t.edges[std::size_t(3 * f + opposite[i])];
-      double* ek = s.edge.data() + 3 * std::size_t(edge);
-      if (s.estamp[std::size_t(edge)] != s.stamp) {
-        element::xsr_mvc_edge(u + 3 * ((i + 1) % 3), u + 3 * ((i + 2) % 3), ek);
-        s.estamp[std::size_t(edge)] = s.stamp;
-      }
-      e[3 * i] = ek[0]; e[3 * i + 1] = ek[1]; e[3 * i + 2] = ek[2];
+    if (how == Interpolation::linear) {
+      double v = 0.0;
+      for (int i = 0; i < nv; ++i) v += lam[i] / sum * c.f[i];
+      out[l] = v;
+      continue;
     }
-    const int status = element::xsr_mvc_triangle_from(d, u, e, w);
-    if (status == XSR_ON_ELEMENT) {
-      std::fill(lambda, lambda + nv, 0.0);
-      for (int j = 0; j < 3; ++j) lambda[v[j]] += w[j];
-      on_element = true;
-      break;
+    lift_pass(nv, sum, c.f.data(), t.vx.data(), t.vy.data(), t.vz.data(), t.gx.data(), t.gy.data(), t.gz.data(),
+              x[l][0], x[l][1], x[l][2], lam, s.mu.data(), s.h.data());
+    double num = 0.0, den = 0.0, lin = 0.0;
+    for (int i = 0; i < nv; ++i) {
+      const double li = lam[i];
+      lin += li * c.f[i];
+      if (li == 0.0) continue;
+      const double mu = li < 0.125 && li > -0.125 ? s.mu[std::size_t(i)] : element::xsr_hermite_lift(li);
+      num += mu * s.h[std::size_t(i)];
+      den += mu;
     }
-    if (status == XSR_ACCUMULATE)
-      for (int j = 0; j < 3; ++j) lambda[v[j]] += w[j];
+    out[l] = den > 0.0 ? num / den : lin;
   }
+}
 
-  double sum = 0.0;
-  for (int i = 0; i < nv; ++i) sum += lambda[i];
-  if (!(std::fabs(sum) > 0.0) || !std::isfinite(sum)) return std::nan("");
-  if (how == Interpolation::linear) {
-    double out = 0.0;
-    for (int i = 0; i < nv; ++i) out += lambda[i] / sum * c.f[i];
-    return out;
-  }
-  lift_pass(nv, sum, c.f.data(), t.vx.data(), t.vy.data(), t.vz.data(), t.gx.data(), t.gy.data(), t.gz.data(), x[0],
-            x[1], x[2], lambda, s.mu.data(), s.h.data());
-  double num = 0.0, den = 0.0, lin = 0.0;
-  for (int i = 0; i < nv; ++i) {
-    const double l = lambda[i];
-    lin += l * c.f[i];
-    if (l == 0.0) continue;
-    const double mu = l < 0.125 && l > -0.125 ? s.mu[std::size_t(i)] : element::xsr_hermite_lift(l);
-    num += mu * s.h[std::size_t(i)];
-    den += mu;
-  }
-  return den > 0.0 ? num / den : lin;
+double hermite_mvc_3(const CellBoundary<3>& c, const CellTables3& t, const Vec<3>& x, Interpolation how, double eps,
+                     double far_field, Scratch3& s) {
+  const Vec<3> xs[4] = {x, x, x, x};
+  double out[4];
+  hermite_mvc_3x4(c, t, xs, how, eps, far_field, s, out);
+  return out[0];
 }
 
 }  // namespace xsr

@@ -6,9 +6,8 @@
 //     not once per triangle), one over the triangles and one gather per vertex over its incident
 //     triangles, all over arrays of one field each, so the compiler vectorises them (AVX2 where
 //     the processor has it, chosen at run time).
-//   - Near triangles (the 7-point rule and the exact formula) take their vertices' unit vectors
-//     and their edges' angles from per-point caches: each is computed once per point although
-//     about six triangles share a vertex and two an edge.
+//   - Near triangles (the 7-point rule and the exact formula) are summed for four points at once,
+//     as mvc_element4.h's four-lane arithmetic (one SIMD register per quantity).
 // The weights are summed in another order than hermite_mvc's, so results agree to rounding.
 #pragma once
 #include <cstdint>
@@ -31,25 +30,25 @@ struct CellTables3 {
   // vertex_edges[start[g] + 4k + l], k < count[g]; padding names edge #E.
   int slices = 0;
   std::vector<int> start, count, vertex_edges;
-  std::vector<double> qx, qy, qz;                       // 7 #F: the 7-point rule's points, point q of triangle f at q #F + f
   std::vector<double> vx, vy, vz, gx, gy, gz;           // #V positions and gradients
 };
 
 CellTables3 cell_tables_3(const CellBoundary<3>& cell);
 
-// Per-thread working memory of hermite_mvc_3; sized on first use for a cell.
+// Per-thread working memory of hermite_mvc_3x4; sized on first use for a cell.
 struct Scratch3 {
   const CellTables3* tables = nullptr;
-  std::vector<double> Q, T, lambda, mu, h, w;
-  std::vector<double> tier;   // per triangle: 1, 2 or 0 (xsr_far_tier), as doubles so the pass stays one width
-  std::vector<int> near, rule7;
-  std::vector<double> vd, vu, edge;   // caches: distance, unit vector (3), edge (l, m, phi)
-  std::vector<std::uint32_t> vstamp, estamp;
-  std::uint32_t stamp = 0;
+  std::vector<double> Q, T, lambda, mu, h;
+  std::vector<double> tier;   // per point and triangle: 1, 2 or 0 (xsr_far_tier), as doubles so the pass stays one width
+  std::vector<int> near;
 };
 
-// F(x) as hermite_mvc<3>(cell, x, how, eps, ..., far_field), to rounding; NaN where x has no
-// coordinates. `tables` = cell_tables_3(cell).
+// F at the four points x[0..3], each as hermite_mvc<3>(cell, x[l], how, eps, ..., far_field) to
+// rounding (out[l]; NaN where x[l] has no coordinates). `tables` = cell_tables_3(cell).
+void hermite_mvc_3x4(const CellBoundary<3>& cell, const CellTables3& tables, const Vec<3>* x, Interpolation how,
+                     double eps, double far_field, Scratch3& scratch, double* out);
+
+// The same at one point.
 double hermite_mvc_3(const CellBoundary<3>& cell, const CellTables3& tables, const Vec<3>& x, Interpolation how,
                      double eps, double far_field, Scratch3& scratch);
 

@@ -1,5 +1,5 @@
 // The CPU evaluator: slices of at most 256 points of one cell, the costliest cells first, on
-// Options::threads threads; in 3D through each cell's tables (cell_tables_3.h).
+// Options::threads threads; in 3D through each cell's tables (cell_tables_3.h), four points at a time.
 #include <algorithm>
 #include <atomic>
 #include <mutex>
@@ -46,9 +46,15 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBat
     if constexpr (D == 3) {
       thread_local Scratch3 scratch;
       scratch.tables = nullptr;   // the tables of an earlier call may share this address
-      for (std::int64_t i = task.begin; i < task.end; ++i)
-        batch.values[i] = hermite_mvc_3(cell, tables[std::size_t(batch.cell)], grid.point(batch.points[i]),
-                                        options.interpolation, eps, options.far_field_tolerance, scratch);
+      // Four points at a time (the last ones repeated to fill the four).
+      for (std::int64_t i = task.begin; i < task.end; i += 4) {
+        Vec<3> x[4];
+        double out[4];
+        for (int l = 0; l < 4; ++l) x[l] = grid.point(batch.points[std::min(i + l, task.end - 1)]);
+        hermite_mvc_3x4(cell, tables[std::size_t(batch.cell)], x, options.interpolation, eps,
+                        options.far_field_tolerance, scratch, out);
+        for (int l = 0; l < 4 && i + l < task.end; ++l) batch.values[i + l] = out[l];
+      }
     } else {
       thread_local Eigen::VectorXd lambda;
       for (std::int64_t i = task.begin; i < task.end; ++i)
