@@ -30,67 +30,69 @@ using element::XSR_D4;
 using element::xsr_m4;
 using element::xsr_select4;
 
+// Four points at a time: every per-element value below is a Lanes4, one lane per point, so a
+// pass loads an element's data once for the four and the SIMD lanes are the points.
+
 // Each triangle's tier (xsr_far_tier: 1 midpoint rule, 2 seven-point rule, 0 exact) and, for
 // tier 1, T = h A / 3 (xsr_far_midpoint's c); 0 otherwise.
-XSR_VECTORISE void tier_pass(int nf, const double* __restrict cx, const double* __restrict cy, const double* __restrict cz, const double* __restrict d2,
-                             const double* __restrict ax, const double* __restrict ay, const double* __restrict az, const double* __restrict av, double theta,
-                             double x0, double x1, double x2, double* __restrict T, double* __restrict tier) {
-  for (int f = 0; f < nf; ++f) {
-    const double dx = cx[f] - x0, dy = cy[f] - x1, dz = cz[f] - x2;
-    const double t2 = theta * theta * (dx * dx + dy * dy + dz * dz);
-    const double one = 4.0 * d2[f] < t2 ? 1.0 : 0.0, two = d2[f] < t2 ? 1.0 : 0.0;   // branch-free: vectorises
+XSR_VECTORISE void tier_pass(const CellTables3& t, const xsr_d4* X, double theta, xsr_d4* __restrict T,
+                             xsr_d4* __restrict tier) {
+  for (int f = 0; f < t.nf; ++f) {
+    const std::size_t k = std::size_t(f);
+    const xsr_d4 dx = t.cx[k] - X[0], dy = t.cy[k] - X[1], dz = t.cz[k] - X[2];
+    const xsr_d4 t2 = theta * theta * (dx * dx + dy * dy + dz * dz);
+    const xsr_d4 one = xsr_select4(XSR_D4(0.0), XSR_D4(1.0), 4.0 * t.d2[k] < t2);
+    const xsr_d4 two = xsr_select4(XSR_D4(0.0), XSR_D4(1.0), t.d2[k] < t2);
     tier[f] = one + 2.0 * (two - one);
-    T[f] = one * (av[f] - (ax[f] * x0 + ay[f] * x1 + az[f] * x2));
+    T[f] = one * (t.av[k] - (t.ax[k] * X[0] + t.ay[k] * X[1] + t.az[k] * X[2]));
   }
 }
 
 // The midpoint rule gives vertex i of triangle f the weight T_f (K_a + K_b), a and b its two
 // edges at i, K_e = 1 / |m_e - x|^4. Summed over i's triangles, each edge e at i appears once
 // per triangle on it: w_i = sum over i's edges of Q_e, Q_e = K_e (T_f1 + T_f2) (f1, f2: e's
-// two triangles; CellTables3::pad stands for none). The floor keeps Q finite for an edge
-// through x, whose triangles are never far (T = 0).
-XSR_VECTORISE void edge_pass(int ne, const double* __restrict mx, const double* __restrict my,
-                             const double* __restrict mz, const int* __restrict f1, const int* __restrict f2,
-                             const double* __restrict T, double x0, double x1, double x2, double* __restrict Q) {
-  for (int e = 0; e < ne; ++e) {
-    const double dx = mx[e] - x0, dy = my[e] - x1, dz = mz[e] - x2;
-    const double m2 = dx * dx + dy * dy + dz * dz, m4 = m2 * m2;
-    Q[e] = (T[f1[e]] + T[f2[e]]) / (m4 > 1e-280 ? m4 : 1e-280);
+// two triangles; #F stands for none, T[#F] = 0). The floor keeps Q finite for an edge through
+// x, whose triangles are never far (T = 0).
+XSR_VECTORISE void edge_pass(const CellTables3& t, const xsr_d4* X, const xsr_d4* __restrict T,
+                             xsr_d4* __restrict Q) {
+  for (int e = 0; e < t.ne; ++e) {
+    const std::size_t k = std::size_t(e);
+    const xsr_d4 dx = t.mx[k] - X[0], dy = t.my[k] - X[1], dz = t.mz[k] - X[2];
+    const xsr_d4 m2 = dx * dx + dy * dy + dz * dz, m4 = m2 * m2;
+    Q[e] = (T[t.f1[k]] + T[t.f2[k]]) / xsr_select4(XSR_D4(1e-280), m4, m4 > 1e-280);
+  }
+  for (const auto& [e, f] : t.extra) {   // triangles beyond two per edge
+    const std::size_t k = std::size_t(e);
+    const xsr_d4 dx = t.mx[k] - X[0], dy = t.my[k] - X[1], dz = t.mz[k] - X[2];
+    const xsr_d4 m2 = dx * dx + dy * dy + dz * dz, m4 = m2 * m2;
+    Q[e] += T[f] / xsr_select4(m4, XSR_D4(1e-280), m4 < 1e-280);
   }
 }
 
-// lambda_i = the sum of Q over vertex i's edges, four vertices side by side
-// (CellTables3::start) so that four sums advance at once.
-XSR_VECTORISE void gather_pass(int slices, const int* __restrict start, const int* __restrict count,
-                               const int* __restrict edge, const double* __restrict Q, double* __restrict lambda) {
-  for (int g = 0; g < slices; ++g) {
-    double acc[4] = {0.0, 0.0, 0.0, 0.0};
-    const int* e = edge + start[g];
-    for (int k = 0; k < count[g]; ++k)
-      for (int l = 0; l < 4; ++l) acc[l] += Q[e[4 * k + l]];
-    for (int l = 0; l < 4; ++l) lambda[4 * g + l] = acc[l];
+// lambda_i = the sum of Q over vertex i's edges (CellTables3::start; #E stands for none, Q[#E] = 0).
+XSR_VECTORISE void gather_pass(const CellTables3& t, const xsr_d4* __restrict Q, xsr_d4* __restrict lambda) {
+  for (int i = 0; i < t.nv; ++i) {
+    const int* e = t.vertex_edges.data() + t.start[std::size_t(i / 4)] + i % 4;
+    xsr_d4 acc = XSR_D4(0.0);
+    for (int k = 0; k < t.count[std::size_t(i / 4)]; ++k) acc += Q[e[4 * k]];
+    lambda[i] = acc;
   }
 }
 
-// The nearer triangles (list[0 .. n)) at four points at once: the 7-point rule and the exact
-// formula as mvc_element4.h's four-lane forms, added to each point's lambda. tier: the four
-// points' tiers (tier[l * nf + f]), or null for "every triangle exact". A lane whose point is on
-// a vertex or inside a triangle takes the scalar formula, and from then on nothing more (its
-// coordinates are that triangle's).
-XSR_VECTORISE void near_pass(const CellBoundary<3>& c, const int* __restrict list, int n, const double* __restrict tier,
-                             const Vec<3>* x, double eps, double* const* lambda) {
-  const int nf = int(c.F.rows()), nv = int(c.V.rows());
-  const xsr_d4 X[3] = {{x[0][0], x[1][0], x[2][0], x[3][0]},
-                       {x[0][1], x[1][1], x[2][1], x[3][1]},
-                       {x[0][2], x[1][2], x[2][2], x[3][2]}};
+// The nearer triangles (list[0 .. n)): the 7-point rule and the exact formula as
+// mvc_element4.h's four-lane forms, added to lambda. tier: the triangles' tiers, or null for
+// "every triangle exact". A lane whose point is on a vertex or inside a triangle takes the scalar
+// formula, and from then on nothing more (its coordinates are that triangle's).
+XSR_VECTORISE void near_pass(const CellBoundary<3>& c, const int* __restrict list, int n, const xsr_d4* __restrict tier,
+                             const xsr_d4* X, double eps, xsr_d4* __restrict lambda) {
+  const int nv = int(c.V.rows());
   xsr_m4 done = XSR_D4(0.0) != XSR_D4(0.0);
   for (int k = 0; k < n; ++k) {
     const int f = list[k];
     xsr_m4 rule7 = done & ~done, exact = ~done;   // every triangle exact without tiers
     if (tier) {
-      const xsr_d4 tv = {tier[f], tier[nf + f], tier[2 * nf + f], tier[3 * nf + f]};
-      rule7 = ~done & (tv == 2.0);
-      exact = ~done & (tv == 0.0);
+      rule7 = ~done & (tier[f] == 2.0);
+      exact = ~done & (tier[f] == 0.0);
     }
     if (!xsr_any4(rule7 | exact)) continue;
     const int v[3] = {c.F(f, 0), c.F(f, 1), c.F(f, 2)};
@@ -110,32 +112,45 @@ XSR_VECTORISE void near_pass(const CellBoundary<3>& c, const int* __restrict lis
           for (int q = 0; q < 9; ++q) sl[q] = s[q][l];
           const int status = element::xsr_mvc_triangle(sl, wl, eps);
           if (status == XSR_ON_ELEMENT) {
-            std::fill(lambda[l], lambda[l] + nv, 0.0);
+            for (int i = 0; i < nv; ++i) lambda[i][l] = 0.0;
             done[l] = -1;
           }
           if (status != XSR_SKIP)
-            for (int j = 0; j < 3; ++j) lambda[l][v[j]] += wl[j];
+            for (int j = 0; j < 3; ++j) lambda[v[j]][l] += wl[j];
         }
     }
-    for (int j = 0; j < 3; ++j)
-      for (int l = 0; l < 4; ++l) lambda[l][v[j]] += sum[j][l];
+    for (int j = 0; j < 3; ++j) lambda[v[j]] += sum[j];
   }
 }
 
-// lambda /= sum; mu = G(lambda) by its series (valid for |lambda| < 1/8, the common case);
-// h = f_i + g_i . (x - v_i).
-XSR_VECTORISE void lift_pass(int nv, double sum, const double* __restrict f, const double* __restrict vx, const double* __restrict vy,
-                             const double* __restrict vz, const double* __restrict gx, const double* __restrict gy, const double* __restrict gz, double x0,
-                             double x1, double x2, double* __restrict lambda, double* __restrict mu, double* __restrict h) {
-  for (int i = 0; i < nv; ++i) {
-    const double t = lambda[i] / sum;
-    lambda[i] = t;
-    const double z = 0.5 * XSR_PI * t, z2 = z * z;
-    const double sn =
+// F from the weights: lambda_i / sum, G(lambda) by its series (valid for |lambda| < 1/8, the
+// common case; xsr_hermite_lift beyond), h = f_i + g_i . (x - v_i), then the Hermite sum, each
+// lane in the vertices' order. NaN where a point has no coordinates.
+XSR_VECTORISE void lift_pass(const CellBoundary<3>& c, const CellTables3& t, const xsr_d4* X,
+                             const xsr_d4* __restrict lambda, bool linear, double* out) {
+  xsr_d4 sum = XSR_D4(0.0), lin = XSR_D4(0.0), num = XSR_D4(0.0), den = XSR_D4(0.0);
+  for (int i = 0; i < t.nv; ++i) sum += lambda[i];
+  for (int i = 0; i < t.nv; ++i) {
+    const std::size_t k = std::size_t(i);
+    const xsr_d4 l = lambda[i] / sum;
+    lin += l * c.f[i];
+    if (linear) continue;
+    const xsr_d4 z = 0.5 * XSR_PI * l, z2 = z * z;
+    const xsr_d4 sn =
         z * (1.0 - z2 / 6.0 * (1.0 - z2 / 20.0 * (1.0 - z2 / 42.0 * (1.0 - z2 / 72.0 * (1.0 - z2 / 110.0)))));
-    mu[i] = sn * sn;
-    h[i] = f[i] + (gx[i] * (x0 - vx[i]) + gy[i] * (x1 - vy[i]) + gz[i] * (x2 - vz[i]));
+    xsr_d4 mu = sn * sn;
+    const xsr_m4 large = ~((l < 0.125) & (l > -0.125));
+    if (xsr_any4(large))
+      for (int q = 0; q < 4; ++q)
+        if (large[q]) mu[q] = element::xsr_hermite_lift(l[q]);
+    const xsr_d4 h = c.f[i] + (t.gx[k] * (X[0] - t.vx[k]) + t.gy[k] * (X[1] - t.vy[k]) + t.gz[k] * (X[2] - t.vz[k]));
+    num += mu * h;
+    den += mu;
   }
+  for (int q = 0; q < 4; ++q)
+    out[q] = !(std::fabs(sum[q]) > 0.0) || !std::isfinite(sum[q]) ? std::nan("")
+             : linear || !(den[q] > 0.0)                           ? lin[q]
+                                                                   : num[q] / den[q];
 }
 
 }  // namespace
@@ -213,69 +228,35 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
 void hermite_mvc_3x4(const CellBoundary<3>& c, const CellTables3& t, const Vec<3>* x, Interpolation how, double eps,
                      double far_field, Scratch3& s, double* out) {
   const int nv = t.nv, nf = t.nf, ne = t.ne;
-  const std::size_t stride = std::size_t(4 * t.slices);
   if (s.tables != &t) {
     s.tables = &t;
-    s.Q.assign(std::size_t(ne) + 1, 0.0); s.T.assign(std::size_t(nf) + 1, 0.0); s.tier.resize(std::size_t(4 * nf));
-    s.lambda.resize(4 * stride); s.near.resize(std::size_t(nf)); s.mu.resize(std::size_t(nv)); s.h.resize(std::size_t(nv));
+    s.T.assign(std::size_t(nf) + 1, Lanes4{});   // the pad entries (#F, #E) stay 0
+    s.Q.assign(std::size_t(ne) + 1, Lanes4{});
+    s.tier.resize(std::size_t(nf));
+    s.lambda.resize(std::size_t(nv));
+    s.near.resize(std::size_t(nf));
   }
-  double* lambda[4];
-  for (int l = 0; l < 4; ++l) lambda[l] = s.lambda.data() + std::size_t(l) * stride;
+  auto lanes = [](std::vector<Lanes4>& v) { return reinterpret_cast<xsr_d4*>(v.data()); };
+  xsr_d4 *T = lanes(s.T), *Q = lanes(s.Q), *tier = lanes(s.tier), *lambda = lanes(s.lambda);
+  const xsr_d4 X[3] = {{x[0][0], x[1][0], x[2][0], x[3][0]},
+                       {x[0][1], x[1][1], x[2][1], x[3][1]},
+                       {x[0][2], x[1][2], x[2][2], x[3][2]}};
   const bool far = far_field > 0.0 && int(t.cx.size()) == nf;
   int n = 0;   // the nearer triangles of some point, listed in s.near
   if (far) {
-    for (int l = 0; l < 4; ++l) {
-      double* tier = s.tier.data() + std::size_t(l) * std::size_t(nf);
-      tier_pass(nf, t.cx.data(), t.cy.data(), t.cz.data(), t.d2.data(), t.ax.data(), t.ay.data(), t.az.data(),
-                t.av.data(), far_field, x[l][0], x[l][1], x[l][2], s.T.data(), tier);
-      edge_pass(ne, t.mx.data(), t.my.data(), t.mz.data(), t.f1.data(), t.f2.data(), s.T.data(), x[l][0], x[l][1],
-                x[l][2], s.Q.data());
-      for (const auto& [e, f] : t.extra) {
-        const double dx = t.mx[std::size_t(e)] - x[l][0], dy = t.my[std::size_t(e)] - x[l][1],
-                     dz = t.mz[std::size_t(e)] - x[l][2];
-        const double m2 = dx * dx + dy * dy + dz * dz;
-        s.Q[std::size_t(e)] += s.T[std::size_t(f)] / std::max(m2 * m2, 1e-280);
-      }
-      gather_pass(t.slices, t.start.data(), t.count.data(), t.vertex_edges.data(), s.Q.data(), lambda[l]);
-    }
-    const double* tier = s.tier.data();
+    tier_pass(t, X, far_field, T, tier);
+    edge_pass(t, X, T, Q);
+    gather_pass(t, Q, lambda);
     for (int f = 0; f < nf; ++f) {   // branch-free compaction
       s.near[std::size_t(n)] = f;
-      n += (tier[f] != 1.0) | (tier[nf + f] != 1.0) | (tier[2 * nf + f] != 1.0) | (tier[3 * nf + f] != 1.0);
+      n += xsr_any4(tier[f] != 1.0);
     }
   } else {
-    for (int l = 0; l < 4; ++l) std::fill(lambda[l], lambda[l] + nv, 0.0);
+    std::fill(s.lambda.begin(), s.lambda.end(), Lanes4{});
     for (int f = 0; f < nf; ++f) s.near[std::size_t(n++)] = f;
   }
-  near_pass(c, s.near.data(), n, far ? s.tier.data() : nullptr, x, eps, lambda);
-
-  for (int l = 0; l < 4; ++l) {
-    double* lam = lambda[l];
-    double sum = 0.0;
-    for (int i = 0; i < nv; ++i) sum += lam[i];
-    if (!(std::fabs(sum) > 0.0) || !std::isfinite(sum)) {
-      out[l] = std::nan("");
-      continue;
-    }
-    if (how == Interpolation::linear) {
-      double v = 0.0;
-      for (int i = 0; i < nv; ++i) v += lam[i] / sum * c.f[i];
-      out[l] = v;
-      continue;
-    }
-    lift_pass(nv, sum, c.f.data(), t.vx.data(), t.vy.data(), t.vz.data(), t.gx.data(), t.gy.data(), t.gz.data(),
-              x[l][0], x[l][1], x[l][2], lam, s.mu.data(), s.h.data());
-    double num = 0.0, den = 0.0, lin = 0.0;
-    for (int i = 0; i < nv; ++i) {
-      const double li = lam[i];
-      lin += li * c.f[i];
-      if (li == 0.0) continue;
-      const double mu = li < 0.125 && li > -0.125 ? s.mu[std::size_t(i)] : element::xsr_hermite_lift(li);
-      num += mu * s.h[std::size_t(i)];
-      den += mu;
-    }
-    out[l] = den > 0.0 ? num / den : lin;
-  }
+  near_pass(c, s.near.data(), n, far ? tier : nullptr, X, eps, lambda);
+  lift_pass(c, t, X, lambda, how == Interpolation::linear, out);
 }
 
 double hermite_mvc_3(const CellBoundary<3>& c, const CellTables3& t, const Vec<3>& x, Interpolation how, double eps,

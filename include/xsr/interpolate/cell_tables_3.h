@@ -35,11 +35,16 @@ struct CellTables3 {
 
 CellTables3 cell_tables_3(const CellBoundary<3>& cell);
 
-// Per-thread working memory of hermite_mvc_3x4; sized on first use for a cell.
+// Four doubles, one per point of a group of four (one SIMD register where the processor has it).
+struct alignas(32) Lanes4 {
+  double lane[4];
+};
+
+// Per-thread working memory of hermite_mvc_3x4; sized on first use for a cell. Per element, a
+// Lanes4 for the four points.
 struct Scratch3 {
   const CellTables3* tables = nullptr;
-  std::vector<double> Q, T, lambda, mu, h;
-  std::vector<double> tier;   // per point and triangle: 1, 2 or 0 (xsr_far_tier), as doubles so the pass stays one width
+  std::vector<Lanes4> T, Q, tier, lambda;   // #F + 1, #E + 1, #F, #V; tier: 1, 2 or 0 (xsr_far_tier)
   std::vector<int> near;
 };
 

@@ -26,7 +26,9 @@ inline void xsr_atan_reduce4(const double4 t, double4* c, double4* base) {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"   /* 32-byte vectors in inlined helpers */
 #endif
-typedef double xsr_d4 __attribute__((vector_size(32)));
+/* 32-byte aligned whatever the target (GCC gives the plain vector type 16 without AVX but assumes
+ * 32 in code compiled for AVX); may alias arrays of four doubles */
+typedef double xsr_d4 __attribute__((vector_size(32), aligned(32), __may_alias__));
 typedef decltype(xsr_d4{} < xsr_d4{}) xsr_m4;
 #define XSR_FN4 inline __attribute__((always_inline))
 XSR_FN4 xsr_d4 XSR_D4(double x) { return xsr_d4{x, x, x, x}; }
