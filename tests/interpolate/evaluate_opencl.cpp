@@ -2,12 +2,11 @@
 // extracted curves and meshes.
 //
 // Tolerance: |opencl - cpu| <= 1e-9 * (1 + max|f_cpu|) at every grid point. Both backends run
-// the same double-precision formulas (mvc_element.h, compiled once as C++ and once as OpenCL C,
-// with FP contraction off on the device; the kernels' four-lane forms repeat them operation for
-// operation); what remains are last-bit differences of the device's cos (in the lift; the
-// arctangent is mvc_element.h's own, sqrt and division are correctly rounded on both) and of
-// summation order (the nearer triangles' weights are added in another order than the CPU's),
-// i.e. a few ulps per term amplified at most by the condition of the normalisation.
+// the same double-precision formulas (mvc_element.h and mvc_element4.h, compiled once as C++ and
+// once as OpenCL C, with FP contraction off on the device) in the same order; what remains are
+// last-bit differences of the device's cos (in the lift; the arctangent is mvc_element.h's own,
+// sqrt and division are correctly rounded on both), i.e. a few ulps per term amplified at most by
+// the condition of the normalisation.
 // Those stay orders of magnitude below 1e-9 relative; a wrong index, a lost simplex or a missing
 // early exit changes the field by far more than that.
 // Positions of extracted vertices: a crossing moves by about (field difference) / |grad F|, and

@@ -89,7 +89,10 @@ bool parse_device(const std::string& s, int& platform, int& device) {
 struct DeviceProgram {
   cl::Context context;
   cl::Device device;
-  cl::CommandQueue queue;
+  // In-order queues, one per compute unit up to 8: chunks take turns, each queue with its own
+  // scratch, so that chunks run side by side where one chunk's launches are too small to keep
+  // every compute unit busy (PoCL: one worker thread took nearly all of them).
+  std::vector<cl::CommandQueue> queues;
   cl::Program program;
   cl::Kernel mvc_2, near_3;                                      // hermite_mvc.cl
   cl::Kernel far_T, far_Q, far_Q_extra, far_gather, far_lift;   // far_field_3.cl
@@ -144,7 +147,8 @@ DeviceProgram& device_program(const Options& options) {
   dp->compute_units = int(device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>());
   dp->max_alloc = std::size_t(device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>());
   dp->context = cl::Context(device);
-  dp->queue = cl::CommandQueue(dp->context, device);
+  for (int q = 0; q < std::clamp(int(device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>()), 1, 8); ++q)
+    dp->queues.emplace_back(dp->context, device);
   // fp64 must be enabled before mvc_element.h's first double; contraction off so a*b+c is
   // rounded twice, as the CPU backend (compiled without FMA) does.
 #if XSR_HAVE_KERNELS
@@ -352,11 +356,20 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
     const cl::Buffer x0 = upload(cx, w.X[0]), x1 = upload(cx, w.X[1]), x2 = upload(cx, w.X[2]);
     const cl::Buffer bnear = upload(cx, w.near), bnear_range = upload(cx, w.near_range);
     const cl::Buffer out(cx, CL_MEM_WRITE_ONLY, sizeof(double) * w.X[0].size());
-    // The weights, and T and Q of the far passes, reused chunk after chunk (the queue is in order).
-    const cl::Buffer lambda(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_weights);
-    const cl::Buffer T(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_T), Q(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_Q);
-    for (const Chunk& ch : w.chunks) {
+    // Per queue the weights, and T and Q of the far passes, reused chunk after chunk (each queue
+    // is in order). Every input is uploaded before the first launch.
+    const std::size_t nq = dp->queues.size();
+    std::vector<cl::Buffer> lambdas, Ts, Qs;
+    for (std::size_t q = 0; q < nq; ++q) {
+      lambdas.emplace_back(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_weights);
+      Ts.emplace_back(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_T);
+      Qs.emplace_back(cx, CL_MEM_READ_WRITE, sizeof(double) * w.most_Q);
+    }
+    for (std::size_t ci = 0; ci < w.chunks.size(); ++ci) {
+      const Chunk& ch = w.chunks[ci];
       const CellRange& r = w.ranges[std::size_t(ch.range)];
+      cl::CommandQueue& queue = dp->queues[ci % nq];
+      const cl::Buffer &lambda = lambdas[ci % nq], &T = Ts[ci % nq], &Q = Qs[ci % nq];
       const int xo = int(ch.xo), Pp = ch.Pp;
       // The far passes take four points per work item (far_field_3.cl).
       const std::size_t quads = std::size_t(Pp / 4);
@@ -364,7 +377,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
       const cl::NDRange group4 = ch.width >= 8 ? cl::NDRange(std::size_t(ch.width / 4)) : cl::NullRange;
       const cl::NDRange group1 = ch.width > 1 ? cl::NDRange(std::size_t(ch.width)) : cl::NullRange;
       auto launch = [&](cl::Kernel& k, const cl::NDRange& global, const cl::NDRange& local) {
-        dp->queue.enqueueNDRangeKernel(k, cl::NullRange, global, local);
+        queue.enqueueNDRangeKernel(k, cl::NullRange, global, local);
       };
       if (D == 3) {
         // 3D: the far passes (or zero weights), the nearer triangles (or every one), then the
@@ -381,7 +394,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
           set_args(dp->far_gather, bstart, bcount, r.s0, bedges, r.ve0, Pp, Q, lambda);
           launch(dp->far_gather, cl::NDRange(quads, std::size_t(r.nv)), group);
         } else {
-          dp->queue.enqueueFillBuffer(lambda, 0.0, 0, sizeof(double) * std::size_t(r.nv) * std::size_t(Pp));
+          queue.enqueueFillBuffer(lambda, 0.0, 0, sizeof(double) * std::size_t(r.nv) * std::size_t(Pp));
         }
         set_args(dp->near_3, bV, r.v0, r.nv, bF, r.f0, r.nf, bR, int(!r.far), bnear, bnear_range, ch.nb0,
                  std::max(ch.width, 8), x0, x1, x2, xo, Pp, eps, r.far ? theta : 0.0, lambda);
@@ -402,14 +415,15 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
         done_pairs += std::int64_t(ch.P) * r.nf;
         const int percent = int(100.0 * double(done_pairs) / double(std::max<std::int64_t>(1, stats.pairs)));
         if (percent > last_percent) {
-          dp->queue.finish();
+          for (auto& q : dp->queues) q.finish();
           last_percent = percent;
           options.progress("interpolation", percent / 100.0);
         }
       }
     }
     std::vector<double> values(w.X[0].size());
-    dp->queue.enqueueReadBuffer(out, CL_TRUE, 0, sizeof(double) * values.size(), values.data());
+    for (auto& q : dp->queues) q.finish();
+    dp->queues[0].enqueueReadBuffer(out, CL_TRUE, 0, sizeof(double) * values.size(), values.data());
     for (const Chunk& ch : w.chunks)
       std::copy_n(values.begin() + ch.xo, ch.P, batches[std::size_t(ch.batch)].values.begin() + ch.begin);
     w = Wave();
