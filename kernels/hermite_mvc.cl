@@ -1,20 +1,17 @@
 /* Hermite mean value interpolation of one cell's boundary data at a batch of points
- * (docs/method.md), the OpenCL twin of hermite_mvc.h: the same loop over boundary simplices and
- * the same per-element functions (mvc_element.h, prepended to this file at build time), so both
- * backends compute the same double-precision formulas.
+ * (docs/method.md, docs/performance.md), the OpenCL twin of the CPU backend: the same
+ * per-element functions (mvc_element.h and mvc_element4.h, prepended to this file at build time)
+ * in the same order, so both backends compute the same double-precision formulas.
  *
- * One work item per point p of a launch of P points. The weights w_i of p are accumulated in
- * the global scratch buffer at scratch[i * vs + p * ps] (vertex-major: vs = the row length,
- * ps = 1; point-major: vs = 1, ps = #V), so no per-point private array of #V entries is needed.
- *
- * Buffers (row-major, as CellBoundary stores them):
+ * Buffers (row-major, as CellBoundary stores them; the cells concatenated, see below):
  *   V   #V by D vertex positions       f   #V values         G  #V by D gradients
  *   F   #F by D vertex indices         X0, X1, X2  the points' coordinates (X2 unused in 2D)
- *   out P results
- * R   #F far-field records (3D, mvc_element.h), read only when far_field > 0.
- * far_field: 3D, the far-field tolerance (0 = exact). When it is positive, the midpoint-rule
- *   triangles' weights are already in scratch (far_field_3.cl): this kernel adds the 7-point
- *   rule's and the exact ones.
+ *   R   #F far-field records (3D, mvc_element.h)
+ * 2D (xsr_hermite_mvc_2): one work item per point; its weights w_i accumulate in the global
+ * scratch buffer at scratch[i * vs + p * ps] (vertex-major: vs = the row length, ps = 1;
+ * point-major: vs = 1, ps = #V), so no per-point private array of #V entries is needed.
+ * 3D (xsr_near_3 after the passes of far_field_3.cl, then xsr_far_lift): four points per work
+ * item, weights in #V rows of Pp doubles.
  * linear != 0: plain MVC (sum lambda_i f_i); otherwise Hermite with Langer & Seidel's lift.
  * A point without coordinates (all weights vanish) gets NaN, as on the CPU. */
 
@@ -51,21 +48,17 @@ inline int xsr_add_simplex(const int dim, __global const double* V, const int nv
   return 0;
 }
 
-/* F(x) from every simplex, the weights summed from zero (no far-field passes). */
-inline double xsr_interpolate(const int dim, __global const double* V, const int nv, __global const int* F,
-                              const int nf, __global const double* f, __global const double* G,
-                              __global const double* R, __global const double* X0, __global const double* X1,
-                              __global const double* X2, const double eps, const double far_field, const int linear,
-                              const int vs, const int ps, __global double* scratch, const int p) {
-  double x[3];
+/* F(x) in 2D from every segment, the weights summed from zero. */
+inline double xsr_interpolate_2(__global const double* V, const int nv, __global const int* F, const int nf,
+                                __global const double* f, __global const double* G, const double x0,
+                                const double x1, const double eps, const int linear, const int vs, const int o,
+                                __global double* scratch) {
+  const int dim = 2;
+  const double x[3] = {x0, x1, 0.0};
   int a, i, k;
-  const int o = p * ps;
-  x[0] = X0[p];
-  x[1] = X1[p];
-  x[2] = dim == 3 ? X2[p] : 0.0;
   for (i = 0; i < nv; ++i) scratch[i * vs + o] = 0.0;
   for (k = 0; k < nf; ++k)
-    if (xsr_add_simplex(dim, V, nv, F, k, R, x, eps, far_field, vs, o, scratch)) break;
+    if (xsr_add_simplex(dim, V, nv, F, k, 0, x, eps, 0.0, vs, o, scratch)) break;
 
   double sum = 0.0;
   for (i = 0; i < nv; ++i) sum += scratch[i * vs + o];
@@ -90,22 +83,16 @@ inline double xsr_interpolate(const int dim, __global const double* V, const int
 /* The cells' data are concatenated: V, f, G from the cell's first vertex v0, F and R from its
  * first simplex f0 (F holds the cell's own vertex ids); the chunk's points X0, X1, X2 and out
  * from xo. */
-#define XSR_POINT_KERNEL_ARGS                                                                                   \
-  __global const double *V, const int v0, const int nv, __global const int *F, const int f0, const int nf,       \
-      __global const double *f, __global const double *G, __global const double *R, __global const double *X0,  \
-      __global const double *X1, __global const double *X2, const int xo, const int P, const double eps,         \
-      const double far_field, const int linear, const int vs, const int ps, __global double *scratch,            \
-      __global double *out
-
-#define XSR_POINT_KERNEL_BODY(dim)                                                                              \
-  const int p = (int)get_global_id(0);                                                                          \
-  if (p >= P) return; /* the launch is rounded up to whole work groups */                                       \
-  out[xo + p] = xsr_interpolate(dim, V + dim * v0, nv, F + dim * f0, nf, f + v0, G + dim * v0,                  \
-                                R + XSR_FAR_RECORD * f0, X0 + xo, X1 + xo, X2 + xo, eps, far_field, linear, vs, ps, \
-                                scratch, p);
-
-/* 2D; 3D takes xsr_near_3 and the far passes (far_field_3.cl). */
-__kernel void xsr_hermite_mvc_2(XSR_POINT_KERNEL_ARGS) { XSR_POINT_KERNEL_BODY(2) }
+__kernel void xsr_hermite_mvc_2(__global const double* V, const int v0, const int nv, __global const int* F,
+                                const int f0, const int nf, __global const double* f, __global const double* G,
+                                __global const double* X0, __global const double* X1, const int xo, const int P,
+                                const double eps, const int linear, const int vs, const int ps,
+                                __global double* scratch, __global double* out) {
+  const int p = (int)get_global_id(0);
+  if (p >= P) return; /* the launch is rounded up to whole work groups */
+  out[xo + p] = xsr_interpolate_2(V + 2 * v0, nv, F + 2 * f0, nf, f + v0, G + 2 * v0, X0[xo + p], X1[xo + p], eps,
+                                  linear, vs, p * ps, scratch);
+}
 
 /* 3D: adds the 7-point rule's and the exact weights to lambda (#V rows of Pp; zero, or what the
  * far passes left there), four points per work item: from every triangle (all != 0, with
@@ -117,9 +104,10 @@ __kernel void xsr_hermite_mvc_2(XSR_POINT_KERNEL_ARGS) { XSR_POINT_KERNEL_BODY(2
  * lane's point lies on a triangle it takes nothing more. Offsets as above. */
 __kernel void xsr_near_3(__global const double* V, const int v0, const int nv, __global const int* F, const int f0,
                          const int nf, __global const double* R, const int all, __global const int* near,
-                         __global const int* near_range, const int nb0, const int block, __global const double* X0, __global const double* X1,
-                         __global const double* X2, const int xo, const int Pp, const double eps,
-                         const double far_field, __global double* lambda) {
+                         __global const int* near_range, const int nb0, const int block,
+                         __global const double* X0, __global const double* X1, __global const double* X2,
+                         const int xo, const int Pp, const double eps, const double far_field,
+                         __global double* lambda) {
   const int q = (int)get_global_id(0), p0 = 4 * q, b = nb0 + p0 / block;
   const int every = all || near_range[2 * b] < 0;
   const int first = every ? 0 : near_range[2 * b], last = every ? nf : near_range[2 * b + 1];

@@ -89,9 +89,9 @@ bool parse_device(const std::string& s, int& platform, int& device) {
 struct DeviceProgram {
   cl::Context context;
   cl::Device device;
-  // In-order queues, one per compute unit up to 8: chunks take turns, each queue with its own
-  // scratch, so that chunks run side by side where one chunk's launches are too small to keep
-  // every compute unit busy (PoCL: one worker thread took nearly all of them).
+  // In-order queues, on CPU devices one per compute unit up to 8 (else one): chunks take turns,
+  // each queue with its own scratch, so that chunks run side by side where one chunk's launches
+  // are too small to keep every compute unit busy (PoCL: one worker thread took nearly all).
   std::vector<cl::CommandQueue> queues;
   cl::Program program;
   cl::Kernel mvc_2, near_3;                                      // hermite_mvc.cl
@@ -147,8 +147,9 @@ DeviceProgram& device_program(const Options& options) {
   dp->compute_units = int(device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>());
   dp->max_alloc = std::size_t(device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>());
   dp->context = cl::Context(device);
-  for (int q = 0; q < std::clamp(int(device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>()), 1, 8); ++q)
-    dp->queues.emplace_back(dp->context, device);
+  dp->cpu_device = (device.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0;
+  const int queues = dp->cpu_device ? std::clamp(dp->compute_units, 1, 8) : 1;
+  for (int q = 0; q < queues; ++q) dp->queues.emplace_back(dp->context, device);
   // fp64 must be enabled before mvc_element.h's first double; contraction off so a*b+c is
   // rounded twice, as the CPU backend (compiled without FMA) does.
 #if XSR_HAVE_KERNELS
@@ -177,7 +178,6 @@ DeviceProgram& device_program(const Options& options) {
                               &dp->far_gather, &dp->far_lift})
     wg = std::min(wg, k->getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device));
   dp->local = wg >= 64 ? 64 : 1;
-  dp->cpu_device = (device.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0;
   slot = std::move(dp);
   return *slot;
 }
@@ -406,8 +406,8 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
         // work item runs alone through its loop; vertex-major on GPUs, where neighbouring work
         // items then touch neighbouring words.
         const int vs = dp->cpu_device ? 1 : Pp, ps = dp->cpu_device ? r.nv : 1;
-        set_args(dp->mvc_2, bV, r.v0, r.nv, bF, r.f0, r.nf, bf, bG, bR, x0, x1, x2, xo, ch.P, eps, 0.0, linear, vs,
-                 ps, lambda, out);
+        set_args(dp->mvc_2, bV, r.v0, r.nv, bF, r.f0, r.nf, bf, bG, x0, x1, xo, ch.P, eps, linear, vs, ps, lambda,
+                 out);
         launch(dp->mvc_2, cl::NDRange(std::size_t(Pp)), group1);
       }
       if (options.progress) {
