@@ -70,10 +70,11 @@ if(NOT XSR_WITH_OPENCL)
 endif()
 add_library(xsr STATIC ${XSR_SOURCES})
 add_library(xsr::xsr ALIAS xsr)
-# The four-lane square roots of the CPU passes vectorise only when sqrt need not set errno
-# (xsr never reads errno; the results are the same).
+# The CPU passes: sqrt need not set errno (xsr never reads it; the results are the same), and
+# GCC's note that 32-byte vectors would be passed differently without AVX does not apply (every
+# function taking them is inlined).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/include/xsr/interpolate/cell_tables_3.cpp PROPERTIES
-                            COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>")
+                            COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno;-Wno-psabi>")
 set_target_properties(xsr PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME xsr)
 target_include_directories(xsr PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

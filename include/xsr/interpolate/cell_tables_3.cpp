@@ -5,12 +5,6 @@
 
 // The passes over arrays are compiled twice on x86-64 with GCC, for AVX2 and for the
 // baseline, and the loader picks the one the processor runs (the build stays portable).
-// The four-lane values (mvc_element4.h) are 32-byte vectors; GCC notes that passing them would
-// change the ABI without AVX, but they never cross a call that is not inlined.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
-
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define XSR_VECTORISE __attribute__((target_clones("avx2", "default")))
 #else

@@ -2,7 +2,9 @@
  * once, the same operations in the same order as the scalar functions, so that each lane rounds
  * as they do. Written once in the common subset of C++ (GCC/Clang vector extensions) and OpenCL
  * C (double4), like mvc_element.h, after which it is included (C++: by cell_tables_3.cpp; OpenCL:
- * prepended to the kernels at build time). A lane is a double; a mask lane is -1 (true) or 0. */
+ * prepended to the kernels at build time). A lane is a double; a mask lane is -1 (true) or 0.
+ * C++: compile with -Wno-psabi (GCC notes that 32-byte vectors pass differently without AVX;
+ * every function here is inlined). */
 #ifndef XSR_MVC_ELEMENT4_H
 #define XSR_MVC_ELEMENT4_H
 
@@ -22,10 +24,6 @@ inline void xsr_atan_reduce4(const double4 t, double4* c, double4* base) {
   *base = (double4)(xsr_atan_eighths[k.x], xsr_atan_eighths[k.y], xsr_atan_eighths[k.z], xsr_atan_eighths[k.w]);
 }
 #else
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"   /* 32-byte vectors in inlined helpers */
-#endif
 /* 32-byte aligned whatever the target (GCC gives the plain vector type 16 without AVX but assumes
  * 32 in code compiled for AVX); may alias arrays of four doubles */
 typedef double xsr_d4 __attribute__((vector_size(32), aligned(32), __may_alias__));
@@ -133,9 +131,5 @@ XSR_FN4 void xsr_far_rule74(const XSR_PRIVATE xsr_d4* s, XSR_PRIVATE xsr_d4* w) 
     w[0] += k * b0; w[1] += k * b1; w[2] += k * b2;
   }
 }
-
-#if !defined(__OPENCL_VERSION__) && defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 #endif
