@@ -84,6 +84,30 @@ TEST_CASE("fuzz reconstruct: a contour with a repeated consecutive point reconst
   CHECK(r == "");   // accepted input must reconstruct
 }
 
+// Contours that, split where other sections cross them, make crossing edges on a face: CGAL's
+// constrained triangulation threw its own exception, which left the library as no InputError
+// (the command line exited 1 with "Unauthorized intersections of constraints").
+// fuzz_reconstruct crash-69572cd9.
+TEST_CASE("fuzz reconstruct: face-mesh edges that cross are an input error naming the section") {
+  const std::string text =
+      R"({"dimension": 3, "sections": [)"
+      R"({"origin": [0, 0, 0], "normal": [0, 0, 1], "contours": [)"
+      R"([[0, 0, 0], [4, 0, 0], [4, 4, 0], [0, 4, 0]], [[1, 1, 0], [1, 3, 0], [3, 3, 0], [3, 0, 0]]]},)"
+      R"({"origin": [2, 2, 0], "normal": [0, 1, 0], "contours": [[[0, 2, -1], [4, 2, -1], [4, 2, 0], [0, 2, 1]]]},)"
+      R"({"origin": [2, 2, 0.5], "normal": [1, 1, 8.3], "contours": []}],)"
+      R"( "domain": {"min": [-0, -0, -2], "max": [5, 5, 2]}})";
+  AnySections a = parse_sections_json(text, "cross.json");
+  REQUIRE(a.dimension == 3);
+  Options o;
+  o.resolution = 10;
+  o.threads = 1;
+  o.warning = [](const std::string&) {};
+  const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
+  CHECK(has(r, "input error"));
+  CHECK(has(r, "section 0"));
+  CHECK(has(r, "cross each other"));
+}
+
 // Boost's WKT reader accepted empty coordinates; with them, is_valid reached signed overflow in
 // its integer rescaling (fuzz_wkt, minimized). Both are refused or gone now.
 TEST_CASE("fuzz wkt: empty coordinates are malformed WKT") {

@@ -84,7 +84,14 @@ int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Option
     if (D != 2) throw InputError(a.reference, "", "--reference is for 2D figures");
     reference = read_wkt(a.reference);
   }
-  const Result<D> R = reconstruct<D>(S, o);
+  Result<D> R;
+  try {
+    R = reconstruct<D>(S, o);
+  } catch (const InputError& e) {
+    // The pipeline's errors about sections name no file: they are the input's.
+    if (!e.file.empty() || e.where.rfind("section", 0) != 0) throw;
+    throw InputError(a.input, e.where, e.problem);
+  }
   // Several labels: OUTPUT holds them all (3D and .wkt: the boundary of their union; .svg: every
   // label in its colour) and OUTPUT_label<K>.<ext> each label's own shape.
   std::vector<std::string> written;

@@ -27,7 +27,7 @@ if command -v flock > /dev/null; then LOCK=(flock /tmp/xsr-build.lock); fi
 
 SAN=(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 FLAGS=(-std=c++17 -O1 -g -Iinclude -I/usr/include/eigen3 -DCGAL_DISABLE_ROUNDING_MATH_CHECK
-       -Wno-unused-command-line-argument)
+       -Wno-unused-command-line-argument -Wno-psabi)
 # DCMTK (dcmdata and what it needs) and zlib for the RT Structure Set reader
 # (io/sections_rtstruct.cpp), which every harness's archive member io/sections_io.o refers to.
 LIBS=(-lgmp -lmpfr -lpolyclipping -ldcmdata -loflog -lofstd -lz -lpthread)

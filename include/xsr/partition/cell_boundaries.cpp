@@ -156,9 +156,19 @@ void mesh_faces_3(Builder<3>& bld) {
       std::vector<int> c = bld.chain(f.cycle[q], f.cycle[(q + 1) % f.cycle.size()]);
       boundary.insert(boundary.end(), c.begin(), c.end() - 1);
     }
-    for (std::size_t q = 0; q < boundary.size(); ++q)
-      cdt.insert_constraint(insert(boundary[q]), insert(boundary[(q + 1) % boundary.size()]));
-    for (auto& e : f.constraints) cdt.insert_constraint(insert(e.first), insert(e.second));
+    try {
+      for (std::size_t q = 0; q < boundary.size(); ++q)
+        cdt.insert_constraint(insert(boundary[q]), insert(boundary[(q + 1) % boundary.size()]));
+      for (auto& e : f.constraints) cdt.insert_constraint(insert(e.first), insert(e.second));
+    } catch (const CDT::Intersection_of_constraints_exception&) {
+      // Two constraint edges cross between their vertices: the contours, split where other
+      // sections cross them, do not fit on this face as disjoint segments.
+      const int s = f.plane - P.first_cut;
+      throw InputError("", s >= 0 ? "section " + std::to_string(s) : "sections",
+                       "on this plane the contours and the points where other sections cross them make edges "
+                       "that cross each other, which no face mesh can hold (a section touching another one's "
+                       "contour at a vertex, or contours that touch?); move the sections or repair the contours");
+    }
 
     // interior lattice points, kept clear of every constraint
     std::vector<std::pair<Vec2, Vec2>> segs;
