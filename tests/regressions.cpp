@@ -31,6 +31,17 @@ std::string outcome(const std::function<void()>& f) {
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
+// The outcome of reconstructing a 3D JSON input at resolution 10 on one thread, warnings dropped.
+std::string reconstruct_3(const std::string& text, const std::string& name) {
+  AnySections a = parse_sections_json(text, name);
+  REQUIRE(a.dimension == 3);
+  Options o;
+  o.resolution = 10;
+  o.threads = 1;
+  o.warning = [](const std::string&) {};
+  return outcome([&] { reconstruct<3>(a.s3, o); });
+}
+
 }  // namespace
 
 TEST_CASE("fuzz wkt: huge coordinates are an input error naming the point, not a Boost overflow") {
@@ -96,13 +107,7 @@ TEST_CASE("fuzz reconstruct: face-mesh edges that cross are an input error namin
       R"({"origin": [2, 2, 0], "normal": [0, 1, 0], "contours": [[[0, 2, -1], [4, 2, -1], [4, 2, 0], [0, 2, 1]]]},)"
       R"({"origin": [2, 2, 0.5], "normal": [1, 1, 8.3], "contours": []}],)"
       R"( "domain": {"min": [-0, -0, -2], "max": [5, 5, 2]}})";
-  AnySections a = parse_sections_json(text, "cross.json");
-  REQUIRE(a.dimension == 3);
-  Options o;
-  o.resolution = 10;
-  o.threads = 1;
-  o.warning = [](const std::string&) {};
-  const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
+  const std::string r = reconstruct_3(text, "cross.json");
   CHECK(has(r, "input error"));
   CHECK(has(r, "section 0"));
   CHECK(has(r, "cross each other"));
@@ -173,12 +178,5 @@ TEST_CASE("fuzz reconstruct: a repaired contour beside crossing contours of othe
       R"({"origin": [0, 0.5, 0], "normal": [0, 1, 0], "contours": [)"
       R"({"points": [[0, 0.5, 0], [0, 0.5, 1], [1.5, 0.5, 1], [1.5, 0.5, 0]], "label": 2},)"
       R"({"points": [[1.2, 0.5, 0.1], [1.2, 0.5, 0.9], [2, 0.5, 0.9], [2, 0.5, 1.1]], "label": 1}]}]})";
-  AnySections a = parse_sections_json(text, "labels.json");
-  REQUIRE(a.dimension == 3);
-  Options o;
-  o.resolution = 10;
-  o.threads = 1;
-  o.warning = [](const std::string&) {};
-  const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
-  CHECK(r == "");
+  CHECK(reconstruct_3(text, "labels.json") == "");
 }
