@@ -2,12 +2,12 @@
 // formulas as hermite_mvc (mvc_element.h) with the work shared between the boundary's triangles
 // (docs/performance.md).
 //
-//   - Far triangles (the midpoint rule) are one pass over the edges (each midpoint's kernel once,
-//     not once per triangle), one over the triangles and one gather per vertex over its incident
-//     triangles, all over arrays of one field each, so the compiler vectorises them (AVX2 where
-//     the processor has it, chosen at run time).
-//   - Near triangles (the 7-point rule and the exact formula) are summed for four points at once,
-//     as mvc_element4.h's four-lane arithmetic (one SIMD register per quantity).
+//   - Points go four at a time, one SIMD lane each (AVX2 where the processor has it, chosen at
+//     run time): every pass reads an element's data once for the four.
+//   - Far triangles (the midpoint rule) are one pass over the triangles, one over the edges (each
+//     midpoint's kernel once, not once per triangle) and one gather per vertex over its edges.
+//   - Near triangles (the 7-point rule and the exact formula) take mvc_element4.h's four-lane
+//     forms of the scalar functions.
 // The weights are summed in another order than hermite_mvc's, so results agree to rounding.
 #pragma once
 #include <cstdint>
