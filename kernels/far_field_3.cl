@@ -13,12 +13,12 @@
  * (and the like) are the cell's first triangle, edge, ... in the concatenated arrays, whose
  * entries hold the cell's own (local) ids; xo is the chunk's first point.
  * Points: X0, X1, X2 from xo, Pp each (Pp a multiple of the work-group width; the padding
- * repeats a point). Per-element rows of Pp doubles: T (#F + 1 rows), Q (#E + 1), lambda (#V);
- * row #F of T and row #E of Q are the pad rows, zero, that f12 and vertex_edges name for "none".
+ * repeats a point). Per-element rows of Pp doubles: T (#F + 1 rows), Q (#E), lambda (#V); row #F
+ * of T is the pad row, zero, that f12 names for "no triangle".
  *   R     #F far-field records (mvc_element.h)
  *   mid   #E by 3 edge midpoints            f12  #E by 2: the edge's two triangles (#F: none)
- *   start, count, vertex_edges: each vertex's edges, four vertices side by side
- *         (CellTables3: edge k of vertex 4g + l at vertex_edges[start[g] + 4k + l], k < count[g])
+ *   vertex_start, vertex_edges: each vertex's edges (CellTables3), vertex_start of #V + 1
+ *         entries per cell
  *   extra (edge, triangle) pairs beyond two triangles per edge, n_extra of them. */
 
 #define XSR_POINTS                                                                                             \
@@ -41,14 +41,10 @@ __kernel void xsr_far_T(__global const double* restrict R, const int f0, const i
   vstore4(one * (r[16] - (r[13] * x0 + r[14] * x1 + r[15] * x2)), q, T + f * Pp);
 }
 
-/* Q_e = K(m_e) (T_f1 + T_f2), K(m) = 1 / |m - x|^4, floored as on the CPU; rows ne + 1. */
+/* Q_e = K(m_e) (T_f1 + T_f2), K(m) = 1 / |m - x|^4, floored as on the CPU; rows ne. */
 __kernel void xsr_far_Q(__global const double* restrict mid, __global const int* restrict f12, const int e0,
-                        const int ne, XSR_POINTS, __global const double* restrict T, __global double* restrict Q) {
+                        XSR_POINTS, __global const double* restrict T, __global double* restrict Q) {
   const size_t q = get_global_id(0), e = get_global_id(1);
-  if (e == (size_t)ne) {
-    vstore4((double4)(0.0), q, Q + e * Pp);
-    return;
-  }
   __global const double* m = mid + 3 * (e0 + e);
   __global const int* t = f12 + 2 * (e0 + e);
   const double4 dx = m[0] - vload4(q, X0 + xo), dy = m[1] - vload4(q, X1 + xo), dz = m[2] - vload4(q, X2 + xo);
@@ -73,17 +69,16 @@ __kernel void xsr_far_Q_extra(__global const double* restrict mid, __global cons
   }
 }
 
-/* lambda_i = the sum of Q over vertex i's edges; s0 the cell's first slice, ve0 its first
- * vertex_edges entry. */
-__kernel void xsr_far_gather(__global const int* restrict start, __global const int* restrict count, const int s0,
+/* lambda_i = the sum of Q over vertex i's edges: vertex_edges[vertex_start[i] ..
+ * vertex_start[i + 1]), the cell's entries from s0 and ve0. */
+__kernel void xsr_far_gather(__global const int* restrict vertex_start, const int s0,
                              __global const int* restrict vertex_edges, const int ve0, const int Pp,
                              __global const double* restrict Q, __global double* restrict lambda) {
   const size_t q = get_global_id(0), i = get_global_id(1);
-  __global const int* e = vertex_edges + ve0 + start[s0 + i / 4] + i % 4;
-  const int n = count[s0 + i / 4];
+  __global const int* e = vertex_edges + ve0;
   double4 acc = (double4)(0.0);
   int k;
-  for (k = 0; k < n; ++k) acc += vload4(q, Q + (size_t)e[4 * k] * Pp);
+  for (k = vertex_start[s0 + i]; k < vertex_start[s0 + i + 1]; ++k) acc += vload4(q, Q + (size_t)e[k] * Pp);
   vstore4(acc, q, lambda + i * Pp);
 }
 

@@ -63,12 +63,12 @@ XSR_VECTORISE void edge_pass(const CellTables3& t, const xsr_d4* X, const xsr_d4
   }
 }
 
-// lambda_i = the sum of Q over vertex i's edges (CellTables3::start; #E stands for none, Q[#E] = 0).
+// lambda_i = the sum of Q over vertex i's edges.
 XSR_VECTORISE void gather_pass(const CellTables3& t, const xsr_d4* __restrict Q, xsr_d4* __restrict lambda) {
   for (int i = 0; i < t.nv; ++i) {
-    const int* e = t.vertex_edges.data() + t.start[std::size_t(i / 4)] + i % 4;
     xsr_d4 acc = XSR_D4(0.0);
-    for (int k = 0; k < t.count[std::size_t(i / 4)]; ++k) acc += Q[e[4 * k]];
+    for (int k = t.vertex_start[std::size_t(i)]; k < t.vertex_start[std::size_t(i) + 1]; ++k)
+      acc += Q[t.vertex_edges[std::size_t(k)]];
     lambda[i] = acc;
   }
 }
@@ -165,13 +165,16 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
   std::sort(unique.begin(), unique.end());
   unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
   t.ne = int(unique.size());
-  t.edges.resize(keys.size());
+  std::vector<int> edges(keys.size());   // #F by 3: edges v0v1, v1v2, v2v0
   for (std::size_t k = 0; k < keys.size(); ++k)
-    t.edges[k] = int(std::lower_bound(unique.begin(), unique.end(), keys[k]) - unique.begin());
-  for (std::int64_t k : unique) {
+    edges[k] = int(std::lower_bound(unique.begin(), unique.end(), keys[k]) - unique.begin());
+  // Each vertex's edges, in the edges' order.
+  std::vector<std::vector<int>> around(std::size_t(t.nv));
+  for (int e = 0; e < t.ne; ++e) {
+    const std::int64_t k = unique[std::size_t(e)];
     const int a = int(k / t.nv), b = int(k % t.nv);
-    t.ends.push_back(a);
-    t.ends.push_back(b);
+    around[std::size_t(a)].push_back(e);
+    around[std::size_t(b)].push_back(e);
     t.mx.push_back((c.V(a, 0) + c.V(b, 0)) / 2.0);   // as far_record: (a + b) / 2
     t.my.push_back((c.V(a, 1) + c.V(b, 1)) / 2.0);
     t.mz.push_back((c.V(a, 2) + c.V(b, 2)) / 2.0);
@@ -188,30 +191,16 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
   t.f2.assign(std::size_t(t.ne), t.nf);
   for (int f = 0; f < t.nf; ++f)
     for (int j = 0; j < 3; ++j) {
-      const int e = t.edges[std::size_t(3 * f + j)];
+      const int e = edges[std::size_t(3 * f + j)];
       if (t.f1[std::size_t(e)] == t.nf) t.f1[std::size_t(e)] = f;
       else if (t.f2[std::size_t(e)] == t.nf) t.f2[std::size_t(e)] = f;
       else t.extra.push_back({e, f});
     }
-  // Each vertex's edges, in slices of four vertices padded to the slice's largest count with
-  // the pad edge #E, whose Q is 0.
-  std::vector<std::vector<int>> around(std::size_t(t.nv));
-  for (int e = 0; e < t.ne; ++e) {
-    around[std::size_t(t.ends[std::size_t(2 * e)])].push_back(e);
-    around[std::size_t(t.ends[std::size_t(2 * e + 1)])].push_back(e);
+  for (const auto& list : around) {
+    t.vertex_start.push_back(int(t.vertex_edges.size()));
+    t.vertex_edges.insert(t.vertex_edges.end(), list.begin(), list.end());
   }
-  t.slices = (t.nv + 3) / 4;
-  for (int g = 0; g < t.slices; ++g) {
-    std::size_t most = 0;
-    for (int l = 0; l < 4 && 4 * g + l < t.nv; ++l) most = std::max(most, around[std::size_t(4 * g + l)].size());
-    t.start.push_back(int(t.vertex_edges.size()));
-    t.count.push_back(int(most));
-    for (std::size_t k = 0; k < most; ++k)
-      for (int l = 0; l < 4; ++l) {
-        const int i = 4 * g + l;
-        t.vertex_edges.push_back(i < t.nv && k < around[std::size_t(i)].size() ? around[std::size_t(i)][k] : t.ne);
-      }
-  }
+  t.vertex_start.push_back(int(t.vertex_edges.size()));
   for (int i = 0; i < t.nv; ++i) {
     t.vx.push_back(c.V(i, 0)); t.vy.push_back(c.V(i, 1)); t.vz.push_back(c.V(i, 2));
     t.gx.push_back(c.G(i, 0)); t.gy.push_back(c.G(i, 1)); t.gz.push_back(c.G(i, 2));
@@ -224,8 +213,8 @@ void hermite_mvc_3x4(const CellBoundary<3>& c, const CellTables3& t, const Vec<3
   const int nv = t.nv, nf = t.nf, ne = t.ne;
   if (s.tables != &t) {
     s.tables = &t;
-    s.T.assign(std::size_t(nf) + 1, Lanes4{});   // the pad entries (#F, #E) stay 0
-    s.Q.assign(std::size_t(ne) + 1, Lanes4{});
+    s.T.assign(std::size_t(nf) + 1, Lanes4{});   // the pad entry #F stays 0
+    s.Q.resize(std::size_t(ne));
     s.tier.resize(std::size_t(nf));
     s.lambda.resize(std::size_t(nv));
     s.near.resize(std::size_t(nf));

@@ -22,14 +22,10 @@ struct CellTables3 {
   int nv = 0, nf = 0, ne = 0;
   std::vector<double> cx, cy, cz, d2, ax, ay, az, av;   // #F: centroid, squared diameter, (area vector) / 3, a . v0
   std::vector<double> mx, my, mz;                       // #E edge midpoints
-  std::vector<int> edges;                               // #F by 3: edges v0v1, v1v2, v2v0
-  std::vector<int> ends;                                // #E by 2 vertex ids
   std::vector<int> f1, f2;                              // #E: the edge's two triangles (#F: none)
   std::vector<std::pair<int, int>> extra;               // (edge, triangle) beyond two per edge
-  // Each vertex's edges, vertices 4g .. 4g+3 side by side: edge k of vertex 4g+l at
-  // vertex_edges[start[g] + 4k + l], k < count[g]; padding names edge #E.
-  int slices = 0;
-  std::vector<int> start, count, vertex_edges;
+  // Vertex i's edges: vertex_edges[vertex_start[i] .. vertex_start[i + 1]).
+  std::vector<int> vertex_start, vertex_edges;
   std::vector<double> vx, vy, vz, gx, gy, gz;           // #V positions and gradients
 };
 
@@ -44,7 +40,7 @@ struct alignas(32) Lanes4 {
 // Lanes4 for the four points.
 struct Scratch3 {
   const CellTables3* tables = nullptr;
-  std::vector<Lanes4> T, Q, tier, lambda;   // #F + 1, #E + 1, #F, #V; tier: 1, 2 or 0 (xsr_far_tier)
+  std::vector<Lanes4> T, Q, tier, lambda;   // #F + 1, #E, #F, #V; tier: 1, 2 or 0 (xsr_far_tier)
   std::vector<int> near;
 };
 

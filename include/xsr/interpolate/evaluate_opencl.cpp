@@ -285,7 +285,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   // without waiting, so that many small cells cost no more than their work; waves keep the
   // host and device arrays bounded however large the grid.
   struct CellRange {
-    int v0 = 0, nv = 0, f0 = 0, nf = 0, e0 = 0, ne = 0, s0 = 0, ve0 = 0, k0 = 0, nk = 0;
+    int v0 = 0, nv = 0, f0 = 0, nf = 0, e0 = 0, ne = 0, s0 = 0, ve0 = 0, k0 = 0, nk = 0;   // s0: in vertex_start
     bool far = false;
   };
   struct Chunk {
@@ -294,7 +294,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   };
   struct Wave {
     std::vector<double> V, f, G, R, mid, X[3];
-    std::vector<int> F, f12, start, count, vertex_edges, extra, near, near_range;
+    std::vector<int> F, f12, vertex_start, vertex_edges, extra, near, near_range;
     std::vector<CellRange> ranges;
     std::vector<Chunk> chunks;
     std::size_t most_weights = 1, most_T = 1, most_Q = 1;
@@ -328,9 +328,8 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
           w.mid.insert(w.mid.end(), {t.mx[std::size_t(e)], t.my[std::size_t(e)], t.mz[std::size_t(e)]});
           w.f12.insert(w.f12.end(), {t.f1[std::size_t(e)], t.f2[std::size_t(e)]});
         }
-        r.s0 = int(w.start.size());
-        w.start.insert(w.start.end(), t.start.begin(), t.start.end());
-        w.count.insert(w.count.end(), t.count.begin(), t.count.end());
+        r.s0 = int(w.vertex_start.size());
+        w.vertex_start.insert(w.vertex_start.end(), t.vertex_start.begin(), t.vertex_start.end());
         r.ve0 = int(w.vertex_edges.size());
         w.vertex_edges.insert(w.vertex_edges.end(), t.vertex_edges.begin(), t.vertex_edges.end());
         r.k0 = int(w.extra.size() / 2);
@@ -351,8 +350,8 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
     const cl::Context& cx = dp->context;
     const cl::Buffer bV = upload(cx, w.V), bF = upload(cx, w.F), bf = upload(cx, w.f), bG = upload(cx, w.G),
                      bR = upload(cx, w.R);
-    const cl::Buffer bmid = upload(cx, w.mid), bf12 = upload(cx, w.f12), bstart = upload(cx, w.start),
-                     bcount = upload(cx, w.count), bedges = upload(cx, w.vertex_edges), bextra = upload(cx, w.extra);
+    const cl::Buffer bmid = upload(cx, w.mid), bf12 = upload(cx, w.f12), bstart = upload(cx, w.vertex_start),
+                     bedges = upload(cx, w.vertex_edges), bextra = upload(cx, w.extra);
     const cl::Buffer x0 = upload(cx, w.X[0]), x1 = upload(cx, w.X[1]), x2 = upload(cx, w.X[2]);
     const cl::Buffer bnear = upload(cx, w.near), bnear_range = upload(cx, w.near_range);
     const cl::Buffer out(cx, CL_MEM_WRITE_ONLY, sizeof(double) * w.X[0].size());
@@ -385,13 +384,13 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
         if (r.far) {
           set_args(dp->far_T, bR, r.f0, r.nf, x0, x1, x2, xo, Pp, theta, T);
           launch(dp->far_T, cl::NDRange(quads, std::size_t(r.nf + 1)), group);
-          set_args(dp->far_Q, bmid, bf12, r.e0, r.ne, x0, x1, x2, xo, Pp, T, Q);
-          launch(dp->far_Q, cl::NDRange(quads, std::size_t(r.ne + 1)), group);
+          set_args(dp->far_Q, bmid, bf12, r.e0, x0, x1, x2, xo, Pp, T, Q);
+          launch(dp->far_Q, cl::NDRange(quads, std::size_t(r.ne)), group);
           if (r.nk > 0) {
             set_args(dp->far_Q_extra, bmid, bextra, r.e0, r.k0, r.nk, x0, x1, x2, xo, Pp, T, Q);
             launch(dp->far_Q_extra, cl::NDRange(quads), group4);
           }
-          set_args(dp->far_gather, bstart, bcount, r.s0, bedges, r.ve0, Pp, Q, lambda);
+          set_args(dp->far_gather, bstart, r.s0, bedges, r.ve0, Pp, Q, lambda);
           launch(dp->far_gather, cl::NDRange(quads, std::size_t(r.nv)), group);
         } else {
           queue.enqueueFillBuffer(lambda, 0.0, 0, sizeof(double) * std::size_t(r.nv) * std::size_t(Pp));
@@ -441,10 +440,10 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
       }
       CellRange r = add_cell(c);
 
-      // Points per launch: the weights (#V rows; with the far field also T and Q, #F + #E + 2
+      // Points per launch: the weights (#V rows; with the far field also T and Q, #F + #E + 1
       // rows) within the budget, in whole work groups of `width` points and a multiple of 8.
       const std::int64_t n = std::int64_t(batch.points.size());
-      const std::size_t rows = std::size_t(nv) + (r.far ? std::size_t(nf + r.ne + 2) : 0);
+      const std::size_t rows = std::size_t(nv) + (r.far ? std::size_t(nf + r.ne + 1) : 0);
       const std::int64_t width = dp->local > 1 ? std::min<std::int64_t>(std::int64_t(dp->local), (n + 7) / 8 * 8) : 1;
       const std::int64_t quantum = std::max<std::int64_t>(width, 8);
       const std::int64_t fit = std::int64_t(budget / (sizeof(double) * rows)) / quantum * quantum;
@@ -457,7 +456,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
         w.most_weights = std::max(w.most_weights, std::size_t(nv) * std::size_t(Pp));
         if (r.far) {
           w.most_T = std::max(w.most_T, std::size_t(nf + 1) * std::size_t(Pp));
-          w.most_Q = std::max(w.most_Q, std::size_t(r.ne + 1) * std::size_t(Pp));
+          w.most_Q = std::max(w.most_Q, std::size_t(r.ne) * std::size_t(Pp));
         }
         Chunk ch{int(bi), int(w.ranges.size() - 1), int(std::min(Pp, n - b)), int(Pp), int(width),
                  int(w.near_range.size() / 2), b, std::int64_t(w.X[0].size())};
