@@ -83,8 +83,8 @@ __kernel void xsr_far_gather(__global const int* restrict vertex_start, const in
 }
 
 /* F at four points from their weights (#V rows of Pp, every triangle's share added): lambda_i /
- * their sum, then Langer & Seidel's lift, as the CPU's lift pass (the series for |lambda| < 1/8,
- * xsr_hermite_lift otherwise) and in its order. NaN where a point has no coordinates. V, f, G
+ * their sum, then Langer & Seidel's lift (xsr_hermite_lift4), as the CPU's lift pass and in its
+ * order. NaN where a point has no coordinates. V, f, G
  * from the cell's first vertex v0; out from xo. */
 __kernel void xsr_far_lift(__global const double* restrict V, __global const double* restrict f,
                            __global const double* restrict G, const int v0, const int nv, XSR_POINTS,
@@ -101,12 +101,7 @@ __kernel void xsr_far_lift(__global const double* restrict V, __global const dou
     const double4 t = vload4(q, lambda + (size_t)i * Pp) / sum;
     lin += t * f[i];
     if (linear) continue;
-    const double4 z = 0.5 * XSR_PI * t, z2 = z * z;
-    const double4 sn =
-        z * (1.0 - z2 / 6.0 * (1.0 - z2 / 20.0 * (1.0 - z2 / 42.0 * (1.0 - z2 / 72.0 * (1.0 - z2 / 110.0)))));
-    double4 mu = sn * sn;
-    const long4 large = !(t < 0.125 && t > -0.125);
-    if (any(large)) mu = select(mu, 0.5 * (1.0 - cos(XSR_PI * t)), large);
+    const double4 mu = xsr_hermite_lift4(t);
     const double4 h = f[i] + (G[3 * i] * (x0 - V[3 * i]) + G[3 * i + 1] * (x1 - V[3 * i + 1]) +
                               G[3 * i + 2] * (x2 - V[3 * i + 2]));
     num += mu * h;

@@ -15,27 +15,14 @@
  * linear != 0: plain MVC (sum lambda_i f_i); otherwise Hermite with Langer & Seidel's lift.
  * A point without coordinates (all weights vanish) gets NaN, as on the CPU. */
 
-/* Adds simplex k's weights for the point x; returns 1 where x lies on it (its weights are then
- * x's coordinates, alone) and the caller stops. Tier 1 of the far field is summed elsewhere
- * (far_field_3.cl), so far_field > 0 skips it. */
+/* Adds simplex k's exact weights for the point x; returns 1 where x lies on it (its weights are
+ * then x's coordinates, alone) and the caller stops. */
 inline int xsr_add_simplex(const int dim, __global const double* V, const int nv, __global const int* F, const int k,
-                           __global const double* R, const double* x, const double eps, const double far_field,
-                           const int vs, const int o, __global double* scratch) {
+                           const double* x, const double eps, const int vs, const int o, __global double* scratch) {
   double s[9], w[3];
   int a, i, j;
-  /* the far field, as on the CPU (mean_value_coordinates.h) */
-  const int tier = dim == 3 && far_field > 0.0
-                       ? xsr_far_tier(R[k * XSR_FAR_RECORD] - x[0], R[k * XSR_FAR_RECORD + 1] - x[1],
-                                      R[k * XSR_FAR_RECORD + 2] - x[2], R[k * XSR_FAR_RECORD + 3], far_field)
-                       : 0;
-  if (tier == 1) return 0;
   for (j = 0; j < dim; ++j)
     for (a = 0; a < dim; ++a) s[j * dim + a] = V[F[k * dim + j] * dim + a] - x[a];
-  if (tier == 2) {
-    xsr_far_rule7(s, w);
-    for (j = 0; j < 3; ++j) scratch[F[k * 3 + j] * vs + o] += w[j];
-    return 0;
-  }
   const int status = dim == 2 ? xsr_mvc_segment(s, w, eps) : xsr_mvc_triangle(s, w, eps);
   if (status == XSR_ON_ELEMENT) {
     /* x lies on this simplex: its own coordinates there are x's coordinates */
@@ -58,7 +45,7 @@ inline double xsr_interpolate_2(__global const double* V, const int nv, __global
   int a, i, k;
   for (i = 0; i < nv; ++i) scratch[i * vs + o] = 0.0;
   for (k = 0; k < nf; ++k)
-    if (xsr_add_simplex(dim, V, nv, F, k, 0, x, eps, 0.0, vs, o, scratch)) break;
+    if (xsr_add_simplex(dim, V, nv, F, k, x, eps, vs, o, scratch)) break;
 
   double sum = 0.0;
   for (i = 0; i < nv; ++i) sum += scratch[i * vs + o];
@@ -128,27 +115,20 @@ __kernel void xsr_near_3(__global const double* V, const int v0, const int nv, _
     const long4 nearer = ~done & !(4.0 * r[3] < t2);
     const long4 rule7 = nearer & (r[3] < t2), exact = nearer & !(r[3] < t2);
     if (!any(nearer)) continue;
-    double4 s[9], w[3], sum[3] = {(double4)(0.0), (double4)(0.0), (double4)(0.0)};
+    double4 s[9], sum[3];
     for (j = 0; j < 3; ++j)
       for (a = 0; a < 3; ++a) s[3 * j + a] = V[F[3 * t + j] * 3 + a] - x[a];
-    if (any(rule7)) {
-      xsr_far_rule74(s, w);
-      for (j = 0; j < 3; ++j) sum[j] = select(sum[j], w[j], rule7);
-    }
-    if (any(exact)) {
-      const long4 special = xsr_mvc_triangle4(s, w, eps) & exact;
-      for (j = 0; j < 3; ++j) sum[j] = select(sum[j], w[j], exact & ~special);
-      if (any(special)) {
-        long sp[4], dn[4];
-        vstore4(special, 0, sp);
-        vstore4(done, 0, dn);
-        for (l = 0; l < 4; ++l)
-          if (sp[l]) {
-            const double xp[3] = {xl[0][l], xl[1][l], xl[2][l]};
-            if (xsr_add_simplex(3, V, nv, F, t, R, xp, eps, far_field, Pp, p0 + l, lambda)) dn[l] = -1;
-          }
-        done = vload4(0, dn);
-      }
+    const long4 special = xsr_near_triangle4(s, rule7, exact, eps, sum);
+    if (any(special)) {
+      long sp[4], dn[4];
+      vstore4(special, 0, sp);
+      vstore4(done, 0, dn);
+      for (l = 0; l < 4; ++l)
+        if (sp[l]) {
+          const double xp[3] = {xl[0][l], xl[1][l], xl[2][l]};
+          if (xsr_add_simplex(3, V, nv, F, t, xp, eps, Pp, p0 + l, lambda)) dn[l] = -1;
+        }
+      done = vload4(0, dn);
     }
     for (j = 0; j < 3; ++j) {
       __global double* row = lambda + F[3 * t + j] * Pp;

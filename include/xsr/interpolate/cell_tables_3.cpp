@@ -90,36 +90,28 @@ XSR_VECTORISE void near_pass(const CellBoundary<3>& c, const int* __restrict lis
     }
     if (!xsr_any4(rule7 | exact)) continue;
     const int v[3] = {c.F(f, 0), c.F(f, 1), c.F(f, 2)};
-    xsr_d4 s[9], w[3], sum[3] = {XSR_D4(0.0), XSR_D4(0.0), XSR_D4(0.0)};
+    xsr_d4 s[9], sum[3];
     for (int j = 0; j < 3; ++j)
       for (int a = 0; a < 3; ++a) s[3 * j + a] = c.V(v[j], a) - X[a];
-    if (xsr_any4(rule7)) {
-      element::xsr_far_rule74(s, w);
-      for (int j = 0; j < 3; ++j) sum[j] = xsr_select4(sum[j], w[j], rule7);
-    }
-    if (xsr_any4(exact)) {
-      const xsr_m4 special = element::xsr_mvc_triangle4(s, w, eps) & exact;
-      for (int j = 0; j < 3; ++j) sum[j] = xsr_select4(sum[j], w[j], exact & ~special);
-      for (int l = 0; l < 4; ++l)
-        if (special[l]) {
-          double sl[9], wl[3];
-          for (int q = 0; q < 9; ++q) sl[q] = s[q][l];
-          const int status = element::xsr_mvc_triangle(sl, wl, eps);
-          if (status == XSR_ON_ELEMENT) {
-            for (int i = 0; i < nv; ++i) lambda[i][l] = 0.0;
-            done[l] = -1;
-          }
-          if (status != XSR_SKIP)
-            for (int j = 0; j < 3; ++j) lambda[v[j]][l] += wl[j];
+    const xsr_m4 special = element::xsr_near_triangle4(s, rule7, exact, eps, sum);
+    for (int l = 0; l < 4; ++l)
+      if (special[l]) {
+        double sl[9], wl[3];
+        for (int q = 0; q < 9; ++q) sl[q] = s[q][l];
+        const int status = element::xsr_mvc_triangle(sl, wl, eps);
+        if (status == XSR_ON_ELEMENT) {
+          for (int i = 0; i < nv; ++i) lambda[i][l] = 0.0;
+          done[l] = -1;
         }
-    }
+        if (status != XSR_SKIP)
+          for (int j = 0; j < 3; ++j) lambda[v[j]][l] += wl[j];
+      }
     for (int j = 0; j < 3; ++j) lambda[v[j]] += sum[j];
   }
 }
 
-// F from the weights: lambda_i / sum, G(lambda) by its series (valid for |lambda| < 1/8, the
-// common case; xsr_hermite_lift beyond), h = f_i + g_i . (x - v_i), then the Hermite sum, each
-// lane in the vertices' order. NaN where a point has no coordinates.
+// F from the weights: lambda_i / sum, G(lambda) (xsr_hermite_lift4), h = f_i + g_i . (x - v_i),
+// then the Hermite sum, each lane in the vertices' order. NaN where a point has no coordinates.
 XSR_VECTORISE void lift_pass(const CellBoundary<3>& c, const CellTables3& t, const xsr_d4* X,
                              const xsr_d4* __restrict lambda, bool linear, double* out) {
   xsr_d4 sum = XSR_D4(0.0), lin = XSR_D4(0.0), num = XSR_D4(0.0), den = XSR_D4(0.0);
@@ -129,14 +121,7 @@ XSR_VECTORISE void lift_pass(const CellBoundary<3>& c, const CellTables3& t, con
     const xsr_d4 l = lambda[i] / sum;
     lin += l * c.f[i];
     if (linear) continue;
-    const xsr_d4 z = 0.5 * XSR_PI * l, z2 = z * z;
-    const xsr_d4 sn =
-        z * (1.0 - z2 / 6.0 * (1.0 - z2 / 20.0 * (1.0 - z2 / 42.0 * (1.0 - z2 / 72.0 * (1.0 - z2 / 110.0)))));
-    xsr_d4 mu = sn * sn;
-    const xsr_m4 large = ~((l < 0.125) & (l > -0.125));
-    if (xsr_any4(large))
-      for (int q = 0; q < 4; ++q)
-        if (large[q]) mu[q] = element::xsr_hermite_lift(l[q]);
+    const xsr_d4 mu = element::xsr_hermite_lift4(l);
     const xsr_d4 h = c.f[i] + (t.gx[k] * (X[0] - t.vx[k]) + t.gy[k] * (X[1] - t.vy[k]) + t.gz[k] * (X[2] - t.vz[k]));
     num += mu * h;
     den += mu;

@@ -132,4 +132,43 @@ XSR_FN4 void xsr_far_rule74(const XSR_PRIVATE xsr_d4* s, XSR_PRIVATE xsr_d4* w) 
   }
 }
 
+/* xsr_hermite_lift for four coordinates: the series where |t| < 1/8, the cosine beyond. */
+XSR_FN4 xsr_d4 xsr_hermite_lift4(const xsr_d4 t) {
+  const xsr_d4 z = 0.5 * XSR_PI * t, z2 = z * z;
+  const xsr_d4 sn =
+      z * (1.0 - z2 / 6.0 * (1.0 - z2 / 20.0 * (1.0 - z2 / 42.0 * (1.0 - z2 / 72.0 * (1.0 - z2 / 110.0)))));
+  xsr_d4 mu = sn * sn;
+  const xsr_m4 large = ~((t < 0.125) & (t > -0.125));
+  if (xsr_any4(large)) {
+#ifdef __OPENCL_VERSION__
+    mu = select(mu, 0.5 * (1.0 - cos(XSR_PI * t)), large);
+#else
+    for (int l = 0; l < 4; ++l)
+      if (large[l]) mu[l] = xsr_hermite_lift(t[l]);
+#endif
+  }
+  return mu;
+}
+
+/* One nearer triangle at four points: the 7-point rule's weights in the lanes of `rule7`, the
+ * exact formula's in those of `exact`, 0 elsewhere (s as above). Returns the lanes of `exact`
+ * where the point lies on a vertex or inside the triangle, which the caller takes with the scalar
+ * xsr_mvc_triangle. */
+XSR_FN4 xsr_m4 xsr_near_triangle4(const XSR_PRIVATE xsr_d4* s, const xsr_m4 rule7, const xsr_m4 exact,
+                                  const double eps, XSR_PRIVATE xsr_d4* sum) {
+  xsr_d4 w[3];
+  xsr_m4 special = rule7 & ~rule7;
+  int j;
+  for (j = 0; j < 3; ++j) sum[j] = XSR_D4(0.0);
+  if (xsr_any4(rule7)) {
+    xsr_far_rule74(s, w);
+    for (j = 0; j < 3; ++j) sum[j] = xsr_select4(sum[j], w[j], rule7);
+  }
+  if (xsr_any4(exact)) {
+    special = xsr_mvc_triangle4(s, w, eps) & exact;
+    for (j = 0; j < 3; ++j) sum[j] = xsr_select4(sum[j], w[j], exact & ~special);
+  }
+  return special;
+}
+
 #endif
