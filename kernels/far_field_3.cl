@@ -35,9 +35,9 @@ __kernel void xsr_far_T(__global const double* restrict R, const int f0, const i
   }
   __global const double* r = R + (f0 + f) * XSR_FAR_RECORD;
   const double4 x0 = vload4(q, X0 + xo), x1 = vload4(q, X1 + xo), x2 = vload4(q, X2 + xo);
-  const double4 dx = r[0] - x0, dy = r[1] - x1, dz = r[2] - x2;
-  const double4 t2 = theta * theta * (dx * dx + dy * dy + dz * dz);
-  const double4 one = select((double4)(0.0), (double4)(1.0), 4.0 * r[3] < t2);
+  long4 within;
+  const long4 mid = xsr_far_tier4(r[0] - x0, r[1] - x1, r[2] - x2, r[3], theta, &within);
+  const double4 one = select((double4)(0.0), (double4)(1.0), mid);
   vstore4(one * (r[16] - (r[13] * x0 + r[14] * x1 + r[15] * x2)), q, T + f * Pp);
 }
 

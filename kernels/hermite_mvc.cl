@@ -106,14 +106,12 @@ __kernel void xsr_near_3(__global const double* V, const int v0, const int nv, _
   V += 3 * v0;
   F += 3 * f0;
   R += XSR_FAR_RECORD * f0;
-  const double theta2 = far_field * far_field;
   for (k = first; k < last; ++k) {
     const int t = every ? k : near[k];
     __global const double* r = R + t * XSR_FAR_RECORD;
-    const double4 cx = r[0] - x[0], cy = r[1] - x[1], cz = r[2] - x[2];
-    const double4 t2 = theta2 * (cx * cx + cy * cy + cz * cz); /* xsr_far_tier */
-    const long4 nearer = ~done & !(4.0 * r[3] < t2);
-    const long4 rule7 = nearer & (r[3] < t2), exact = nearer & !(r[3] < t2);
+    long4 within;
+    const long4 nearer = ~done & ~xsr_far_tier4(r[0] - x[0], r[1] - x[1], r[2] - x[2], r[3], far_field, &within);
+    const long4 rule7 = nearer & within, exact = nearer & ~within;
     if (!any(nearer)) continue;
     double4 s[9], sum[3];
     for (j = 0; j < 3; ++j)

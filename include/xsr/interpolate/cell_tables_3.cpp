@@ -33,10 +33,9 @@ XSR_VECTORISE void tier_pass(const CellTables3& t, const xsr_d4* X, double theta
                              xsr_d4* __restrict tier) {
   for (int f = 0; f < t.nf; ++f) {
     const std::size_t k = std::size_t(f);
-    const xsr_d4 dx = t.cx[k] - X[0], dy = t.cy[k] - X[1], dz = t.cz[k] - X[2];
-    const xsr_d4 t2 = theta * theta * (dx * dx + dy * dy + dz * dz);
-    const xsr_d4 one = xsr_select4(XSR_D4(0.0), XSR_D4(1.0), 4.0 * t.d2[k] < t2);
-    const xsr_d4 two = xsr_select4(XSR_D4(0.0), XSR_D4(1.0), t.d2[k] < t2);
+    xsr_m4 within;
+    const xsr_m4 mid = element::xsr_far_tier4(t.cx[k] - X[0], t.cy[k] - X[1], t.cz[k] - X[2], t.d2[k], theta, &within);
+    const xsr_d4 one = xsr_select4(XSR_D4(0.0), XSR_D4(1.0), mid), two = xsr_select4(XSR_D4(0.0), XSR_D4(1.0), within);
     tier[f] = one + 2.0 * (two - one);
     T[f] = one * (t.av[k] - (t.ax[k] * X[0] + t.ay[k] * X[1] + t.az[k] * X[2]));
   }

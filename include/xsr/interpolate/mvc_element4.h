@@ -132,6 +132,16 @@ XSR_FN4 void xsr_far_rule74(const XSR_PRIVATE xsr_d4* s, XSR_PRIVATE xsr_d4* w) 
   }
 }
 
+/* xsr_far_tier for four points, from the offsets (dx, dy, dz) of the triangle's centroid to them
+ * and its squared diameter d2: the lanes where the midpoint rule applies (tier 1); *within gets
+ * those where a rule applies (tier 1 or 2). */
+XSR_FN4 xsr_m4 xsr_far_tier4(const xsr_d4 dx, const xsr_d4 dy, const xsr_d4 dz, const double d2, const double theta,
+                             XSR_PRIVATE xsr_m4* within) {
+  const xsr_d4 t2 = theta * theta * (dx * dx + dy * dy + dz * dz);
+  *within = d2 < t2;
+  return 4.0 * d2 < t2;
+}
+
 /* xsr_hermite_lift for four coordinates: the series where |t| < 1/8, the cosine beyond. */
 XSR_FN4 xsr_d4 xsr_hermite_lift4(const xsr_d4 t) {
   const xsr_d4 z = 0.5 * XSR_PI * t, z2 = z * z;
