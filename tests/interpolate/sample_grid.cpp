@@ -24,11 +24,12 @@ constexpr double far_field_error = 5e-5;
 
 struct Comparison {
   std::int64_t summed = 0, classified = 0, wrong_side = 0, different = 0;
+  std::int64_t unvalued_crossings = 0;   // sparse grid edges whose ends differ in sign, one with a side only
   double worst = 0.0;
 };
 
 // Sample by sample: sparse evaluated it (a number or NaN, equal to dense) or gave it a side
-// (±inf, the side of dense's value).
+// (±inf, the side of dense's value); edge by edge: where the sign changes, both ends have values.
 template <int D>
 Comparison compare_fields(const Grid<D>& dense, const Grid<D>& sparse) {
   REQUIRE(dense.count() == sparse.count());
@@ -38,6 +39,13 @@ Comparison compare_fields(const Grid<D>& dense, const Grid<D>& sparse) {
     if (std::isfinite(dense.value(i))) scale = std::max(scale, std::abs(dense.value(i)));
   for (std::int64_t i = 0; i < dense.count(); ++i) {
     const double d = dense.value(i), s = sparse.value(i);
+    const auto p = sparse.coords(i);
+    for (int a = 0; a < D; ++a) {
+      auto q = p;
+      if (++q[a] >= sparse.size[a]) continue;
+      const double t = sparse.value(q);
+      c.unvalued_crossings += (s >= 0.0) != (t >= 0.0) && (std::isinf(s) || std::isinf(t));
+    }
     if (std::isinf(s)) {
       ++c.classified;
       c.wrong_side += (s > 0) != (d >= 0);
@@ -100,6 +108,7 @@ double check_sparse_3(const Sections<3>& S, int resolution) {
                         << ", max |sparse - dense| " << c.worst);
   CHECK(c.different == 0);
   CHECK(c.wrong_side == 0);
+  CHECK(c.unvalued_crossings == 0);
   CHECK(sparse.timings.evaluate.points < dense.timings.evaluate.points);
   check_same_shape(dense, sparse);
 
@@ -111,6 +120,7 @@ double check_sparse_3(const Sections<3>& S, int resolution) {
                                  << " diagonals, pairs " << fast.timings.evaluate.pairs << " (exact sparse "
                                  << sparse.timings.evaluate.pairs << ")");
   CHECK(f.worst <= far_field_error * diagonal);
+  CHECK(f.unvalued_crossings == 0);
   check_same_shape(dense, fast);
   return double(sparse.timings.evaluate.points) / double(dense.grid.count());
 }
@@ -176,6 +186,7 @@ TEST_CASE("sparse sampling keeps a contour much smaller than a grid spacing") {
   const Comparison c = compare_fields<3>(dense.grid, sparse.grid);
   CHECK(c.different == 0);
   CHECK(c.wrong_side == 0);
+  CHECK(c.unvalued_crossings == 0);
   const Eigen::Vector3i at(35, 35, 20);   // (1.5, 1.5, 0)
   CHECK(std::isfinite(sparse.grid.value(at)));
   CHECK(sparse.grid.value(at) > 0);
@@ -198,6 +209,7 @@ TEST_CASE("sparse sampling in 2D: discs cut by lines") {
   MESSAGE("summed " << sparse.timings.evaluate.points << " of " << dense.grid.count() << " samples");
   CHECK(c.different == 0);
   CHECK(c.wrong_side == 0);
+  CHECK(c.unvalued_crossings == 0);
   CHECK(sparse.timings.evaluate.points < dense.grid.count() / 2);
   // The same samples at every crossing: the same curves.
   REQUIRE(dense.V.rows() > 0);

@@ -137,31 +137,48 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
   CellTables3 t;
   t.nv = int(c.V.rows());
   t.nf = int(c.F.rows());
-  std::vector<std::int64_t> keys;
-  keys.reserve(std::size_t(3 * t.nf));
-  auto key = [&](int f, int j) {
-    const std::int64_t a = c.F(f, j), b = c.F(f, (j + 1) % 3);
-    return std::min(a, b) * t.nv + std::max(a, b);
-  };
+  // The edges: each triangle side (key: its two vertices, lower first) with its triangle and
+  // position (3 f + j), sorted once; equal keys are one edge, numbered in the keys' order.
+  std::vector<std::pair<std::int64_t, int>> sides(std::size_t(3 * t.nf));
   for (int f = 0; f < t.nf; ++f)
-    for (int j = 0; j < 3; ++j) keys.push_back(key(f, j));
-  std::vector<std::int64_t> unique = keys;
-  std::sort(unique.begin(), unique.end());
-  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
-  t.ne = int(unique.size());
-  std::vector<int> edges(keys.size());   // #F by 3: edges v0v1, v1v2, v2v0
-  for (std::size_t k = 0; k < keys.size(); ++k)
-    edges[k] = int(std::lower_bound(unique.begin(), unique.end(), keys[k]) - unique.begin());
+    for (int j = 0; j < 3; ++j) {
+      const std::int64_t a = c.F(f, j), b = c.F(f, (j + 1) % 3);
+      sides[std::size_t(3 * f + j)] = {std::min(a, b) * t.nv + std::max(a, b), 3 * f + j};
+    }
+  std::sort(sides.begin(), sides.end());
+  t.f1.reserve(sides.size() / 2 + 1);
+  t.f2.reserve(sides.size() / 2 + 1);
+  std::vector<int> degree(std::size_t(t.nv) + 1, 0);
+  for (std::size_t k = 0; k < sides.size(); ++k) {
+    const int f = sides[k].second / 3;
+    if (k == 0 || sides[k].first != sides[k - 1].first) {   // a new edge
+      const int a = int(sides[k].first / t.nv), b = int(sides[k].first % t.nv);
+      t.mx.push_back((c.V(a, 0) + c.V(b, 0)) / 2.0);   // as far_record: (a + b) / 2
+      t.my.push_back((c.V(a, 1) + c.V(b, 1)) / 2.0);
+      t.mz.push_back((c.V(a, 2) + c.V(b, 2)) / 2.0);
+      // Each edge's two triangles (an edge with one has the pad triangle #F, whose T is 0; the
+      // boundaries are closed, so more than two is not expected and goes to `extra`).
+      t.f1.push_back(f);
+      t.f2.push_back(t.nf);
+      ++degree[std::size_t(a) + 1];
+      ++degree[std::size_t(b) + 1];
+    } else if (t.f2.back() == t.nf) {
+      t.f2.back() = f;
+    } else {
+      t.extra.push_back({int(t.f1.size()) - 1, f});
+    }
+  }
+  t.ne = int(t.f1.size());
   // Each vertex's edges, in the edges' order.
-  std::vector<std::vector<int>> around(std::size_t(t.nv));
-  for (int e = 0; e < t.ne; ++e) {
-    const std::int64_t k = unique[std::size_t(e)];
-    const int a = int(k / t.nv), b = int(k % t.nv);
-    around[std::size_t(a)].push_back(e);
-    around[std::size_t(b)].push_back(e);
-    t.mx.push_back((c.V(a, 0) + c.V(b, 0)) / 2.0);   // as far_record: (a + b) / 2
-    t.my.push_back((c.V(a, 1) + c.V(b, 1)) / 2.0);
-    t.mz.push_back((c.V(a, 2) + c.V(b, 2)) / 2.0);
+  for (int i = 0; i < t.nv; ++i) degree[std::size_t(i) + 1] += degree[std::size_t(i)];
+  t.vertex_start = degree;
+  t.vertex_edges.resize(std::size_t(degree[std::size_t(t.nv)]));
+  for (int e = 0, k = 0; e < t.ne; ++e) {
+    while (k + 1 < int(sides.size()) && sides[std::size_t(k)].first == sides[std::size_t(k) + 1].first) ++k;
+    const int a = int(sides[std::size_t(k)].first / t.nv), b = int(sides[std::size_t(k)].first % t.nv);
+    t.vertex_edges[std::size_t(degree[std::size_t(a)]++)] = e;
+    t.vertex_edges[std::size_t(degree[std::size_t(b)]++)] = e;
+    ++k;
   }
   if (c.far.size() == std::size_t(t.nf) * XSR_FAR_RECORD)
     for (int f = 0; f < t.nf; ++f) {
@@ -169,22 +186,6 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
       t.cx.push_back(r[0]); t.cy.push_back(r[1]); t.cz.push_back(r[2]); t.d2.push_back(r[3]);
       t.ax.push_back(r[13]); t.ay.push_back(r[14]); t.az.push_back(r[15]); t.av.push_back(r[16]);
     }
-  // Each edge's two triangles (an edge with one has the pad triangle #F, whose T is 0; the
-  // boundaries are closed, so more than two is not expected and goes to `extra`).
-  t.f1.assign(std::size_t(t.ne), t.nf);
-  t.f2.assign(std::size_t(t.ne), t.nf);
-  for (int f = 0; f < t.nf; ++f)
-    for (int j = 0; j < 3; ++j) {
-      const int e = edges[std::size_t(3 * f + j)];
-      if (t.f1[std::size_t(e)] == t.nf) t.f1[std::size_t(e)] = f;
-      else if (t.f2[std::size_t(e)] == t.nf) t.f2[std::size_t(e)] = f;
-      else t.extra.push_back({e, f});
-    }
-  for (const auto& list : around) {
-    t.vertex_start.push_back(int(t.vertex_edges.size()));
-    t.vertex_edges.insert(t.vertex_edges.end(), list.begin(), list.end());
-  }
-  t.vertex_start.push_back(int(t.vertex_edges.size()));
   for (int i = 0; i < t.nv; ++i) {
     t.vx.push_back(c.V(i, 0)); t.vy.push_back(c.V(i, 1)); t.vz.push_back(c.V(i, 2));
     t.gx.push_back(c.G(i, 0)); t.gy.push_back(c.G(i, 1)); t.gz.push_back(c.G(i, 2));

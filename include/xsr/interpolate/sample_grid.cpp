@@ -163,24 +163,68 @@ struct Sampler {
     return k >= 0 ? coarse[std::size_t(k)] : g.value(p);
   }
 
+  // Adds sample p to `need` if only its side is known, storing its block (within
+  // max_memory_mib) and marking it NaN meanwhile, so that a sample is listed once without a
+  // sort: every listed sample is evaluated before any value is read again.
+  void claim(const Index<D>& p, std::vector<std::int64_t>& need) {
+    if (!std::isinf(value(p))) return;
+    store_block(p);
+    g.set(p, std::nan(""));
+    need.push_back(g.index(p));
+  }
+  // Stores p's block if it is not yet, within max_memory_mib.
+  void store_block(const Index<D>& p) {
+    const std::int64_t b = g.block_of(p);
+    if (g.slot[std::size_t(b)] >= 0) return;
+    if (double(g.stored_blocks() + 1) * Grid<D>::block_samples * sizeof(double) > o.max_memory_mib * double(1 << 20)) {
+      std::ostringstream m;
+      m << "the sparse grid of resolution " << o.resolution << " needs over " << o.max_memory_mib
+        << " MiB (max_memory_mib); lower the resolution or raise the limit";
+      throw InputError("", "resolution", m.str());
+    }
+    g.store(b);
+  }
+  // The unit cube at lo, refined: each corner whose side a corner q of the cube's parent (side
+  // 2, all of whose corners agree in sign) implies -- |F(q)| > L |p - q|, the bound that settles
+  // cubes -- keeps that side unevaluated and is listed in `implied`; the others are claimed.
+  void claim_unit_cube(const Index<D>& lo, double L, std::vector<std::int64_t>& need,
+                       std::vector<std::int64_t>& implied) {
+    constexpr int corners = 1 << D;
+    Index<D> parent, q[corners];
+    for (int a = 0; a < D; ++a) parent[a] = lo[a] / 2 * 2;
+    double v[corners];
+    int inside = 0;
+    bool agree = true;
+    for (int c = 0; c < corners; ++c) {
+      q[c] = corner<D>(g, parent, 2, c);
+      v[c] = value(q[c]);
+      agree = agree && !std::isnan(v[c]);
+      inside += v[c] >= 0.0;
+    }
+    agree = agree && (inside == 0 || inside == corners);
+    for (int c = 0; c < corners; ++c) {
+      const Index<D> p = corner<D>(g, lo, 1, c);
+      if (!std::isinf(value(p))) continue;
+      bool known = false;
+      for (int k = 0; k < corners && agree && !known; ++k)
+        known = std::abs(v[k]) > L * g.spacing * (p - q[k]).template cast<double>().norm();
+      if (!known) {
+        claim(p, need);
+        continue;
+      }
+      const std::int8_t side = inside ? 1 : -1;
+      const std::int64_t b = g.block_of(p);
+      if (g.slot[std::size_t(b)] >= 0 || g.sign[std::size_t(b)] != side) {
+        store_block(p);
+        g.set(p, side * inf);
+      }
+      implied.push_back(g.index(p));
+    }
+  }
+
   // Evaluates the given samples (grid indices, no duplicates); `store` puts them into the grid.
   std::vector<CellBatch> evaluate(const std::vector<std::int64_t>& points, bool store) {
     if (points.empty()) return {};
-    if (store) {
-      std::vector<std::int64_t> fresh;
-      for (std::int64_t i : points) {
-        const std::int64_t b = g.block_of(g.coords(i));
-        if (g.slot[std::size_t(b)] < 0) fresh.push_back(b);
-      }
-      std::sort(fresh.begin(), fresh.end());
-      const double blocks = double(g.stored_blocks()) + double(std::unique(fresh.begin(), fresh.end()) - fresh.begin());
-      if (blocks * Grid<D>::block_samples * sizeof(double) > o.max_memory_mib * double(1 << 20)) {
-        std::ostringstream m;
-        m << "the sparse grid of resolution " << o.resolution << " needs over " << o.max_memory_mib
-          << " MiB (max_memory_mib); lower the resolution or raise the limit";
-        throw InputError("", "resolution", m.str());
-      }
-    }
     std::vector<CellBatch> batches = batch_points<D>(P, g, points, o.threads);
     evaluate_points<D>(cells, batches, g, eps, o, stats);
     if (store)
@@ -249,6 +293,7 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
 
   struct Settled { Index<D> lo; int side; std::int8_t sign; };
   std::vector<Settled> settled;
+  std::vector<std::int64_t> implied;   // samples of refined unit cubes that keep a side only
   // The blocks' corners, kept apart so that a block far from the surface stores nothing.
   {
     std::int64_t n = 1;
@@ -269,14 +314,13 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
     // Evaluate the corners not known yet.
     std::vector<std::int64_t> need;
     for (const auto& lo : cubes)
-      for (int c = 0; c < corners; ++c) {
-        const Index<D> p = corner<D>(g, lo, side, c);
-        if (std::isinf(run.value(p))) need.push_back(g.index(p));
-      }
-    std::sort(need.begin(), need.end());
-    need.erase(std::unique(need.begin(), need.end()), need.end());
+      if (side == 1 && !marked.contains(lo, 1))
+        run.claim_unit_cube(lo, L, need, implied);
+      else
+        for (int c = 0; c < corners; ++c) run.claim(corner<D>(g, lo, side, c), need);
     run.evaluate(need, true);
-
+    if (o.progress) o.progress("interpolation", side == 8 ? 0.25 : side == 4 ? 0.5 : side == 2 ? 0.75 : 1.0);
+    if (side == 1) break;   // every corner of a refined unit cube is evaluated or implied
     // Decide each cube: settle it, refine it (its corners agree in sign) or refine it (they
     // disagree, or one has no value).
     enum : char { settle, refine_near, refine_mixed };
@@ -304,7 +348,6 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
         settled.push_back({lo, side, std::int8_t(run.value(lo) >= 0.0 ? 1 : -1)});
         continue;
       }
-      if (side == 1) continue;   // every corner evaluated
       // Child c shares corner c with its parent, and every point of the child lies within the
       // child's diagonal (= the parent's half diagonal) of it: a value there beyond `reach`
       // settles the child before any of its other corners is evaluated -- but only where the
@@ -327,7 +370,6 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
       }
     }
     cubes.swap(next);
-    if (o.progress) o.progress("interpolation", side == 8 ? 0.25 : side == 4 ? 0.5 : side == 2 ? 0.75 : 1.0);
   }
 
   // The blocks' corners that lie in stored blocks go there; samples of stored blocks that no
@@ -349,6 +391,46 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
       if (std::isinf(v)) v = s.sign * inf;
     });
   }
+
+  // An implied sample beside a sample of the other side is evaluated after all, so that both
+  // ends of every grid edge where the sign changes have values; where that finds the bound
+  // wrong (the sample's side changes), its implied neighbours are checked in turn.
+  auto beside_other_side = [&](const Index<D>& p, double v) {
+    for (int a = 0; a < D; ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        Index<D> r = p;
+        r[a] += d;
+        if (r[a] >= 0 && r[a] < g.size[a] && (g.value(r) >= 0.0) != (v >= 0.0)) return true;
+      }
+    return false;
+  };
+  std::vector<std::int64_t> check = implied;
+  while (!check.empty()) {
+    std::vector<std::int64_t> need;
+    std::vector<std::int8_t> was;
+    for (std::int64_t i : check) {
+      const Index<D> p = g.coords(i);
+      const double v = g.value(p);
+      if (std::isinf(v) && beside_other_side(p, v)) {
+        run.claim(p, need);
+        was.push_back(v > 0 ? 1 : -1);
+      }
+    }
+    if (need.empty()) break;
+    run.evaluate(need, true);
+    check.clear();
+    for (std::size_t k = 0; k < need.size(); ++k) {
+      const Index<D> p = g.coords(need[k]);
+      if ((g.value(p) >= 0.0) == (was[k] > 0)) continue;
+      for (int a = 0; a < D; ++a)
+        for (int d = -1; d <= 1; d += 2) {
+          Index<D> r = p;
+          r[a] += d;
+          if (r[a] >= 0 && r[a] < g.size[a]) check.push_back(g.index(r));
+        }
+    }
+  }
+
 }
 
 template double sampling_memory<2>(const Box<2>&, const Sections<2>&, const Options&);

@@ -19,10 +19,16 @@
 // appear at 0.6 (docs/performance.md).
 // A refined cube whose corners agree in sign settles its child c at once, before the child's
 // other corners are evaluated, when |F| at corner c (the parent's corner c) exceeds the same
-// L * (sqrt(D)/2) * side: the child's diagonal is the parent's half diagonal. Every other cube is settled: its samples keep its
-// corners' sign as ±inf without being evaluated. Cubes of side 1 that are refined have all
-// their corners evaluated, so marching squares/cubes sees every crossing that dense sampling
-// gives.
+// L * (sqrt(D)/2) * side: the child's diagonal is the parent's half diagonal. Every other cube
+// is settled: its samples keep its corners' sign as ±inf without being evaluated.
+// The last level goes sample by sample: a corner p of a refined unit cube whose parent's (side
+// 2) corners agree in sign keeps that sign unevaluated when |F(q)| > L |p - q| at one of them
+// (the same bound, at the sample's own distance); the other corners are evaluated. Such a
+// sample that ends up beside a sample of the other side is evaluated after all, and where its
+// side turns out other than implied, its neighbours are checked in turn: every grid edge where
+// the sign changes has values at both ends, so marching squares/cubes sees every crossing that
+// dense sampling gives. Beside a sign change (a parent whose corners disagree) nothing is
+// implied: tried there, the bound was wrong for about 3 % of the samples (docs/performance.md).
 #pragma once
 #include <vector>
 #include "xsr/core/grid.h"
