@@ -430,7 +430,6 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
         }
     }
   }
-
 }
 
 template double sampling_memory<2>(const Box<2>&, const Sections<2>&, const Options&);
