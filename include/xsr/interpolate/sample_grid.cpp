@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "xsr/core/error.h"
 #include "xsr/interpolate/evaluate_grid.h"
@@ -42,6 +43,17 @@ void for_each_in_box(const Index<D>& lo, const Index<D>& hi, F f) {
     }
     if (a == D) return;
   }
+}
+
+// Calls f(r) for each sample r next to p along an axis (2 D of them, fewer at the border).
+template <int D, class F>
+void for_each_neighbour(const Grid<D>& g, const Index<D>& p, F f) {
+  for (int a = 0; a < D; ++a)
+    for (int d = -1; d <= 1; d += 2) {
+      Index<D> r = p;
+      r[a] += d;
+      if (r[a] >= 0 && r[a] < g.size[a]) f(r);
+    }
 }
 
 // Cubes of side s (min corners at multiples of s) that contours pass through, as sorted keys.
@@ -396,15 +408,11 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
   // ends of every grid edge where the sign changes have values; where that finds the bound
   // wrong (the sample's side changes), its implied neighbours are checked in turn.
   auto beside_other_side = [&](const Index<D>& p, double v) {
-    for (int a = 0; a < D; ++a)
-      for (int d = -1; d <= 1; d += 2) {
-        Index<D> r = p;
-        r[a] += d;
-        if (r[a] >= 0 && r[a] < g.size[a] && (g.value(r) >= 0.0) != (v >= 0.0)) return true;
-      }
-    return false;
+    bool other = false;
+    for_each_neighbour<D>(g, p, [&](const Index<D>& r) { other = other || (g.value(r) >= 0.0) != (v >= 0.0); });
+    return other;
   };
-  std::vector<std::int64_t> check = implied;
+  std::vector<std::int64_t> check = std::move(implied);
   while (!check.empty()) {
     std::vector<std::int64_t> need;
     std::vector<std::int8_t> was;
@@ -422,12 +430,7 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
     for (std::size_t k = 0; k < need.size(); ++k) {
       const Index<D> p = g.coords(need[k]);
       if ((g.value(p) >= 0.0) == (was[k] > 0)) continue;
-      for (int a = 0; a < D; ++a)
-        for (int d = -1; d <= 1; d += 2) {
-          Index<D> r = p;
-          r[a] += d;
-          if (r[a] >= 0 && r[a] < g.size[a]) check.push_back(g.index(r));
-        }
+      for_each_neighbour<D>(g, p, [&](const Index<D>& r) { check.push_back(g.index(r)); });
     }
   }
 }
