@@ -1,6 +1,7 @@
 #include "xsr/interpolate/cell_tables_3.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 // The passes over arrays are compiled twice on x86-64 with GCC, for AVX2 and for the
@@ -149,10 +150,12 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
   t.f1.reserve(sides.size() / 2 + 1);
   t.f2.reserve(sides.size() / 2 + 1);
   std::vector<int> degree(std::size_t(t.nv) + 1, 0);
+  std::vector<std::array<int, 2>> ends;   // each edge's two vertices
   for (std::size_t k = 0; k < sides.size(); ++k) {
     const int f = sides[k].second / 3;
     if (k == 0 || sides[k].first != sides[k - 1].first) {   // a new edge
       const int a = int(sides[k].first / t.nv), b = int(sides[k].first % t.nv);
+      ends.push_back({a, b});
       t.mx.push_back((c.V(a, 0) + c.V(b, 0)) / 2.0);   // as far_record: (a + b) / 2
       t.my.push_back((c.V(a, 1) + c.V(b, 1)) / 2.0);
       t.mz.push_back((c.V(a, 2) + c.V(b, 2)) / 2.0);
@@ -173,13 +176,8 @@ CellTables3 cell_tables_3(const CellBoundary<3>& c) {
   for (int i = 0; i < t.nv; ++i) degree[std::size_t(i) + 1] += degree[std::size_t(i)];
   t.vertex_start = degree;
   t.vertex_edges.resize(std::size_t(degree[std::size_t(t.nv)]));
-  for (int e = 0, k = 0; e < t.ne; ++e) {
-    while (k + 1 < int(sides.size()) && sides[std::size_t(k)].first == sides[std::size_t(k) + 1].first) ++k;
-    const int a = int(sides[std::size_t(k)].first / t.nv), b = int(sides[std::size_t(k)].first % t.nv);
-    t.vertex_edges[std::size_t(degree[std::size_t(a)]++)] = e;
-    t.vertex_edges[std::size_t(degree[std::size_t(b)]++)] = e;
-    ++k;
-  }
+  for (int e = 0; e < t.ne; ++e)
+    for (const int i : ends[std::size_t(e)]) t.vertex_edges[std::size_t(degree[std::size_t(i)]++)] = e;
   if (c.far.size() == std::size_t(t.nf) * XSR_FAR_RECORD)
     for (int f = 0; f < t.nf; ++f) {
       const double* r = c.far.data() + std::size_t(f) * XSR_FAR_RECORD;
