@@ -17,6 +17,8 @@
 #include "xsr/eval/metrics.h"
 #include "xsr/eval/slice.h"
 #include "xsr/field/boundary_field.h"
+#include "xsr/partition/cell_boundaries.h"
+#include "xsr/partition/partition_domain.h"
 #include "xsr/reconstruct.h"
 
 using namespace xsr;
@@ -209,4 +211,39 @@ TEST_CASE("surface gradient: a single plane keeps the in-plane normal") {
   const Result<3> b = sample_field<3>(S, o);
   REQUIRE(a.grid.count() == b.grid.count());
   for (std::int64_t i = 0; i < a.grid.count(); ++i) CHECK(a.grid.value(i) == b.grid.value(i));
+}
+
+// The outermost section of a stack sees the slope from one side only. A bulb on a neck (the
+// unit sphere cut at z = 0.6, then a cylinder of radius 0.3 cut at z = -1.2, -1.6, -2): the chord
+// from the bulb's contour down to the narrower neck would tilt its normals upwards, opening the
+// cap away from the stack, although the sphere closes above (its inward normal there points
+// down, towards the centre). The outermost sections' normals never tilt away from the stack.
+TEST_CASE("surface gradient: an outermost section's surface closes beyond it") {
+  Sections<3> S;
+  S.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>(0, 0, 0.6), Vec<3>::UnitZ()));
+  for (const double z : {-1.2, -1.6, -2.0})
+    S.sections.push_back(test::sphere_section(Vec<3>(0, 0, z), 0.3, Vec<3>(0, 0, z), Vec<3>::UnitZ()));
+  Options o;
+  o.gradient = Gradient::surface;
+  const Box<3> domain = default_domain(S, o.domain_scale);
+  std::vector<Hyperplane<3>> cuts;
+  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
+  const Partition<3> P = partition_domain<3>(domain, cuts, o);
+  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o, [](const std::string&) {});
+  const BoundaryField<3> F = boundary_field<3>(P, B, S, o, [](const std::string&) {});
+  int top = 0, bottom = 0;
+  for (std::size_t v = 0; v < B.vertices.size(); ++v) {
+    if (!B.on_contour[v]) continue;
+    const Vec<3>& x = B.vertices[v];
+    CHECK(F.g[v].norm() == doctest::Approx(1.0));
+    if (std::abs(x.z() - 0.6) < 1e-9) {   // above it nothing: no upward tilt
+      ++top;
+      CHECK(F.g[v].z() <= 1e-12);
+    } else if (std::abs(x.z() + 2.0) < 1e-9) {   // below it nothing: no downward tilt
+      ++bottom;
+      CHECK(F.g[v].z() >= -1e-12);
+    }
+  }
+  CHECK(top >= 16);
+  CHECK(bottom >= 16);
 }

@@ -122,6 +122,23 @@ struct ContourDistance {
   }
 };
 
+// +1 (-1) if every other section's contour points lie on the positive (negative) side of section
+// k's hyperplane, by more than tol: k is the outermost section of a stack; 0 otherwise.
+template <int D>
+int outermost_side(const std::vector<ContourDistance<D>>& own, const std::vector<Vec<D>>& normals, int k, double tol) {
+  if (own[std::size_t(k)].empty()) return 0;
+  const Vec<D>& o = own[std::size_t(k)].points[0];
+  bool pos = false, neg = false;
+  for (int j = 0; j < int(own.size()); ++j)
+    if (j != k)
+      for (const Vec<D>& p : own[std::size_t(j)].points) {
+        const double t = (p - o).dot(normals[std::size_t(k)]);
+        pos = pos || t > tol;
+        neg = neg || t < -tol;
+      }
+  return pos == neg ? 0 : pos ? 1 : -1;
+}
+
 // Gradient::surface at a contour point x of section k: the surface's unit normal, in the plane
 // spanned by the in-plane inward normal a and the hyperplane's normal N (3D: the contour's
 // tangent is perpendicular to both, and the surface holds the tangent). Every other section
@@ -135,7 +152,11 @@ struct ContourDistance {
 // (|(q - x)·N| >= 0.2 |q - x|): the next section on each side, as a central difference.
 // n is perpendicular to the principal direction of those directions and keeps a positive part
 // along a (at least 0.2: the surface never lies in the plane at its contour). Without such a
-// neighbour (a single section) it stays a.
+// neighbour (a single section) it stays a. On the outermost section of a stack (outer: the side
+// where all the others lie, outermost_side) the slope is seen from one side only; a tilt that
+// would open the surface away from the stack is dropped (n = a), since the shape closes beyond
+// its last section: the one-sided chord to a narrower next section (a bulb on a neck, the tip of
+// a ring) would otherwise flare the cap outwards.
 template <int D>
 struct SurfaceNormal {
   Vec<D> n;
@@ -143,7 +164,7 @@ struct SurfaceNormal {
 };
 template <int D>
 SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& N, int k,
-                                const std::vector<ContourDistance<D>>& own) {
+                                const std::vector<ContourDistance<D>>& own, int outer) {
   struct Seen { double d, u, v, w; };   // distance, unit direction in the (a, N) plane, weight
   std::vector<Seen> seen;
   double reach = std::numeric_limits<double>::infinity();
@@ -172,6 +193,7 @@ SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& 
   const double t = 0.5 * std::atan2(2 * m01, m00 - m11);
   double nu = -std::sin(t), nv = std::cos(t);
   if (nu < 0) { nu = -nu; nv = -nv; }
+  if (outer != 0 && nv * outer < 0) { nu = 1.0; nv = 0.0; }   // an outermost section's surface closes beyond it
   if (nu < 0.2) { nu = 0.2; nv = std::copysign(std::sqrt(1 - 0.04), nv); }
   return {nu * a + nv * N, true};
 }
@@ -244,17 +266,20 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
   std::vector<Vec<D>> normals;
   for (const auto& s : S.sections) normals.push_back(s.normal.normalized());
   std::vector<ContourDistance<D>> own;
+  std::vector<int> outer(S.sections.size(), 0);   // Gradient::surface: outermost_side per section
   bool learned = false;   // Gradient::surface: some section showed a slope
   if (options.field == Field::local || options.gradient == Gradient::surface) {
     own.resize(S.sections.size());
     for (std::size_t k = 0; k < S.sections.size(); ++k) { own[k].add(S.sections[k], true); own[k].build(); }
     if (options.gradient == Gradient::surface)   // every contour point's tilted normal, once
-      for (std::size_t k = 0; k < own.size(); ++k)
+      for (std::size_t k = 0; k < own.size(); ++k) {
+        outer[k] = outermost_side<D>(own, normals, int(k), 1e-9 * P.domain.diagonal().norm());
         for (std::size_t i = 0; i < own[k].points.size(); ++i) {
-          const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], normals[k], int(k), own);
+          const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], normals[k], int(k), own, outer[k]);
           own[k].normal[i] = s.n;
           learned = learned || s.learned;
         }
+      }
   }
 
   for (int v = 0; v < n; ++v) {
@@ -286,7 +311,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
         int k = -1;
         for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
-        out.g[v] = surface_normal<D>(x, B.contour_normal[v], normals[k], k, own).n;
+        out.g[v] = surface_normal<D>(x, B.contour_normal[v], normals[k], k, own, outer[k]).n;
       }
       continue;
     }
