@@ -135,6 +135,7 @@ int outermost_side(const std::vector<ContourDistance<D>>& own, const std::vector
         const double t = (p - o).dot(normals[std::size_t(k)]);
         pos = pos || t > tol;
         neg = neg || t < -tol;
+        if (pos && neg) return 0;
       }
   return pos == neg ? 0 : pos ? 1 : -1;
 }
