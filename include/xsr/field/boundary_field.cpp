@@ -274,7 +274,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
     for (std::size_t k = 0; k < S.sections.size(); ++k) { own[k].add(S.sections[k], true); own[k].build(); }
     if (options.gradient == Gradient::surface)   // every contour point's tilted normal, once
       for (std::size_t k = 0; k < own.size(); ++k) {
-        outer[k] = outermost_side<D>(own, normals, int(k), 1e-9 * P.domain.diagonal().norm());
+        outer[k] = outermost_side<D>(own, normals, int(k), P.tolerance_length());
         for (std::size_t i = 0; i < own[k].points.size(); ++i) {
           const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], normals[k], int(k), own, outer[k]);
           own[k].normal[i] = s.n;
