@@ -28,7 +28,7 @@ demo: build data
 # also shows that the library builds and refuses --backend opencl clearly without it. Line tables
 # only (-g1): sanitizer reports keep file and line, and the build takes half the time of -g.
 SAN      = build-sanitize
-SAN_SET  = materials|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
+SAN_SET  = materials|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
 test: build data
 	@cd $(BUILD) && ctest --output-on-failure
 	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \
@@ -56,9 +56,11 @@ experiments: build data
 	$(BUILD)/bin/gradients_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/gradients_3d.md docs/3d/gradients_3d.md
 	python3 tools/render_mesh.py $(BUILD)/data/meshes/hand.off $(BUILD)/experiments/hand_parallel20_distance.off \
-	  $(BUILD)/experiments/hand_parallel20_surface.off docs/3d/gradients_hand_parallel20.png --view x --size 360
+	  $(BUILD)/experiments/hand_parallel20_surface.off $(BUILD)/experiments/hand_parallel20_surface_across.off \
+	  docs/3d/gradients_hand_parallel20.png --view x --size 360
 	python3 tools/render_mesh.py $(BUILD)/data/meshes/femur.off $(BUILD)/experiments/femur_parallel10_distance.off \
-	  $(BUILD)/experiments/femur_parallel10_surface.off docs/3d/gradients_femur_parallel10.png --view y --size 360
+	  $(BUILD)/experiments/femur_parallel10_surface.off $(BUILD)/experiments/femur_parallel10_surface_across.off \
+	  docs/3d/gradients_femur_parallel10.png --view y --size 360
 	$(BUILD)/bin/materials_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/materials_3d.md docs/3d/materials_3d.md
 	$(BUILD)/bin/materials_2d docs/2d 256

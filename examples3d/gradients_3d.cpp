@@ -1,11 +1,12 @@
-// The gradients at the face vertices compared (Options::gradient zero, distance, surface) on
-// meshes of Debian's libcgal-demo cut by stacks of parallel planes across their longest axis
-// (10 and 20 planes) and by planes spread over them (12): volume and area ratios, Hausdorff
-// distance and the mean normal angle against the original (docs/metrics.md).
+// The gradients at the face vertices compared (Options::gradient zero, distance, surface), and
+// the interpolation inside the cells (Options::interpolation hermite, across), on meshes of
+// Debian's libcgal-demo cut by stacks of parallel planes across their longest axis (10 and 20
+// planes) and by planes spread over them (12): volume and area ratios, Hausdorff distance and
+// the mean normal angle against the original (docs/metrics.md).
 //
 //   gradients_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]
 //
-// Writes OUT_DIR/<mesh>_<cut>_<gradient>.off and OUT_DIR/gradients_3d.md.
+// Writes OUT_DIR/<mesh>_<cut>_<gradient>[_across].off and OUT_DIR/gradients_3d.md.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -44,7 +45,11 @@ int main(int argc, char** argv) {
   const int resolution = argc > 3 ? std::atoi(argv[3]) : 96;
   std::vector<std::string> meshes = {"femur", "hand", "bunny00", "elephant", "eight"};
   if (argc > 4) meshes.assign(argv + 4, argv + argc);
-  const Gradient gradients[] = {Gradient::zero, Gradient::distance, Gradient::surface};
+  // (gradient, interpolation) in the table's order
+  const std::pair<Gradient, Interpolation> runs[] = {
+      {Gradient::zero, Interpolation::hermite},     {Gradient::distance, Interpolation::hermite},
+      {Gradient::surface, Interpolation::hermite},  {Gradient::distance, Interpolation::across},
+      {Gradient::surface, Interpolation::across}};
 
   std::ofstream table(out + "/gradients_3d.md");
   table << "# The gradients at the face vertices on meshes of libcgal-demo\n\n"
@@ -53,12 +58,14 @@ int main(int argc, char** argv) {
         << ": parallel stacks of 10 and 20 planes across the longest axis and 12 spread planes; V̂, Â, "
            "d̂_H and the normal angle against the original as in `docs/metrics.md`; seconds for the "
            "whole reconstruction.\n\n"
-           "| mesh | cut | gradient | V̂ | Â | d̂_H | normal angle (°) | normal consistency | seconds |\n"
-           "|---|---|---|---:|---:|---:|---:|---:|---:|\n";
-  // surface against distance, per mesh and cut
+           "| mesh | cut | gradient | interpolation | V̂ | Â | d̂_H | normal angle (°) | normal consistency | seconds |\n"
+           "|---|---|---|---|---:|---:|---:|---:|---:|---:|\n";
+  // against distance with hermite (the defaults), per mesh and cut
   std::string summary =
-      "\n`surface` against `distance`:\n\n"
-      "| mesh | cut | normal angle (°) | change | d̂_H | change |\n|---|---|---|---:|---|---:|\n";
+      "\nAgainst `--gradient distance` with `--interpolation hermite` (the defaults): `surface` with `hermite`, "
+      "`distance` with `across`, `surface` with `across`:\n\n"
+      "| mesh | cut | normal angle (°) | surface | distance, across | surface, across | d̂_H | surface | distance, across "
+      "| surface, across |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const std::string& name : meshes) {
     const TriangleMesh original = read_mesh(dir + "/" + name + ".off");
     Box<3> box;
@@ -68,32 +75,38 @@ int main(int argc, char** argv) {
                                                                     {"spread12", spread_planes<3>(box, 12, 1)}};
     for (const auto& [cut, planes] : cuts) {
       const Sections<3> S = slice_mesh(original, planes);
-      Metrics3 by_distance;
-      for (const Gradient g : gradients) {
+      Metrics3 e[5];
+      for (int r = 0; r < 5; ++r) {
+        const auto [g, how] = runs[r];
         Options o;
         o.resolution = resolution;
         o.gradient = g;
+        o.interpolation = how;
         const Result<3> R = reconstruct<3>(S, o);
-        write_mesh(out + "/" + name + "_" + cut + "_" + to_string(g) + ".off", R.V, R.F, R.N);
+        const std::string suffix = how == Interpolation::across ? "_across" : "";
+        write_mesh(out + "/" + name + "_" + cut + "_" + to_string(g) + suffix + ".off", R.V, R.F, R.N);
         TriangleMesh mesh;
         mesh.V = R.V;
         mesh.F = R.F;
-        const Metrics3 e = metrics_3(original, mesh);
+        e[r] = metrics_3(original, mesh);
         char row[320];
-        std::snprintf(row, sizeof row, "| %s | %s | %s | %.4f | %.4f | %.4f | %.1f | %.4f | %.1f |\n", name.c_str(),
-                      cut.c_str(), to_string(g).c_str(), e.volume_ratio, e.area_ratio, e.hausdorff, e.normal_angle,
-                      e.normal_consistency, R.timings.total);
+        std::snprintf(row, sizeof row, "| %s | %s | %s | %s | %.4f | %.4f | %.4f | %.1f | %.4f | %.1f |\n", name.c_str(),
+                      cut.c_str(), to_string(g).c_str(), to_string(how).c_str(), e[r].volume_ratio, e[r].area_ratio,
+                      e[r].hausdorff, e[r].normal_angle, e[r].normal_consistency, R.timings.total);
         table << row << std::flush;
         std::cout << row << std::flush;
-        if (g == Gradient::distance) by_distance = e;
-        if (g == Gradient::surface) {
-          const Metrics3& d = by_distance;
-          std::snprintf(row, sizeof row, "| %s | %s | %.1f → %.1f | %+.0f %% | %.4f → %.4f | %+.0f %% |\n", name.c_str(),
-                        cut.c_str(), d.normal_angle, e.normal_angle, 100 * (e.normal_angle / d.normal_angle - 1),
-                        d.hausdorff, e.hausdorff, 100 * (e.hausdorff / d.hausdorff - 1));
-          summary += row;
-        }
       }
+      auto change = [](double before, double after) { return 100 * (after / before - 1); };
+      char row[400];
+      std::snprintf(row, sizeof row,
+                    "| %s | %s | %.1f | %.1f (%+.0f %%) | %.1f (%+.0f %%) | %.1f (%+.0f %%) | %.4f | %+.0f %% | %+.0f %% "
+                    "| %+.0f %% |\n",
+                    name.c_str(), cut.c_str(), e[1].normal_angle, e[2].normal_angle,
+                    change(e[1].normal_angle, e[2].normal_angle), e[3].normal_angle,
+                    change(e[1].normal_angle, e[3].normal_angle), e[4].normal_angle,
+                    change(e[1].normal_angle, e[4].normal_angle), e[1].hausdorff, change(e[1].hausdorff, e[2].hausdorff),
+                    change(e[1].hausdorff, e[3].hausdorff), change(e[1].hausdorff, e[4].hausdorff));
+      summary += row;
     }
   }
   table << summary;

@@ -27,7 +27,7 @@ E parse(const std::string& s, const char* field, const char* const (&names)[N]) 
 }
 const char* const field_names[] = {"sdf", "chi", "local"};
 const char* const gradient_names[] = {"zero", "distance", "surface"};
-const char* const interpolation_names[] = {"hermite", "linear"};
+const char* const interpolation_names[] = {"hermite", "linear", "across"};
 const char* const backend_names[] = {"cpu", "opencl"};
 const char* const sampling_names[] = {"sparse", "dense"};
 const char* const extraction_names[] = {"conforming", "grid"};
@@ -52,7 +52,7 @@ void check_options(const Options& o) {
   for (const auto& [name, t] : tolerances)
     if (!(t > 0.0 && t < 1e-2)) bad(name, "must be a fraction of the domain's diagonal in (0, 0.01)", t);
   if (int(o.field) < 0 || int(o.field) > 2 || int(o.gradient) < 0 || int(o.gradient) > 2 ||
-      int(o.interpolation) < 0 || int(o.interpolation) > 1 || int(o.backend) < 0 || int(o.backend) > 1 ||
+      int(o.interpolation) < 0 || int(o.interpolation) > 2 || int(o.backend) < 0 || int(o.backend) > 1 ||
       int(o.sampling) < 0 || int(o.sampling) > 1 || int(o.extraction) < 0 || int(o.extraction) > 1)
     throw InputError("", "options", "an enumeration holds a value outside its names");
 }

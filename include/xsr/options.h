@@ -18,8 +18,10 @@ enum class Field { sdf, chi, local };
 // mean of the nearest contour points' normals (docs/method.md), so the surface need not meet
 // every plane at a right angle.
 enum class Gradient { zero, distance, surface };
-// Inside a cell: Hermite mean-value interpolation (smooth) or plain mean-value (linear).
-enum class Interpolation { hermite, linear };
+// Inside a cell: Hermite mean-value interpolation (smooth), plain mean-value (linear), or across:
+// in every cell that only parallel planes bound, the cubic Hermite interpolant along their normal
+// between the faces below and above the point (hermite_across.h), Hermite mean-value elsewhere.
+enum class Interpolation { hermite, linear, across };
 // Where the grid is evaluated.
 enum class Backend { cpu, opencl };
 // Which grid samples are evaluated: those near the zero set and the contours (sparse; the

@@ -101,11 +101,13 @@ struct Run {
   bool closed;
 };
 
-Run run(const Shape& s, const std::vector<Section<3>>& planes, Gradient g, int resolution) {
+Run run(const Shape& s, const std::vector<Section<3>>& planes, Gradient g, int resolution,
+        Interpolation how = Interpolation::hermite) {
   const Sections<3> S = s.cut(planes);
   Options o;
   o.resolution = resolution;
   o.gradient = g;
+  o.interpolation = how;
   const Result<3> R = reconstruct<3>(S, o);
   const TriangleMesh m = test::mesh_of(R);
   Run r;
@@ -246,4 +248,33 @@ TEST_CASE("surface gradient: an outermost section's surface closes beyond it") {
   }
   CHECK(top >= 16);
   CHECK(bottom >= 16);
+}
+
+// Between the planes the Hermite mean-value interpolant blends the first-order predictors of
+// vertices up to a gap away, whose errors grow with the square of the distance; going across
+// (Interpolation::across) takes the cubic along the stack's normal between the faces right
+// below and above. Measured at resolution 48, mean angle with distance and hermite -> distance
+// and across -> surface and across: sphere 6 planes 13.0 -> 5.5 -> 1.4 degrees, ellipsoid 8
+// planes 12.9 -> 3.9 -> 0.65, torus 10 planes across the ring 13.8 -> 5.4 -> 2.8 (the surface
+// gradient 1.9 times below the distance gradient there, 3.9 and 6 times on the others); volume
+// errors 11.0 % -> 10.6 % -> 9.7 %, 7.2 % -> 6.2 % -> 5.6 %, 13.2 % -> 9.3 % -> 8.5 %.
+TEST_CASE("interpolation across: parallel planes, a sphere, an ellipsoid and a torus") {
+  for (const auto& [shape, box, k] : {std::make_tuple(sphere(), Box<3>(Vec<3>::Constant(-1), Vec<3>::Constant(1)), 6),
+                                      std::make_tuple(ellipsoid(1.0, 0.7, 1.4), Box<3>(Vec<3>(-1, -0.7, -1.4), Vec<3>(1, 0.7, 1.4)), 8),
+                                      std::make_tuple(torus(), torus_box, 10)}) {
+    const auto planes = stack(box, shape.name == "torus" ? 0 : 2, k);
+    const Run before = run(shape, planes, Gradient::distance, 48);
+    const Run distance = run(shape, planes, Gradient::distance, 48, Interpolation::across);
+    const Run surface = run(shape, planes, Gradient::surface, 48, Interpolation::across);
+    MESSAGE(shape.name, " / ", k, " parallel planes: normal angle between the planes ", before.angle,
+            " (distance, hermite) -> ", distance.angle, " (distance, across) -> ", surface.angle,
+            " (surface, across) degrees; volume error ", before.volume_error, " -> ", distance.volume_error, " -> ",
+            surface.volume_error, "; section error ", surface.section_error, " (grid spacing ", surface.spacing, ")");
+    CHECK(surface.closed);
+    CHECK(surface.section_error <= surface.spacing);   // still through the contours
+    CHECK(surface.angle <= 0.25 * before.angle);     // 0.21 at most
+    CHECK(surface.angle <= 0.55 * distance.angle);   // 0.52 at most
+    CHECK(surface.volume_error <= distance.volume_error);
+    CHECK(distance.volume_error <= before.volume_error);
+  }
 }

@@ -78,6 +78,11 @@ TEST_CASE("without OpenCL the opencl backend is an InputError naming the backend
   Grid<3> g = make_grid<3>(Box<3>(Vec<3>::Zero(), Vec<3>::Ones()), 2);
   std::vector<CellBatch> none;
   CHECK(refused_option([&] { evaluate_points<3>({}, none, g, 1e-12, o); }) == "backend");
+  // also where every cell goes across parallel lines, so that no cell would reach the backend
+  Sections<2> stack;
+  for (double y : {-0.3, 0.3}) stack.sections.push_back(test::disc_section(Vec<2>::Zero(), 1.0, Vec<2>(0, y), Vec<2>(0, 1)));
+  o.interpolation = Interpolation::across;
+  CHECK(refused_option([&] { reconstruct<2>(stack, o); }) == "backend");
   // the CPU backend of the same build works
   o.backend = Backend::cpu;
   CHECK(refused_option([&] { reconstruct<2>(S, o); }) == "");
@@ -335,6 +340,20 @@ TEST_CASE("OpenCL and CPU agree in 3D: sphere sections") {
     const double tol = compare_backends<3>(sphere_sections(), 24, Interpolation::linear, cpu, cl);
     check_same_mesh(cpu, cl, tol);
   }
+}
+
+// Interpolation::across sends the cells between the stack's planes to the CPU and the others to
+// the backend: the two backends still give one field.
+TEST_CASE("OpenCL and CPU agree with interpolation across: a stack and an oblique plane") {
+  Sections<3> S;
+  const Vec<3> c(0.05, -0.1, 0.02);
+  for (double z : {-0.5, 0.0, 0.5}) S.sections.push_back(test::sphere_section(c, 1.0, Vec<3>(0, 0, z), Vec<3>(0, 0, 1), 40));
+  S.sections.push_back(test::sphere_section(c, 1.0, Vec<3>(0, 0, 0.8), Vec<3>(0.2, 0, 1), 40));   // the top slab only
+  Grid<3> cpu, cl;
+  const double tol = compare_backends<3>(S, 32, Interpolation::across, cpu, cl);
+  check_same_mesh(cpu, cl, tol);
+  const Result<3> both = reconstruct<3>(S, options_for<3>(Backend::opencl, 32, Interpolation::across));
+  CHECK(both.timings.evaluate.device.find(" and cpu") != std::string::npos);   // both kinds of cell were evaluated
 }
 
 // Seed 5: with seeds 1-4 and 6-8 mesh_cell_boundaries currently refuses the femur's sections

@@ -94,9 +94,12 @@ void check_same_shape(const Result<3>& dense, const Result<3>& sparse) {
 // Reconstructs S densely and exactly (the reference), sparsely and exactly, and sparsely with the
 // default far-field tolerance, and checks every property; returns the exact sparse run's share
 // of samples summed.
-double check_sparse_3(const Sections<3>& S, int resolution) {
+double check_sparse_3(const Sections<3>& S, int resolution, Interpolation how = Interpolation::hermite,
+                      Gradient gradient = Gradient::distance) {
   Options o;
   o.resolution = resolution;
+  o.interpolation = how;
+  o.gradient = gradient;
   o.far_field_tolerance = 0.0;
   o.sampling = Sampling::dense;
   const Result<3> dense = reconstruct<3>(S, o);
@@ -149,6 +152,32 @@ TEST_CASE("sparse sampling: a torus cut by parallel and oblique planes") {
   planes.push_back(across);
   // A thin tube: at this resolution most of its box lies within the band, so no share is asserted.
   check_sparse_3(slice_mesh(torus, planes), 64);
+}
+
+// Across parallel planes the field is a cubic between the faces, not a blend: the sampling's
+// slope bound must hold for it too. The torus's stack above without its oblique plane, and the
+// femur cut by 20 parallel planes with the surface gradient.
+TEST_CASE("sparse sampling: interpolation across") {
+  const TriangleMesh torus = test::torus_mesh(1.0, 0.35, 96, 48);
+  std::vector<Section<3>> planes;
+  for (int k = -2; k <= 2; ++k) planes.push_back(test::plane_through(Vec<3>(0, 0, 0.12 * k), Vec<3>::UnitZ()));
+  check_sparse_3(slice_mesh(torus, planes), 64, Interpolation::across);
+
+  const std::string path = std::string(XSR_DATA_DIR) + "/meshes/femur.off";
+  REQUIRE_MESSAGE(std::ifstream(path).good(), path << " is missing (make data unpacks it)");
+  const TriangleMesh femur = read_mesh(path);
+  Box<3> box;
+  for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
+  int axis = 0;
+  box.sizes().maxCoeff(&axis);
+  std::vector<Section<3>> stack;
+  for (int i = 0; i < 20; ++i) {
+    Vec<3> o = box.center();
+    o[axis] = box.min()[axis] + (i + 0.5) * box.sizes()[axis] / 20;
+    stack.push_back(test::plane_through(o, Vec<3>::Unit(axis)));
+  }
+  const double share = check_sparse_3(slice_mesh(femur, stack), 64, Interpolation::across, Gradient::surface);
+  CHECK(share < 0.5);
 }
 
 TEST_CASE("sparse sampling: femur.off cut by 7 random planes") {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "xsr/core/error.h"
+#include "xsr/interpolate/hermite_across.h"
 
 namespace xsr {
 
@@ -58,11 +59,34 @@ void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   EvaluateStats st;
   for (const auto& b : batches) {
     st.points += std::int64_t(b.points.size());
-    st.pairs += std::int64_t(b.points.size()) * cells[b.cell].F.rows();
+    const bool across = options.interpolation == Interpolation::across && !cells[b.cell].across.isZero();
+    st.pairs += std::int64_t(b.points.size()) * (across ? 2 : cells[b.cell].F.rows());   // across reads two simplices
   }
   // The one place where the backend is chosen.
   const Evaluator<D> evaluate = options.backend == Backend::opencl ? &evaluate_opencl<D> : &evaluate_cpu<D>;
-  evaluate(cells, batches, grid, eps, options, st);
+  if (options.interpolation != Interpolation::across) {
+    evaluate(cells, batches, grid, eps, options, st);
+  } else {
+    // Cells between parallel planes go across them, the others to the backend as Hermite
+    // mean-value interpolation; the batches come back in their order.
+    std::vector<CellBatch> part[2];
+    std::vector<char> across(batches.size());
+    for (std::size_t b = 0; b < batches.size(); ++b) {
+      across[b] = !cells[std::size_t(batches[b].cell)].across.isZero();
+      part[int(across[b])].push_back(std::move(batches[b]));
+    }
+    Options mean_value = options;
+    mean_value.interpolation = Interpolation::hermite;
+    EvaluateStats first;
+    // (a build without OpenCL refuses --backend opencl even where every cell goes across)
+    if (!part[0].empty() || (options.backend == Backend::opencl && !built_with_opencl()))
+      evaluate(cells, part[0], grid, eps, mean_value, first);
+    if (!part[1].empty()) evaluate_across<D>(cells, part[1], grid, options, st);
+    if (!part[0].empty()) st.device = part[1].empty() ? first.device : first.device + " and " + st.device;
+    st.threads = std::max(st.threads, first.threads);
+    std::size_t next[2] = {0, 0};
+    for (std::size_t b = 0; b < batches.size(); ++b) batches[b] = std::move(part[int(across[b])][next[int(across[b])]++]);
+  }
   if (stats) {
     stats->points += st.points;
     stats->pairs += st.pairs;

@@ -7,6 +7,7 @@
 #include "xsr/core/geometry_2.h"
 #include "xsr/core/planar.h"
 #include "xsr/interpolate/evaluate_grid.h"
+#include "xsr/interpolate/hermite_across.h"
 #include "xsr/interpolate/sample_grid.h"
 
 #include <boost/geometry/index/rtree.hpp>
@@ -175,6 +176,9 @@ LabelGrid<D> sample_labels(const Partition<D>& P, const CellBoundaries<D>& B, co
       for (auto& g : field.g) g = -g;
     }
     cells[std::size_t(l)] = cell_boundaries_with_field<D>(marked, field);
+    if (o.interpolation == Interpolation::across && assign_stack_directions<D>(P, cells[std::size_t(l)]) == 0 && l == 0)
+      warn("interpolation across: no cell lies between parallel planes only, so every cell keeps the Hermite "
+           "mean-value interpolation");
     sample_grid<D>(P, cells[std::size_t(l)], region, out.fields[std::size_t(l)], eps, o, stats);
   }
 

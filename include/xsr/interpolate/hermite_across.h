@@ -1,0 +1,56 @@
+// Cubic Hermite interpolation across a stack of parallel hyperplanes (docs/method.md).
+//
+// In a cell whose faces on cutting hyperplanes all have the normal d, the line through x along d
+// leaves the cell at p0 = x - t0 d and p1 = x + t1 d. The face data there -- F_k, and the slope
+// m_k = d . g, each blended over the face simplex that holds p_k as Hermite mean-value
+// interpolation blends it on the boundary -- give F(x) as the cubic in t that takes F_0, m_0 at
+// p0 and F_1, m_1 at p1. On a face it is that face's data, as the mean-value interpolant is, so
+// cells of either kind meet continuously; it reproduces affine functions, and a field that is a
+// cubic along d wherever the faces hold it exactly. Only the two faces below and above x count,
+// not every face of the cell: the value between two planes comes from the contours right above
+// and below, and a point costs two lookups instead of a sum over the cell's boundary.
+#pragma once
+#include <vector>
+#include "xsr/interpolate/evaluator.h"
+#include "xsr/partition/partition_domain.h"
+
+namespace xsr {
+
+// Per cell of the partition: the unit normal shared by all of its faces on cutting hyperplanes
+// (parallel within 1e-9 rad), or 0 where two of them are not parallel or there is none.
+template <int D>
+std::vector<Vec<D>> stack_directions(const Partition<D>& partition);
+
+// Sets every cell's `across` from stack_directions (cells[c] is partition cell c); returns how
+// many cells got a direction.
+template <int D>
+int assign_stack_directions(const Partition<D>& partition, std::vector<CellBoundary<D>>& cells);
+
+// A cell's boundary seen along its direction d: the simplices facing -d (sheet 0) and +d
+// (sheet 1), projected onto the hyperplane normal to d and bucketed, so that the simplex below
+// or above a point is found in a few tests. Simplices parallel to d (the domain's sides along
+// the stack) are in neither sheet.
+template <int D>
+struct AcrossTables {
+  Eigen::Matrix<double, D - 1, D> basis;          // rows: orthonormal, normal to d
+  Eigen::Matrix<double, D - 1, 1> lo;             // the buckets' corner, in basis coordinates
+  Eigen::Matrix<int, D - 1, 1> count;             // buckets per axis
+  double size = 1.0;                              // a bucket's side
+  std::vector<Eigen::Matrix<double, D - 1, 1>> projected;  // #V vertices in basis coordinates
+  std::vector<int> start[2], simplices[2];        // per sheet: bucket b holds simplices[start[b] .. start[b+1])
+};
+
+template <int D>
+AcrossTables<D> across_tables(const CellBoundary<D>& cell);
+
+// F(x) for x in the cell; cell.across must be non-zero.
+template <int D>
+double hermite_across(const CellBoundary<D>& cell, const AcrossTables<D>& tables, const Vec<D>& x);
+
+// The evaluator for batches of cells with a direction: the CPU, Options::threads threads, whatever
+// Options::backend says (a point reads two simplices, so there is nothing to off-load).
+template <int D>
+void evaluate_across(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches, const Grid<D>& grid,
+                     const Options& options, EvaluateStats& stats);
+
+}  // namespace xsr
