@@ -1,24 +1,32 @@
 // The CPU evaluator: slices of at most 256 points of one cell, the costliest cells first, on
-// Options::threads threads; in 3D through each cell's tables (cell_tables_3.h), four points at a time.
+// Options::threads threads; in 3D through each cell's tables (cell_tables_3.h), four points at a
+// time. With Interpolation::across, a cell with a stack direction goes across (hermite_across.h).
 #include <algorithm>
 #include <atomic>
 #include <mutex>
 
 #include "xsr/interpolate/cell_tables_3.h"
 #include "xsr/interpolate/evaluate_grid.h"
+#include "xsr/interpolate/hermite_across.h"
 
 namespace xsr {
 
 template <int D>
 void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches, const Grid<D>& grid,
                   double eps, const Options& options, EvaluateStats& stats) {
+  const auto across = [&](int cell) {
+    return options.interpolation == Interpolation::across && !cells[std::size_t(cell)].across.isZero();
+  };
+  // (point, boundary simplex) pairs per point: going across reads two simplices
+  const auto cost = [&](int cell) { return across(cell) ? 2 : int(cells[std::size_t(cell)].F.rows()); };
+  const Interpolation mean_value = options.interpolation == Interpolation::linear ? Interpolation::linear
+                                                                                  : Interpolation::hermite;
   struct Task { int batch; std::int64_t begin, end; };
   std::vector<Task> tasks;
   std::vector<int> order(batches.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return batches[a].points.size() * cells[batches[a].cell].F.rows() >
-           batches[b].points.size() * cells[batches[b].cell].F.rows();
+    return batches[a].points.size() * cost(batches[a].cell) > batches[b].points.size() * cost(batches[b].cell);
   });
   for (int b : order) {
     batches[b].values.resize(batches[b].points.size());
@@ -27,12 +35,16 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBat
   }
 
   std::vector<CellTables3> tables;
-  if constexpr (D == 3) {
+  std::vector<AcrossTables<D>> across_tables_of(cells.size());
+  {
     std::vector<char> used(cells.size());
-    for (const auto& b : batches) used[std::size_t(b.cell)] = !b.points.empty();
-    tables.resize(cells.size());
-    for (std::size_t c = 0; c < cells.size(); ++c)
-      if (used[c]) tables[c] = cell_tables_3(cells[c]);
+    for (const auto& b : batches) used[std::size_t(b.cell)] = used[std::size_t(b.cell)] || !b.points.empty();
+    if constexpr (D == 3) tables.resize(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (!used[c]) continue;
+      if (across(int(c))) across_tables_of[c] = across_tables<D>(cells[c]);
+      else if constexpr (D == 3) tables[c] = cell_tables_3(cells[c]);
+    }
   }
 
   const int threads = thread_count(options.threads);
@@ -43,7 +55,11 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBat
     const Task& task = tasks[t];
     CellBatch& batch = batches[task.batch];
     const CellBoundary<D>& cell = cells[batch.cell];
-    if constexpr (D == 3) {
+    if (across(batch.cell)) {
+      const AcrossTables<D>& t = across_tables_of[std::size_t(batch.cell)];
+      for (std::int64_t i = task.begin; i < task.end; ++i)
+        batch.values[i] = hermite_across<D>(cell, t, grid.point(batch.points[i]));
+    } else if constexpr (D == 3) {
       thread_local Scratch3 scratch;
       scratch.tables = nullptr;   // the tables of an earlier call may share this address
       // Four points at a time (the last ones repeated to fill the four).
@@ -51,18 +67,18 @@ void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBat
         Vec<3> x[4];
         double out[4];
         for (int l = 0; l < 4; ++l) x[l] = grid.point(batch.points[std::min(i + l, task.end - 1)]);
-        hermite_mvc_3x4(cell, tables[std::size_t(batch.cell)], x, options.interpolation, eps,
+        hermite_mvc_3x4(cell, tables[std::size_t(batch.cell)], x, mean_value, eps,
                         options.far_field_tolerance, scratch, out);
         for (int l = 0; l < 4 && i + l < task.end; ++l) batch.values[i + l] = out[l];
       }
     } else {
       thread_local Eigen::VectorXd lambda;
       for (std::int64_t i = task.begin; i < task.end; ++i)
-        batch.values[i] = hermite_mvc<D>(cell, grid.point(batch.points[i]), options.interpolation, eps, lambda,
+        batch.values[i] = hermite_mvc<D>(cell, grid.point(batch.points[i]), mean_value, eps, lambda,
                                          options.far_field_tolerance);
     }
     if (options.progress) {
-      const std::int64_t d = done_pairs += (task.end - task.begin) * cell.F.rows();
+      const std::int64_t d = done_pairs += (task.end - task.begin) * cost(batch.cell);
       const int percent = int(100.0 * double(d) / double(std::max<std::int64_t>(1, stats.pairs)));
       std::lock_guard<std::mutex> lock(report);
       if (percent > last_percent) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "xsr/core/error.h"
-#include "xsr/interpolate/hermite_across.h"
 
 namespace xsr {
 
@@ -64,11 +63,11 @@ void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   }
   // The one place where the backend is chosen.
   const Evaluator<D> evaluate = options.backend == Backend::opencl ? &evaluate_opencl<D> : &evaluate_cpu<D>;
-  if (options.interpolation != Interpolation::across) {
+  if (options.interpolation != Interpolation::across || options.backend == Backend::cpu) {
     evaluate(cells, batches, grid, eps, options, st);
   } else {
-    // Cells between parallel planes go across them, the others to the backend as Hermite
-    // mean-value interpolation; the batches come back in their order.
+    // Cells between parallel planes go across them on the CPU, the others to the backend as
+    // Hermite mean-value interpolation; the batches come back in their order.
     std::vector<CellBatch> part[2];
     std::vector<char> across(batches.size());
     for (std::size_t b = 0; b < batches.size(); ++b) {
@@ -79,9 +78,8 @@ void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
     mean_value.interpolation = Interpolation::hermite;
     EvaluateStats first;
     // (a build without OpenCL refuses --backend opencl even where every cell goes across)
-    if (!part[0].empty() || (options.backend == Backend::opencl && !built_with_opencl()))
-      evaluate(cells, part[0], grid, eps, mean_value, first);
-    if (!part[1].empty()) evaluate_across<D>(cells, part[1], grid, options, st);
+    if (!part[0].empty() || !built_with_opencl()) evaluate(cells, part[0], grid, eps, mean_value, first);
+    if (!part[1].empty()) evaluate_cpu<D>(cells, part[1], grid, eps, options, st);
     if (!part[0].empty()) st.device = part[1].empty() ? first.device : first.device + " and " + st.device;
     st.threads = std::max(st.threads, first.threads);
     std::size_t next[2] = {0, 0};

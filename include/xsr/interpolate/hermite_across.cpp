@@ -1,12 +1,9 @@
 #include "xsr/interpolate/hermite_across.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
-#include <mutex>
 
-#include "xsr/interpolate/evaluate_grid.h"
 
 namespace xsr {
 namespace {
@@ -207,53 +204,6 @@ double hermite_across(const CellBoundary<D>& c, const AcrossTables<D>& t, const 
   return (2 * s3 - 3 * s2 + 1) * F0 + (3 * s2 - 2 * s3) * F1 + H * ((s3 - 2 * s2 + s) * m0 + (s3 - s2) * m1);
 }
 
-template <int D>
-void evaluate_across(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches, const Grid<D>& grid,
-                     const Options& options, EvaluateStats& stats) {
-  const int threads = thread_count(options.threads);
-  std::vector<AcrossTables<D>> tables(cells.size());
-  std::vector<int> used;
-  for (const auto& b : batches)
-    if (!b.points.empty()) used.push_back(b.cell);
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  parallel_for(std::int64_t(used.size()), threads, [&](std::int64_t i) {
-    tables[std::size_t(used[std::size_t(i)])] = across_tables<D>(cells[std::size_t(used[std::size_t(i)])]);
-  });
-
-  struct Task { int batch; std::int64_t begin, end; };
-  std::vector<Task> tasks;
-  std::int64_t total = 0;
-  for (std::size_t b = 0; b < batches.size(); ++b) {
-    batches[b].values.resize(batches[b].points.size());
-    total += std::int64_t(batches[b].points.size());
-    for (std::int64_t s = 0; s < std::int64_t(batches[b].points.size()); s += 256)
-      tasks.push_back({int(b), s, std::min<std::int64_t>(s + 256, batches[b].points.size())});
-  }
-  std::atomic<std::int64_t> done{0};
-  std::mutex report;
-  int last_percent = -1;
-  parallel_for(std::int64_t(tasks.size()), threads, [&](std::int64_t k) {
-    const Task& task = tasks[std::size_t(k)];
-    CellBatch& batch = batches[std::size_t(task.batch)];
-    const CellBoundary<D>& cell = cells[std::size_t(batch.cell)];
-    const AcrossTables<D>& t = tables[std::size_t(batch.cell)];
-    for (std::int64_t i = task.begin; i < task.end; ++i)
-      batch.values[std::size_t(i)] = hermite_across<D>(cell, t, grid.point(batch.points[std::size_t(i)]));
-    if (options.progress) {
-      const std::int64_t n = done += task.end - task.begin;
-      const int percent = int(100.0 * double(n) / double(std::max<std::int64_t>(1, total)));
-      std::lock_guard<std::mutex> lock(report);
-      if (percent > last_percent) {
-        last_percent = percent;
-        options.progress("interpolation", percent / 100.0);
-      }
-    }
-  });
-  stats.threads = threads;
-  stats.device = "cpu (" + std::to_string(threads) + " threads)";
-}
-
 template std::vector<Vec<2>> stack_directions<2>(const Partition<2>&);
 template std::vector<Vec<3>> stack_directions<3>(const Partition<3>&);
 template int assign_stack_directions<2>(const Partition<2>&, std::vector<CellBoundary<2>>&);
@@ -262,9 +212,5 @@ template AcrossTables<2> across_tables<2>(const CellBoundary<2>&);
 template AcrossTables<3> across_tables<3>(const CellBoundary<3>&);
 template double hermite_across<2>(const CellBoundary<2>&, const AcrossTables<2>&, const Vec<2>&);
 template double hermite_across<3>(const CellBoundary<3>&, const AcrossTables<3>&, const Vec<3>&);
-template void evaluate_across<2>(const std::vector<CellBoundary<2>>&, std::vector<CellBatch>&, const Grid<2>&,
-                                 const Options&, EvaluateStats&);
-template void evaluate_across<3>(const std::vector<CellBoundary<3>>&, std::vector<CellBatch>&, const Grid<3>&,
-                                 const Options&, EvaluateStats&);
 
 }  // namespace xsr

@@ -11,7 +11,7 @@
 // and below, and a point costs two lookups instead of a sum over the cell's boundary.
 #pragma once
 #include <vector>
-#include "xsr/interpolate/evaluator.h"
+#include "xsr/interpolate/hermite_mvc.h"
 #include "xsr/partition/partition_domain.h"
 
 namespace xsr {
@@ -46,11 +46,5 @@ AcrossTables<D> across_tables(const CellBoundary<D>& cell);
 // F(x) for x in the cell; cell.across must be non-zero.
 template <int D>
 double hermite_across(const CellBoundary<D>& cell, const AcrossTables<D>& tables, const Vec<D>& x);
-
-// The evaluator for batches of cells with a direction: the CPU, Options::threads threads, whatever
-// Options::backend says (a point reads two simplices, so there is nothing to off-load).
-template <int D>
-void evaluate_across(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches, const Grid<D>& grid,
-                     const Options& options, EvaluateStats& stats);
 
 }  // namespace xsr
