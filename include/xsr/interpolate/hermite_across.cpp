@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace xsr {
 namespace {
 
@@ -38,8 +37,8 @@ template <int D>
 int bucket_of(const AcrossTables<D>& t, const Projected<D>& q) {
   int index = 0, stride = 1;
   for (int a = 0; a < D - 1; ++a) {
-    const int k = std::clamp(int(std::floor((q[a] - t.lo[a]) / t.size)), 0, t.count[a] - 1);
-    index += k * stride;
+    const double k = std::floor((q[a] - t.lo[a]) / t.size);   // clamped (NaN to 0) before it is an int
+    index += int(k >= 0.0 ? std::min(k, double(t.count[a] - 1)) : 0.0) * stride;
     stride *= t.count[a];
   }
   return index;
@@ -161,7 +160,7 @@ AcrossTables<D> across_tables(const CellBoundary<D>& c) {
   if (!(t.size > 0.0)) t.size = extent.maxCoeff();
   int buckets = 1;
   for (int a = 0; a < D - 1; ++a) {
-    t.count[a] = std::clamp(int(std::ceil(extent[a] / t.size)), 1, 1024);
+    t.count[a] = int(std::clamp(std::ceil(extent[a] / t.size), 1.0, 1024.0));   // clamped before it is an int
     buckets *= t.count[a];
   }
   t.lo = lo;
