@@ -1,14 +1,16 @@
 // xsr_bench: how fast the field is sampled, and how that scales (docs/performance.md).
 //
 //   xsr_bench [--data=DIR] [--resolutions=64,128,250,512] [--dense-pairs=N] [--threads=N]
-//             [--backends=cpu,opencl] [--inputs=femur,elephant,hand] [--far-field-tolerance=T]
+//             [--backends=cpu,opencl] [--inputs=femur,elephant,hand,femur-stack] [--far-field-tolerance=T]
 //             [--seed=S] [--throughput]
 //
 // One Markdown table, one row per input, resolution and mode, every figure from this run:
 //   dense        every sample, every triangle exact (the reference);
 //   sparse       samples near the surface only (Options::sampling), every triangle exact;
 //   sparse+far   sparse, with the far-field rules (Options::far_field_tolerance: the default,
-//                or --far-field-tolerance).
+//                or --far-field-tolerance);
+//   sparse+across  on a stack of parallel planes only: sparse, Options::interpolation across
+//                (another interpolant, so no error against dense is given).
 // Columns: samples summed, (sample, simplex) pairs, interpolation seconds (wall), processor
 // seconds of the whole call (every thread; steadier than wall time on a shared machine), grid
 // storage (MiB), the ratios of the dense run's times to this row's (wall, processor), and the
@@ -20,7 +22,8 @@
 // measured on the same input at the highest resolution run, and marked "est.".
 // The OpenCL program is built before the first row (once per process, not a cost per grid).
 // Inputs (Debian's libcgal-demo meshes, make data): femur.off cut by 7 random planes,
-// elephant.off by 20 random planes, hand.off by 60 planes spread along its length.
+// elephant.off by 20 random planes, hand.off by 60 planes spread along its length, femur.off by
+// 20 parallel planes across its length (femur-stack).
 // --throughput runs the Google Benchmark interpolation throughput instead (pairs per second of
 // both backends on the femur at resolution 32).
 #include <benchmark/benchmark.h>
@@ -57,16 +60,31 @@ double far_tolerance = Options().far_field_tolerance;   // --far-field-tolerance
 struct Input {
   std::string name;
   Sections<3> sections;
+  bool stack = false;   // parallel planes: also the sparse+across row
 };
 
-Input cut(const std::string& dir, const std::string& mesh, int planes, bool spread) {
+enum class Planes { random, spread, parallel };
+
+// The mesh cut by k planes: random, spread over its box, or parallel across its longest axis.
+Input cut(const std::string& dir, const std::string& mesh, int k, Planes kind) {
   const TriangleMesh m = read_mesh(dir + "/meshes/" + mesh);
   Box<3> box;
   for (int i = 0; i < m.V.rows(); ++i) box.extend(m.V.row(i).transpose());
-  Input in;
-  in.name = mesh + ", " + std::to_string(planes) + (spread ? " spread" : " random") + " planes";
-  in.sections = slice_mesh(m, spread ? spread_planes<3>(box, planes, seed) : random_planes<3>(box, planes, seed));
-  return in;
+  std::vector<Section<3>> planes;
+  if (kind == Planes::parallel) {
+    int axis = 0;
+    box.sizes().maxCoeff(&axis);
+    planes.resize(std::size_t(k));
+    for (int i = 0; i < k; ++i) {
+      planes[std::size_t(i)].normal = Vec<3>::Unit(axis);
+      planes[std::size_t(i)].origin = box.center();
+      planes[std::size_t(i)].origin[axis] = box.min()[axis] + (i + 0.5) * box.sizes()[axis] / k;
+    }
+  } else {
+    planes = kind == Planes::spread ? spread_planes<3>(box, k, seed) : random_planes<3>(box, k, seed);
+  }
+  const char* what[] = {" random", " spread", " parallel"};
+  return {mesh + ", " + std::to_string(k) + what[int(kind)] + " planes", slice_mesh(m, planes), kind == Planes::parallel};
 }
 
 // The pairs dense sampling would sum (every sample against its cell's boundary, counted only)
@@ -112,8 +130,10 @@ struct Row {
   std::string why;
 };
 
-Result<3> run(const Sections<3>& S, int resolution, Sampling sampling, double far, Backend backend, Row& row) {
+Result<3> run(const Sections<3>& S, int resolution, Sampling sampling, double far, Backend backend, Row& row,
+              Interpolation how = Interpolation::hermite) {
   Options o;
+  o.interpolation = how;
   o.resolution = resolution;
   o.sampling = sampling;
   o.far_field_tolerance = far;
@@ -157,9 +177,10 @@ int table(const std::string& dir, const std::vector<int>& resolutions, double de
   std::vector<Input> inputs;
   const auto wanted = [&](const char* name) { return ("," + names + ",").find(std::string(",") + name + ",") != std::string::npos; };
   try {
-    if (wanted("femur")) inputs.push_back(cut(dir, "femur.off", 7, false));
-    if (wanted("elephant")) inputs.push_back(cut(dir, "elephant.off", 20, false));
-    if (wanted("hand")) inputs.push_back(cut(dir, "hand.off", 60, true));
+    if (wanted("femur")) inputs.push_back(cut(dir, "femur.off", 7, Planes::random));
+    if (wanted("elephant")) inputs.push_back(cut(dir, "elephant.off", 20, Planes::random));
+    if (wanted("hand")) inputs.push_back(cut(dir, "hand.off", 60, Planes::spread));
+    if (wanted("femur-stack")) inputs.push_back(cut(dir, "femur.off", 20, Planes::parallel));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "xsr_bench: %s (run make data)\n", e.what());
     return 2;
@@ -229,6 +250,11 @@ int table(const std::string& dir, const std::vector<int>& resolutions, double de
         print(in, res, sparse, dense);
       }
       for (const Row& f : fast_rows) print(in, res, f, dense);
+      if (in.stack) {
+        Row across{"sparse+across", "cpu"};
+        run(in.sections, res, Sampling::sparse, far_tolerance, Backend::cpu, across, Interpolation::across);
+        print(in, res, across, dense);
+      }
     }
   }
   rusage u{};
@@ -308,7 +334,7 @@ int main(int argc, char** argv) {
   std::vector<Backend> backends = {Backend::cpu, Backend::opencl};
   double dense_limit = 2.5e9;
   bool throughput = false;
-  std::string inputs = "femur,elephant,hand";
+  std::string inputs = "femur,elephant,hand,femur-stack";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     try {
@@ -334,7 +360,7 @@ int main(int argc, char** argv) {
 
   std::unique_ptr<Throughput> in;
   try {
-    in = load(cut(dir, "femur.off", 7, false).sections, 32);
+    in = load(cut(dir, "femur.off", 7, Planes::random).sections, 32);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "xsr_bench: %s\n", e.what());
     return 2;
