@@ -239,9 +239,7 @@ Sampled<D> sample_stage(const Sections<D>& input, const Options& o, Result<D>& R
   auto t = std::chrono::steady_clock::now();
   s.field = boundary_field<D>(s.st.P, s.st.B, s.st.S, o, warn);
   s.cells = cell_boundaries_with_field<D>(s.st.B, s.field);
-  if (o.interpolation == Interpolation::across && assign_stack_directions<D>(s.st.P, s.cells) == 0)
-    warn("interpolation across: no cell lies between parallel planes only, so every cell keeps the Hermite "
-         "mean-value interpolation");
+  if (o.interpolation == Interpolation::across) assign_stack_directions<D>(s.st.P, s.cells, warn);
   R.timings.field = seconds_since(t);
 
   t = std::chrono::steady_clock::now();

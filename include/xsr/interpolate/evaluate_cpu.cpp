@@ -14,11 +14,8 @@ namespace xsr {
 template <int D>
 void evaluate_cpu(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches, const Grid<D>& grid,
                   double eps, const Options& options, EvaluateStats& stats) {
-  const auto across = [&](int cell) {
-    return options.interpolation == Interpolation::across && !cells[std::size_t(cell)].across.isZero();
-  };
-  // (point, boundary simplex) pairs per point: going across reads two simplices
-  const auto cost = [&](int cell) { return across(cell) ? 2 : int(cells[std::size_t(cell)].F.rows()); };
+  const auto across = [&](int cell) { return goes_across<D>(cells[std::size_t(cell)], options.interpolation); };
+  const auto cost = [&](int cell) { return simplices_read<D>(cells[std::size_t(cell)], options.interpolation); };
   const Interpolation mean_value = options.interpolation == Interpolation::linear ? Interpolation::linear
                                                                                   : Interpolation::hermite;
   struct Task { int batch; std::int64_t begin, end; };

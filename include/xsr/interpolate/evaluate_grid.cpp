@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "xsr/core/error.h"
+#include "xsr/interpolate/hermite_across.h"
 
 namespace xsr {
 
@@ -58,8 +59,7 @@ void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   EvaluateStats st;
   for (const auto& b : batches) {
     st.points += std::int64_t(b.points.size());
-    const bool across = options.interpolation == Interpolation::across && !cells[b.cell].across.isZero();
-    st.pairs += std::int64_t(b.points.size()) * (across ? 2 : cells[b.cell].F.rows());   // across reads two simplices
+    st.pairs += std::int64_t(b.points.size()) * simplices_read<D>(cells[b.cell], options.interpolation);
   }
   // The one place where the backend is chosen.
   const Evaluator<D> evaluate = options.backend == Backend::opencl ? &evaluate_opencl<D> : &evaluate_cpu<D>;
@@ -71,7 +71,7 @@ void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
     std::vector<CellBatch> part[2];
     std::vector<char> across(batches.size());
     for (std::size_t b = 0; b < batches.size(); ++b) {
-      across[b] = !cells[std::size_t(batches[b].cell)].across.isZero();
+      across[b] = goes_across<D>(cells[std::size_t(batches[b].cell)], options.interpolation);
       part[int(across[b])].push_back(std::move(batches[b]));
     }
     Options mean_value = options;

@@ -103,14 +103,16 @@ std::vector<Vec<D>> stack_directions(const Partition<D>& P) {
 }
 
 template <int D>
-int assign_stack_directions(const Partition<D>& P, std::vector<CellBoundary<D>>& cells) {
+void assign_stack_directions(const Partition<D>& P, std::vector<CellBoundary<D>>& cells, const WarningCallback& warn) {
   const std::vector<Vec<D>> d = stack_directions<D>(P);
-  int n = 0;
+  bool any = false;
   for (std::size_t c = 0; c < cells.size() && c < d.size(); ++c) {
     cells[c].across = d[c];
-    n += !d[c].isZero();
+    any = any || !d[c].isZero();
   }
-  return n;
+  if (!any && warn)
+    warn("interpolation across: no cell lies between parallel planes only, so every cell keeps the Hermite "
+         "mean-value interpolation");
 }
 
 template <int D>
@@ -205,8 +207,8 @@ double hermite_across(const CellBoundary<D>& c, const AcrossTables<D>& t, const 
 
 template std::vector<Vec<2>> stack_directions<2>(const Partition<2>&);
 template std::vector<Vec<3>> stack_directions<3>(const Partition<3>&);
-template int assign_stack_directions<2>(const Partition<2>&, std::vector<CellBoundary<2>>&);
-template int assign_stack_directions<3>(const Partition<3>&, std::vector<CellBoundary<3>>&);
+template void assign_stack_directions<2>(const Partition<2>&, std::vector<CellBoundary<2>>&, const WarningCallback&);
+template void assign_stack_directions<3>(const Partition<3>&, std::vector<CellBoundary<3>>&, const WarningCallback&);
 template AcrossTables<2> across_tables<2>(const CellBoundary<2>&);
 template AcrossTables<3> across_tables<3>(const CellBoundary<3>&);
 template double hermite_across<2>(const CellBoundary<2>&, const AcrossTables<2>&, const Vec<2>&);

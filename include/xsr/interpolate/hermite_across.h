@@ -10,6 +10,7 @@
 // not every face of the cell: the value between two planes comes from the contours right above
 // and below, and a point costs two lookups instead of a sum over the cell's boundary.
 #pragma once
+#include <cstdint>
 #include <vector>
 #include "xsr/interpolate/hermite_mvc.h"
 #include "xsr/partition/partition_domain.h"
@@ -21,10 +22,22 @@ namespace xsr {
 template <int D>
 std::vector<Vec<D>> stack_directions(const Partition<D>& partition);
 
-// Sets every cell's `across` from stack_directions (cells[c] is partition cell c); returns how
-// many cells got a direction.
+// Sets every cell's `across` from stack_directions (cells[c] is partition cell c); warns when no
+// cell got a direction, so that Interpolation::across changes nothing.
 template <int D>
-int assign_stack_directions(const Partition<D>& partition, std::vector<CellBoundary<D>>& cells);
+void assign_stack_directions(const Partition<D>& partition, std::vector<CellBoundary<D>>& cells,
+                             const WarningCallback& warn);
+
+// Whether a cell's points go across (Interpolation::across and a stack direction), and how many
+// boundary simplices each of them reads: two across, all of them otherwise.
+template <int D>
+bool goes_across(const CellBoundary<D>& cell, Interpolation how) {
+  return how == Interpolation::across && !cell.across.isZero();
+}
+template <int D>
+std::int64_t simplices_read(const CellBoundary<D>& cell, Interpolation how) {
+  return goes_across<D>(cell, how) ? 2 : std::int64_t(cell.F.rows());
+}
 
 // A cell's boundary seen along its direction d: the simplices facing -d (sheet 0) and +d
 // (sheet 1), projected onto the hyperplane normal to d and bucketed, so that the simplex below

@@ -176,9 +176,8 @@ LabelGrid<D> sample_labels(const Partition<D>& P, const CellBoundaries<D>& B, co
       for (auto& g : field.g) g = -g;
     }
     cells[std::size_t(l)] = cell_boundaries_with_field<D>(marked, field);
-    if (o.interpolation == Interpolation::across && assign_stack_directions<D>(P, cells[std::size_t(l)]) == 0 && l == 0)
-      warn("interpolation across: no cell lies between parallel planes only, so every cell keeps the Hermite "
-           "mean-value interpolation");
+    if (o.interpolation == Interpolation::across)   // one partition: say it once
+      assign_stack_directions<D>(P, cells[std::size_t(l)], l == 0 ? warn : WarningCallback());
     sample_grid<D>(P, cells[std::size_t(l)], region, out.fields[std::size_t(l)], eps, o, stats);
   }
 
