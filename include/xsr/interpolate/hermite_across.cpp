@@ -44,12 +44,12 @@ int bucket_of(const AcrossTables<D>& t, const Projected<D>& q) {
   return index;
 }
 
-// The face data where the line through x along d meets sheet k: the value F, the slope d . g
-// and the signed distance t along d from x.
+// The face data where the line through x along d meets sheet k (q: x projected): the value F,
+// the slope d . g and the signed distance t along d from x.
 template <int D>
-bool face_data(const CellBoundary<D>& c, const AcrossTables<D>& t, int k, const Vec<D>& x, const Vec<D>& d,
+bool face_data(const CellBoundary<D>& c, const AcrossTables<D>& t, int k, const Vec<D>& x, const Projected<D>& q,
                double& F, double& slope, double& along) {
-  const Projected<D> q = t.basis * x;
+  const Vec<D>& d = t.d;
   const int b = bucket_of<D>(t, q);
   int best = -1;
   double best_min = -std::numeric_limits<double>::infinity();
@@ -118,7 +118,8 @@ void assign_stack_directions(const Partition<D>& P, std::vector<CellBoundary<D>>
 template <int D>
 AcrossTables<D> across_tables(const CellBoundary<D>& c) {
   AcrossTables<D> t;
-  const Vec<D> d = c.across.normalized();
+  t.d = c.across.normalized();
+  const Vec<D>& d = t.d;
   if constexpr (D == 2) {
     t.basis << -d[1], d[0];
   } else {
@@ -196,9 +197,9 @@ AcrossTables<D> across_tables(const CellBoundary<D>& c) {
 
 template <int D>
 double hermite_across(const CellBoundary<D>& c, const AcrossTables<D>& t, const Vec<D>& x) {
-  const Vec<D> d = c.across.normalized();
+  const Projected<D> q = t.basis * x;
   double F0, m0, a0, F1, m1, a1;
-  if (!face_data<D>(c, t, 0, x, d, F0, m0, a0) || !face_data<D>(c, t, 1, x, d, F1, m1, a1)) return std::nan("");
+  if (!face_data<D>(c, t, 0, x, q, F0, m0, a0) || !face_data<D>(c, t, 1, x, q, F1, m1, a1)) return std::nan("");
   const double t0 = std::max(0.0, -a0), H = t0 + std::max(0.0, a1);
   if (!(H > 0.0)) return F0;
   const double s = t0 / H, s2 = s * s, s3 = s2 * s;

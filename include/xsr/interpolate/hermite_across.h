@@ -45,6 +45,7 @@ std::int64_t simplices_read(const CellBoundary<D>& cell, Interpolation how) {
 // the stack) are in neither sheet.
 template <int D>
 struct AcrossTables {
+  Vec<D> d;                                       // the cell's direction, unit length
   Eigen::Matrix<double, D - 1, D> basis;          // rows: orthonormal, normal to d
   Eigen::Matrix<double, D - 1, 1> lo;             // the buckets' corner, in basis coordinates
   Eigen::Matrix<int, D - 1, 1> count;             // buckets per axis
