@@ -124,6 +124,7 @@ if(XSR_BUILD_EXAMPLES)
     target_link_libraries(${name} PRIVATE xsr)
     add_dependencies(experiments_programs ${name})
   endforeach()
+  target_link_libraries(gradients_3d PRIVATE CGAL::CGAL)   # its Poisson comparison
 endif()
 
 if(XSR_BUILD_PYTHON)

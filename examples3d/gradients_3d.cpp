@@ -2,11 +2,21 @@
 // the interpolation inside the cells (Options::interpolation hermite, across), on meshes of
 // Debian's libcgal-demo cut by stacks of parallel planes across their longest axis (10 and 20
 // planes) and by planes spread over them (12): volume and area ratios, Hausdorff distance and
-// the mean normal angle against the original (docs/metrics.md).
+// the mean normal angle against the original (docs/metrics.md). Beside them, CGAL's Poisson
+// surface reconstruction from the same data: the contour points with the normals that
+// Gradient::surface gives them.
 //
 //   gradients_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]
 //
-// Writes OUT_DIR/<mesh>_<cut>_<gradient>[_across].off and OUT_DIR/gradients_3d.md.
+// Writes OUT_DIR/<mesh>_<cut>_<gradient>[_across].off, OUT_DIR/<mesh>_<cut>_poisson.off and
+// OUT_DIR/gradients_3d.md.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/compute_average_spacing.h>
+#include <CGAL/poisson_surface_reconstruction.h>
+#include <CGAL/property_map.h>
+
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -16,7 +26,10 @@
 
 #include "xsr/eval/metrics.h"
 #include "xsr/eval/slice.h"
+#include "xsr/field/boundary_field.h"
 #include "xsr/io/mesh_io.h"
+#include "xsr/partition/cell_boundaries.h"
+#include "xsr/partition/partition_domain.h"
 #include "xsr/reconstruct.h"
 
 using namespace xsr;
@@ -33,6 +46,45 @@ std::vector<Section<3>> parallel_stack(const Box<3>& box, int k) {
     planes[i].origin[axis] = box.min()[axis] + (i + 0.5) * box.sizes()[axis] / k;
   }
   return planes;
+}
+
+// CGAL's Poisson reconstruction of the points where the face meshes meet the contours, with the
+// outward normals Gradient::surface gives them there (the stages of reconstruct up to the
+// boundary field). Empty if Poisson fails.
+TriangleMesh poisson_from_contours(const Sections<3>& S, Options o) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using PointNormal = std::pair<K::Point_3, K::Vector_3>;
+  o.gradient = Gradient::surface;
+  o.warning = [](const std::string&) {};
+  std::vector<Hyperplane<3>> cuts;
+  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
+  const Partition<3> P = partition_domain<3>(default_domain(S, o.domain_scale), cuts, o);
+  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o, o.warning);
+  const BoundaryField<3> F = boundary_field<3>(P, B, S, o, o.warning);
+  std::vector<PointNormal> points;
+  for (std::size_t v = 0; v < B.vertices.size(); ++v)
+    if (B.on_contour[v]) {
+      const Vec<3>& x = B.vertices[v];
+      const Vec<3> n = -F.g[v].normalized();   // the field's gradient points inwards
+      points.push_back({K::Point_3(x[0], x[1], x[2]), K::Vector_3(n[0], n[1], n[2])});
+    }
+  const CGAL::First_of_pair_property_map<PointNormal> point;
+  const CGAL::Second_of_pair_property_map<PointNormal> normal;
+  const double spacing = CGAL::compute_average_spacing<CGAL::Sequential_tag>(points, 6, CGAL::parameters::point_map(point));
+  CGAL::Surface_mesh<K::Point_3> sm;
+  TriangleMesh m;
+  if (!CGAL::poisson_surface_reconstruction_delaunay(points.begin(), points.end(), point, normal, sm, spacing))
+    return m;
+  m.V.resize(Eigen::Index(sm.number_of_vertices()), 3);
+  m.F.resize(Eigen::Index(sm.number_of_faces()), 3);
+  for (auto v : sm.vertices()) m.V.row(v.idx()) << sm.point(v).x(), sm.point(v).y(), sm.point(v).z();
+  int f = 0;
+  for (auto face : sm.faces()) {
+    int j = 0;
+    for (auto h : CGAL::halfedges_around_face(sm.halfedge(face), sm)) m.F(f, j++) = int(sm.target(h).idx());
+    ++f;
+  }
+  return m;
 }
 }  // namespace
 
@@ -66,6 +118,12 @@ int main(int argc, char** argv) {
       "`distance` with `across`, `surface` with `across`:\n\n"
       "| mesh | cut | normal angle (°) | surface | distance, across | surface, across | d̂_H | surface | distance, across "
       "| surface, across |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string poisson_rows =
+      "\nCGAL's Poisson surface reconstruction (`poisson_surface_reconstruction_delaunay`, the average spacing of 6 "
+      "neighbours) of the same contour points with the normals `surface` gives them; d̂_H and the normal angle "
+      "against `distance` with `hermite` as above; seconds for the face data and Poisson (Poisson's Delaunay refinement is not "
+      "deterministic: a few per cent from run to run):\n\n"
+      "| mesh | cut | V̂ | Â | d̂_H | normal angle (°) | seconds |\n|---|---|---:|---:|---:|---:|---:|\n";
   for (const std::string& name : meshes) {
     const TriangleMesh original = read_mesh(dir + "/" + name + ".off");
     Box<3> box;
@@ -107,8 +165,22 @@ int main(int argc, char** argv) {
                     change(e[1].normal_angle, e[4].normal_angle), e[1].hausdorff, change(e[1].hausdorff, e[2].hausdorff),
                     change(e[1].hausdorff, e[3].hausdorff), change(e[1].hausdorff, e[4].hausdorff));
       summary += row;
+
+      const auto t0 = std::chrono::steady_clock::now();
+      const TriangleMesh poisson = poisson_from_contours(S, Options{});
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (poisson.F.rows() == 0) {
+        poisson_rows += "| " + name + " | " + cut + " | failed | | | | |\n";
+        continue;
+      }
+      write_mesh(out + "/" + name + "_" + cut + "_poisson.off", poisson);
+      const Metrics3 p = metrics_3(original, poisson);
+      std::snprintf(row, sizeof row, "| %s | %s | %.4f | %.4f | %.4f (%+.0f %%) | %.1f (%+.0f %%) | %.1f |\n", name.c_str(),
+                    cut.c_str(), p.volume_ratio, p.area_ratio, p.hausdorff, change(e[1].hausdorff, p.hausdorff),
+                    p.normal_angle, change(e[1].normal_angle, p.normal_angle), seconds);
+      poisson_rows += row;
     }
   }
-  table << summary;
+  table << summary << poisson_rows;
   return 0;
 }
