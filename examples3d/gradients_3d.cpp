@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
       summary += row;
 
       const auto t0 = std::chrono::steady_clock::now();
-      const TriangleMesh poisson = poisson_from_contours(S, Options{});
+      const TriangleMesh poisson = poisson_from_contours(S, Options{});   // face data: no resolution
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (poisson.F.rows() == 0) {
         poisson_rows += "| " + name + " | " + cut + " | failed | | | | |\n";
