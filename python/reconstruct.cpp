@@ -69,7 +69,7 @@ const OptionSpec kOptions[] = {
     {"gradient", "gradients at the face vertices: 'zero', 'distance' or 'surface'",
      [](xsr::Options& o, py::handle h, const char* n) { o.gradient = xsr::parse_gradient(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.gradient)); }},
-    {"interpolation", "inside a cell: 'hermite' (smooth), 'linear' or 'across' (cubic Hermite across parallel planes)",
+    {"interpolation", "inside a cell: 'hermite' (smooth), 'linear' or 'across' (cubic Hermite along each cell's direction, between the two faces a line meets)",
      [](xsr::Options& o, py::handle h, const char* n) { o.interpolation = xsr::parse_interpolation(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.interpolation)); }},
     {"backend", "where the grid is evaluated: 'cpu' or 'opencl'",

@@ -257,7 +257,7 @@ int main(int argc, char** argv) {
                   "3D: triangles smaller than this times their distance are summed by the far-field rule (0: exact)")
       ->capture_default_str();
   add_enum(rec, "--field", o.field, &parse_field, "sdf, chi or local");
-  add_enum(rec, "--interpolation", o.interpolation, &parse_interpolation, "hermite, linear or across (cubic Hermite across parallel planes)");
+  add_enum(rec, "--interpolation", o.interpolation, &parse_interpolation, "hermite, linear or across (cubic Hermite along each cell's direction, between the two faces a line meets)");
   add_enum(rec, "--gradient", o.gradient, &parse_gradient, "gradients at the face vertices: zero, distance or surface");
   rec->add_option("--threads", o.threads, "CPU threads (0: every core)")->capture_default_str();
   rec->add_option("--spacing", o.spacing, "face-mesh spacing in world units (0: automatic)")->capture_default_str();

@@ -239,7 +239,7 @@ Sampled<D> sample_stage(const Sections<D>& input, const Options& o, Result<D>& R
   auto t = std::chrono::steady_clock::now();
   s.field = boundary_field<D>(s.st.P, s.st.B, s.st.S, o, warn);
   s.cells = cell_boundaries_with_field<D>(s.st.B, s.field);
-  if (o.interpolation == Interpolation::across) assign_stack_directions<D>(s.st.P, s.cells, warn);
+  if (o.interpolation == Interpolation::across) assign_across_directions<D>(s.st.P, s.cells);
   R.timings.field = seconds_since(t);
 
   t = std::chrono::steady_clock::now();

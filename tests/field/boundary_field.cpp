@@ -278,3 +278,26 @@ TEST_CASE("interpolation across: parallel planes, a sphere, an ellipsoid and a t
     CHECK(distance.volume_error <= before.volume_error);
   }
 }
+
+// Oblique sets: every cell goes across along the principal direction of its cutting faces
+// (hermite_across.h), the cubic between the two faces a line along it meets. Measured at
+// resolution 48, mean angle with distance and hermite -> surface and across: sphere 7 spread
+// planes 15.3 -> 3.9 degrees, ellipsoid 8 spread planes 14.9 -> 2.1, torus 8 spread planes
+// 20.7 -> 7.6 (0.25, 0.14 and 0.37 of it); volume errors 0.97 % -> 0.33 %, 0.79 % -> 0.22 %,
+// 14.4 % -> 7.2 %.
+TEST_CASE("interpolation across: oblique planes, a sphere, an ellipsoid and a torus") {
+  for (const auto& [shape, box, k] : {std::make_tuple(sphere(), Box<3>(Vec<3>::Constant(-1), Vec<3>::Constant(1)), 7),
+                                      std::make_tuple(ellipsoid(1.0, 0.7, 1.4), Box<3>(Vec<3>(-1, -0.7, -1.4), Vec<3>(1, 0.7, 1.4)), 8),
+                                      std::make_tuple(torus(), torus_box, 8)}) {
+    const auto planes = spread_planes<3>(box, k, 3);
+    const Run before = run(shape, planes, Gradient::distance, 48);
+    const Run surface = run(shape, planes, Gradient::surface, 48, Interpolation::across);
+    MESSAGE(shape.name, " / ", k, " spread planes: normal angle between the planes ", before.angle,
+            " (distance, hermite) -> ", surface.angle, " (surface, across) degrees; volume error ", before.volume_error,
+            " -> ", surface.volume_error, "; section error ", surface.section_error, " (grid spacing ", surface.spacing, ")");
+    CHECK(surface.closed);
+    CHECK(surface.section_error <= surface.spacing);   // still through the contours
+    CHECK(surface.angle <= 0.45 * before.angle);       // 0.37 at most
+    CHECK(surface.volume_error <= before.volume_error);
+  }
+}

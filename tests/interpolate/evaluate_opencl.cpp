@@ -342,18 +342,22 @@ TEST_CASE("OpenCL and CPU agree in 3D: sphere sections") {
   }
 }
 
-// Interpolation::across sends the cells between the stack's planes to the CPU and the others to
-// the backend: the two backends still give one field.
-TEST_CASE("OpenCL and CPU agree with interpolation across: a stack and an oblique plane") {
+// Interpolation::across reads two face simplices per point from bucket tables, on the CPU
+// whatever the backend: --backend opencl gives the CPU's field and says so.
+TEST_CASE("interpolation across runs on the CPU with --backend opencl") {
   Sections<3> S;
   const Vec<3> c(0.05, -0.1, 0.02);
   for (double z : {-0.5, 0.0, 0.5}) S.sections.push_back(test::sphere_section(c, 1.0, Vec<3>(0, 0, z), Vec<3>(0, 0, 1), 40));
   S.sections.push_back(test::sphere_section(c, 1.0, Vec<3>(0, 0, 0.8), Vec<3>(0.2, 0, 1), 40));   // the top slab only
-  Grid<3> cpu, cl;
-  const double tol = compare_backends<3>(S, 32, Interpolation::across, cpu, cl);
-  check_same_mesh(cpu, cl, tol);
-  const Result<3> both = reconstruct<3>(S, options_for<3>(Backend::opencl, 32, Interpolation::across));
-  CHECK(both.timings.evaluate.device.find(" and cpu") != std::string::npos);   // both kinds of cell were evaluated
+  const Result<3> cpu = reconstruct<3>(S, options_for<3>(Backend::cpu, 32, Interpolation::across));
+  const Result<3> cl = reconstruct<3>(S, options_for<3>(Backend::opencl, 32, Interpolation::across));
+  CHECK(cl.timings.evaluate.device.rfind("cpu", 0) == 0);
+  REQUIRE(cpu.grid.count() == cl.grid.count());
+  for (std::int64_t i = 0; i < cpu.grid.count(); ++i) {
+    const double a = cpu.grid.value(i), b = cl.grid.value(i);
+    if (!(a == b || (std::isnan(a) && std::isnan(b)))) { CHECK(a == b); break; }
+  }
+  CHECK(cl.F.rows() == cpu.F.rows());
 }
 
 // Seed 5: with seeds 1-4 and 6-8 mesh_cell_boundaries currently refuses the femur's sections

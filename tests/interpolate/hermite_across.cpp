@@ -1,5 +1,5 @@
-// hermite_across: the cubic Hermite interpolant along a stack's normal between the faces below
-// and above a point, and which cells of a partition take it.
+// hermite_across: the cubic Hermite interpolant along a cell's direction between the faces below
+// and above a point, and the direction each cell of a partition takes.
 #include <doctest/doctest.h>
 
 #include <map>
@@ -152,30 +152,40 @@ TEST_CASE("hermite_across: a polygon between two parallel lines (2D)") {
   CHECK(worst < 1e-12);
 }
 
-// Only cells whose faces on cutting planes are all parallel go across (a cell with one such face
-// takes its normal); a cell that an oblique plane and the stack both bound keeps mean-value
-// interpolation.
-TEST_CASE("stack_directions: the cells between parallel planes only") {
+// A stack's cells take the planes' normal exactly; a cell that an oblique plane and the stack
+// both bound takes the principal direction of the two normals, weighted by the faces' areas: in
+// their span, nearer the larger face's normal.
+TEST_CASE("across_directions: the stack's normal, else the cutting faces' principal direction") {
   const Box<3> box(Vec<3>::Constant(-1), Vec<3>::Constant(1));
   std::vector<Hyperplane<3>> cuts;
   for (double z : {-0.5, 0.0, 0.5}) cuts.push_back(Hyperplane<3>(Vec<3>(0, 0, 1), Vec<3>(0, 0, z)));
   const Partition<3> stack = partition_domain<3>(box, cuts, Options{});
-  for (const Vec<3>& d : stack_directions<3>(stack)) CHECK(std::abs(std::abs(d.z()) - 1.0) < 1e-12);
+  for (const Vec<3>& d : across_directions<3>(stack)) CHECK(std::abs(std::abs(d.z()) - 1.0) < 1e-15);
 
   const Vec<3> n = Vec<3>(1, 0, 1).normalized();
   cuts.push_back(Hyperplane<3>(n, Vec<3>(0.8, 0, 0.8)));   // x + z = 1.6: cuts the top slab's corner off
   const Partition<3> mixed = partition_domain<3>(box, cuts, Options{});
-  const std::vector<Vec<3>> d = stack_directions<3>(mixed);
+  const std::vector<Vec<3>> d = across_directions<3>(mixed);
   int both = 0, corner = 0, slabs = 0;
   for (std::size_t c = 0; c < mixed.cells.size(); ++c) {
+    CHECK(d[c].norm() == doctest::Approx(1.0));
     bool oblique = false, level = false;
     for (const auto& f : mixed.cells[c].faces) {
       oblique = oblique || f.plane == mixed.first_cut + 3;
       level = level || (mixed.is_cut(f.plane) && f.plane != mixed.first_cut + 3);
     }
-    if (oblique && level) { CHECK(d[c].isZero()); ++both; }
-    else if (oblique) { CHECK(std::abs(std::abs(d[c].dot(n)) - 1.0) < 1e-12); ++corner; }
-    else { CHECK(std::abs(std::abs(d[c].z()) - 1.0) < 1e-12); ++slabs; }
+    if (oblique && level) {   // the face z = 0.5 (area 4) and the oblique one (0.4 sqrt 2 by 2)
+      CHECK(std::abs(d[c].y()) < 1e-12);                        // in the span of the two normals
+      CHECK(std::abs(d[c].z()) > std::abs(d[c].dot(n)));          // nearer the larger face's normal
+      CHECK(std::abs(d[c].z()) < 1.0 - 1e-3);                     // but not that normal alone
+      ++both;
+    } else if (oblique) {
+      CHECK(std::abs(std::abs(d[c].dot(n)) - 1.0) < 1e-15);
+      ++corner;
+    } else {
+      CHECK(std::abs(std::abs(d[c].z()) - 1.0) < 1e-15);
+      ++slabs;
+    }
   }
   CHECK(both == 1);
   CHECK(corner == 1);

@@ -165,15 +165,16 @@ class Sphere(unittest.TestCase):
         self.assertAlmostEqual(mesh_volume(r.V, r.F) / (4.0 / 3.0 * math.pi), 1.0, delta=0.06)
 
     def test_interpolation_across(self):
-        # a stack of parallel planes goes across; a set with no two parallel planes bounding a
-        # cell alone is told that nothing went across
+        # a stack of parallel planes goes across their normal, oblique planes along each cell's
+        # own direction
         stack = xsr.Sections3([xsr.Section3((0, 0, d), (0, 0, 1), [circle((0, 0, 1), d, (1, 0, 0), (0, 1, 0))])
                                for d in (-0.6, -0.2, 0.2, 0.6)])
         r = xsr.reconstruct(stack, resolution=24, interpolation="across", gradient="surface")
         self.assertEqual(r.warnings, [])
         self.assertGreater(len(r.F), 0)
-        mixed = xsr.reconstruct(sphere_sections(), resolution=16, interpolation="across")
-        self.assertTrue(any(w.startswith("interpolation across: no cell") for w in mixed.warnings))
+        oblique = xsr.reconstruct(sphere_sections(), resolution=24, interpolation="across", gradient="surface")
+        self.assertFalse(any("across" in w for w in oblique.warnings))
+        self.assertAlmostEqual(mesh_volume(oblique.V, oblique.F) / (4.0 / 3.0 * math.pi), 1.0, delta=0.06)
 
 
 class Disc(unittest.TestCase):

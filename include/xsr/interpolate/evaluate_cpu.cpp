@@ -1,6 +1,6 @@
 // The CPU evaluator: slices of at most 256 points of one cell, the costliest cells first, on
 // Options::threads threads; in 3D through each cell's tables (cell_tables_3.h), four points at a
-// time. With Interpolation::across, a cell with a stack direction goes across (hermite_across.h).
+// time. With Interpolation::across, every cell with a direction goes across (hermite_across.h).
 #include <algorithm>
 #include <atomic>
 #include <mutex>

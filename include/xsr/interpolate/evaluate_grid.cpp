@@ -63,27 +63,17 @@ void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   }
   // The one place where the backend is chosen.
   const Evaluator<D> evaluate = options.backend == Backend::opencl ? &evaluate_opencl<D> : &evaluate_cpu<D>;
-  if (options.interpolation != Interpolation::across || options.backend == Backend::cpu) {
-    evaluate(cells, batches, grid, eps, options, st);
-  } else {
-    // Cells between parallel planes go across them on the CPU, the others to the backend as
-    // Hermite mean-value interpolation; the batches come back in their order.
-    std::vector<CellBatch> part[2];
-    std::vector<char> across(batches.size());
-    for (std::size_t b = 0; b < batches.size(); ++b) {
-      across[b] = goes_across<D>(cells[std::size_t(batches[b].cell)], options.interpolation);
-      part[int(across[b])].push_back(std::move(batches[b]));
+  if (options.interpolation == Interpolation::across && options.backend == Backend::opencl) {
+    // Going across reads two face simplices per point from bucket tables: the CPU's work
+    // (evaluate_cpu also takes the rare cell without a direction). A build without OpenCL still
+    // refuses the backend that was asked for.
+    if (!built_with_opencl()) {
+      std::vector<CellBatch> none;
+      evaluate(cells, none, grid, eps, options, st);
     }
-    Options mean_value = options;
-    mean_value.interpolation = Interpolation::hermite;
-    EvaluateStats first;
-    // (a build without OpenCL refuses --backend opencl even where every cell goes across)
-    if (!part[0].empty() || !built_with_opencl()) evaluate(cells, part[0], grid, eps, mean_value, first);
-    if (!part[1].empty()) evaluate_cpu<D>(cells, part[1], grid, eps, options, st);
-    if (!part[0].empty()) st.device = part[1].empty() ? first.device : first.device + " and " + st.device;
-    st.threads = std::max(st.threads, first.threads);
-    std::size_t next[2] = {0, 0};
-    for (std::size_t b = 0; b < batches.size(); ++b) batches[b] = std::move(part[int(across[b])][next[int(across[b])]++]);
+    evaluate_cpu<D>(cells, batches, grid, eps, options, st);
+  } else {
+    evaluate(cells, batches, grid, eps, options, st);
   }
   if (stats) {
     stats->points += st.points;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
+
 namespace xsr {
 namespace {
 
@@ -86,33 +88,46 @@ bool face_data(const CellBoundary<D>& c, const AcrossTables<D>& t, int k, const 
 }  // namespace
 
 template <int D>
-std::vector<Vec<D>> stack_directions(const Partition<D>& P) {
+std::vector<Vec<D>> across_directions(const Partition<D>& P) {
   std::vector<Vec<D>> out(P.cells.size(), Vec<D>::Zero());
   for (std::size_t c = 0; c < P.cells.size(); ++c) {
-    Vec<D> d = Vec<D>::Zero();
+    Eigen::Matrix<double, D, D> scatter = Eigen::Matrix<double, D, D>::Zero();
+    Vec<D> first = Vec<D>::Zero();
     bool parallel = true;
     for (const auto& face : P.cells[c].faces) {
       if (!P.is_cut(face.plane)) continue;
       const Vec<D> n = P.hyperplanes[std::size_t(face.plane)].normal().normalized();
-      if (d.isZero()) d = n;
-      else parallel = parallel && (n - n.dot(d) * d).norm() < 1e-9;
+      if (first.isZero()) first = n;
+      else parallel = parallel && (n - n.dot(first) * first).norm() < 1e-9;
+      double measure = 0.0;   // the face's length (2D) or area (3D; a convex polygon, as a fan)
+      const Vec<D>& o = P.vertices[std::size_t(face.vertices[0])];
+      if constexpr (D == 2) {
+        measure = (P.vertices[std::size_t(face.vertices[1])] - o).norm();
+      } else {
+        Vec<3> twice = Vec<3>::Zero();
+        for (std::size_t i = 1; i + 1 < face.vertices.size(); ++i)
+          twice += (P.vertices[std::size_t(face.vertices[i])] - o).cross(P.vertices[std::size_t(face.vertices[i + 1])] - o);
+        measure = 0.5 * twice.norm();
+      }
+      scatter += measure * n * n.transpose();
     }
-    if (parallel) out[c] = d;
+    if (first.isZero()) continue;
+    if (parallel) {   // a stack's cell: exactly the planes' normal
+      out[c] = first;
+      continue;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> principal(scatter);
+    Vec<D> d = principal.eigenvectors().col(D - 1);   // eigenvalues ascend
+    if (d.dot(first) < 0.0) d = -d;
+    out[c] = d.normalized();
   }
   return out;
 }
 
 template <int D>
-void assign_stack_directions(const Partition<D>& P, std::vector<CellBoundary<D>>& cells, const WarningCallback& warn) {
-  const std::vector<Vec<D>> d = stack_directions<D>(P);
-  bool any = false;
-  for (std::size_t c = 0; c < cells.size() && c < d.size(); ++c) {
-    cells[c].across = d[c];
-    any = any || !d[c].isZero();
-  }
-  if (!any && warn)
-    warn("interpolation across: no cell lies between parallel planes only, so every cell keeps the Hermite "
-         "mean-value interpolation");
+void assign_across_directions(const Partition<D>& P, std::vector<CellBoundary<D>>& cells) {
+  const std::vector<Vec<D>> d = across_directions<D>(P);
+  for (std::size_t c = 0; c < cells.size() && c < d.size(); ++c) cells[c].across = d[c];
 }
 
 template <int D>
@@ -206,10 +221,10 @@ double hermite_across(const CellBoundary<D>& c, const AcrossTables<D>& t, const 
   return (2 * s3 - 3 * s2 + 1) * F0 + (3 * s2 - 2 * s3) * F1 + H * ((s3 - 2 * s2 + s) * m0 + (s3 - s2) * m1);
 }
 
-template std::vector<Vec<2>> stack_directions<2>(const Partition<2>&);
-template std::vector<Vec<3>> stack_directions<3>(const Partition<3>&);
-template void assign_stack_directions<2>(const Partition<2>&, std::vector<CellBoundary<2>>&, const WarningCallback&);
-template void assign_stack_directions<3>(const Partition<3>&, std::vector<CellBoundary<3>>&, const WarningCallback&);
+template std::vector<Vec<2>> across_directions<2>(const Partition<2>&);
+template std::vector<Vec<3>> across_directions<3>(const Partition<3>&);
+template void assign_across_directions<2>(const Partition<2>&, std::vector<CellBoundary<2>>&);
+template void assign_across_directions<3>(const Partition<3>&, std::vector<CellBoundary<3>>&);
 template AcrossTables<2> across_tables<2>(const CellBoundary<2>&);
 template AcrossTables<3> across_tables<3>(const CellBoundary<3>&);
 template double hermite_across<2>(const CellBoundary<2>&, const AcrossTables<2>&, const Vec<2>&);

@@ -176,8 +176,7 @@ LabelGrid<D> sample_labels(const Partition<D>& P, const CellBoundaries<D>& B, co
       for (auto& g : field.g) g = -g;
     }
     cells[std::size_t(l)] = cell_boundaries_with_field<D>(marked, field);
-    if (o.interpolation == Interpolation::across)   // one partition: say it once
-      assign_stack_directions<D>(P, cells[std::size_t(l)], l == 0 ? warn : WarningCallback());
+    if (o.interpolation == Interpolation::across) assign_across_directions<D>(P, cells[std::size_t(l)]);
     sample_grid<D>(P, cells[std::size_t(l)], region, out.fields[std::size_t(l)], eps, o, stats);
   }
 
