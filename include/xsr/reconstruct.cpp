@@ -265,6 +265,8 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
   check_options(o);
   std::vector<std::string> early;
   const WarningCallback warn = collect(early, o.warning);
+  if (o.interpolation == Interpolation::across && o.backend == Backend::opencl)
+    warn("interpolation across is evaluated on the CPU: the OpenCL backend is not used");
   Sections<D> S = input;
   merge_duplicate_sections<D>(S, S.source, o, warn);
   validate_sections<D>(S, S.source, o, warn);

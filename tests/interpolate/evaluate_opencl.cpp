@@ -25,6 +25,7 @@
 #include <string>
 
 #include "analytic_sections.h"
+#include "mesh_checks.h"
 #include "test_meshes.h"
 #include "xsr/core/error.h"
 #include "xsr/extract/marching_cubes.h"
@@ -343,7 +344,7 @@ TEST_CASE("OpenCL and CPU agree in 3D: sphere sections") {
 }
 
 // Interpolation::across reads two face simplices per point from bucket tables, on the CPU
-// whatever the backend: --backend opencl gives the CPU's field and says so.
+// whatever the backend: --backend opencl gives the CPU's field, and a warning says so.
 TEST_CASE("interpolation across runs on the CPU with --backend opencl") {
   Sections<3> S;
   const Vec<3> c(0.05, -0.1, 0.02);
@@ -352,6 +353,7 @@ TEST_CASE("interpolation across runs on the CPU with --backend opencl") {
   const Result<3> cpu = reconstruct<3>(S, options_for<3>(Backend::cpu, 32, Interpolation::across));
   const Result<3> cl = reconstruct<3>(S, options_for<3>(Backend::opencl, 32, Interpolation::across));
   CHECK(cl.timings.evaluate.device.rfind("cpu", 0) == 0);
+  CHECK(test::count_containing(cl.warnings, "evaluated on the CPU") == 1);   // and says so
   REQUIRE(cpu.grid.count() == cl.grid.count());
   for (std::int64_t i = 0; i < cpu.grid.count(); ++i) {
     const double a = cpu.grid.value(i), b = cl.grid.value(i);
