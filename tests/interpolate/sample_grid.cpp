@@ -154,13 +154,16 @@ TEST_CASE("sparse sampling: a torus cut by parallel and oblique planes") {
   check_sparse_3(slice_mesh(torus, planes), 64);
 }
 
-// Across parallel planes the field is a cubic between the faces, not a blend: the sampling's
-// slope bound must hold for it too. The torus's stack above without its oblique plane, and the
-// femur cut by 20 parallel planes with the surface gradient.
+// Going across, the field is a cubic between two faces, not a blend: the sampling's slope bound
+// must hold for it too. The torus's stack above, without and with its oblique plane (whose cells
+// go across along their cutting faces' principal direction), the femur cut by 20 parallel
+// planes and by 7 random ones, both with the surface gradient.
 TEST_CASE("sparse sampling: interpolation across") {
   const TriangleMesh torus = test::torus_mesh(1.0, 0.35, 96, 48);
   std::vector<Section<3>> planes;
   for (int k = -2; k <= 2; ++k) planes.push_back(test::plane_through(Vec<3>(0, 0, 0.12 * k), Vec<3>::UnitZ()));
+  check_sparse_3(slice_mesh(torus, planes), 64, Interpolation::across);
+  planes.push_back(test::plane_through(Vec<3>(0.1, 0, 0), Vec<3>(1, 0.2, 0.1).normalized()));
   check_sparse_3(slice_mesh(torus, planes), 64, Interpolation::across);
 
   const std::string path = std::string(XSR_DATA_DIR) + "/meshes/femur.off";
@@ -178,6 +181,8 @@ TEST_CASE("sparse sampling: interpolation across") {
   }
   const double share = check_sparse_3(slice_mesh(femur, stack), 64, Interpolation::across, Gradient::surface);
   CHECK(share < 0.5);
+  // Seed 5: as the random-plane test below.
+  check_sparse_3(slice_mesh(femur, random_planes<3>(box, 7, 5)), 64, Interpolation::across, Gradient::surface);
 }
 
 TEST_CASE("sparse sampling: femur.off cut by 7 random planes") {
@@ -261,4 +266,22 @@ TEST_CASE("sparse sampling: the memory limit is enforced") {
     CHECK(e.where == "resolution");
     CHECK(std::string(e.what()).find("max_memory_mib") != std::string::npos);
   }
+}
+// Inputs where the slope bound with a factor of 1 left grid edges with a sign change unvalued
+// (the sweep in sample_grid.h): the defaults on the bunny with 7 random planes, going across on
+// the elephant with 7, the surface gradient on the femur with 7 and, going across, on the bunny
+// with 12 spread planes.
+TEST_CASE("sparse sampling: the inputs that a slope factor of 1 got wrong") {
+  auto cut = [](const char* name, bool random, unsigned seed) {
+    const std::string path = std::string(XSR_DATA_DIR) + "/meshes/" + name + ".off";
+    REQUIRE_MESSAGE(std::ifstream(path).good(), path << " is missing (make data unpacks it)");
+    const TriangleMesh m = read_mesh(path);
+    Box<3> box;
+    for (int i = 0; i < m.V.rows(); ++i) box.extend(m.V.row(i).transpose());
+    return slice_mesh(m, random ? random_planes<3>(box, 7, seed) : spread_planes<3>(box, 12, seed));
+  };
+  check_sparse_3(cut("bunny00", true, 1), 64);
+  check_sparse_3(cut("elephant", true, 3), 64, Interpolation::across);
+  check_sparse_3(cut("femur", true, 3), 64, Interpolation::hermite, Gradient::surface);
+  check_sparse_3(cut("bunny00", false, 2), 64, Interpolation::across, Gradient::surface);
 }

@@ -14,9 +14,11 @@
 // |gradient| at a face vertex and the largest |f_i - f_j| / |v_i - v_j| along a face-mesh
 // edge). The interpolant is a weighted mean of these data and their affine extensions, so its
 // slope is of the same order but not bounded by it (beside a sign change it was measured 9
-// times steeper). The factor 1.0 is what the measurements support: against dense sampling, no
-// sample of any test or benchmark input is settled on the wrong side with 1.0, the first
-// appear at 0.6 (docs/performance.md).
+// times steeper). The factor 2.0 is what the measurements support: against dense sampling (the
+// five meshes of libcgal-demo, 12 spread and 7 random planes, 3 seeds each, both gradients
+// distance and surface, both interpolations hermite and across: 120 grids at resolution 64),
+// no grid edge where the sign changes lacks a value with 2.0; with 1.0 such edges (and samples
+// settled on the wrong side) were found on 21 of the 120, with 1.5 on 2 (docs/performance.md).
 // A refined cube whose corners agree in sign settles its child c at once, before the child's
 // other corners are evaluated, when |F| at corner c (the parent's corner c) exceeds the same
 // L * (sqrt(D)/2) * side: the child's diagonal is the parent's half diagonal. Every other cube
@@ -38,7 +40,7 @@
 
 namespace xsr {
 
-constexpr double sampling_lipschitz_factor = 1.0;
+constexpr double sampling_lipschitz_factor = 2.0;
 
 // Fills `grid` (made by make_grid) with the field of `cells` (each cell's boundary and data,
 // partition's cells in order): every sample (Sampling::dense) or the samples near the zero set
