@@ -267,6 +267,7 @@ TEST_CASE("sparse sampling: the memory limit is enforced") {
     CHECK(std::string(e.what()).find("max_memory_mib") != std::string::npos);
   }
 }
+
 // Inputs where the slope bound with a factor of 1 left grid edges with a sign change unvalued
 // (the sweep in sample_grid.h): the defaults on the bunny with 7 random planes, going across on
 // the elephant with 7, the surface gradient on the femur with 7 and, going across, on the bunny
