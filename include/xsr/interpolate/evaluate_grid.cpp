@@ -61,20 +61,17 @@ void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
     st.points += std::int64_t(b.points.size());
     st.pairs += std::int64_t(b.points.size()) * simplices_read<D>(cells[b.cell], options.interpolation);
   }
-  // The one place where the backend is chosen.
-  const Evaluator<D> evaluate = options.backend == Backend::opencl ? &evaluate_opencl<D> : &evaluate_cpu<D>;
-  if (options.interpolation == Interpolation::across && options.backend == Backend::opencl) {
-    // Going across reads two face simplices per point from bucket tables: the CPU's work
-    // (evaluate_cpu also takes the rare cell without a direction). A build without OpenCL still
-    // refuses the backend that was asked for.
-    if (!built_with_opencl()) {
-      std::vector<CellBatch> none;
-      evaluate(cells, none, grid, eps, options, st);
-    }
-    evaluate_cpu<D>(cells, batches, grid, eps, options, st);
-  } else {
-    evaluate(cells, batches, grid, eps, options, st);
+  // The one place where the backend is chosen. Going across reads two face simplices per point
+  // from bucket tables: the CPU's work whatever the backend (evaluate_cpu also takes the rare
+  // cell without a direction); a build without OpenCL still refuses the backend asked for.
+  const bool opencl = options.backend == Backend::opencl;
+  if (opencl && options.interpolation == Interpolation::across && !built_with_opencl()) {
+    std::vector<CellBatch> none;
+    evaluate_opencl<D>(cells, none, grid, eps, options, st);   // throws
   }
+  const Evaluator<D> evaluate =
+      opencl && options.interpolation != Interpolation::across ? &evaluate_opencl<D> : &evaluate_cpu<D>;
+  evaluate(cells, batches, grid, eps, options, st);
   if (stats) {
     stats->points += st.points;
     stats->pairs += st.pairs;

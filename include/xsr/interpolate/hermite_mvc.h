@@ -16,8 +16,8 @@ struct CellBoundary {
   Eigen::VectorXd f;         // #V values
   BoundaryVertices<D> G;     // #V by D gradients
   std::vector<double> far;   // 3D: F's far-field records (far_records); empty: every simplex exact
-  Vec<D> across = Vec<D>::Zero();  // Interpolation::across: the normal of the parallel planes
-                                   // that bound the cell (hermite_across.h); 0: mean-value
+  Vec<D> across = Vec<D>::Zero();  // Interpolation::across: the cell's direction
+                                   // (hermite_across.h); 0: mean-value
 };
 
 
