@@ -32,7 +32,7 @@ Result2 run_2d(const MultiPolygon2& shape, const std::vector<Section<2>>& lines,
 }  // namespace
 
 // Bounds are regression guards, not the thesis's figures (our shapes and lines differ from its
-// Tables 6.1-6.2): each is the value measured at resolution 256 (docs/results_2d.md) with about
+// Tables 6.1-6.2): each is the value measured at resolution 256 (docs/2d/results_2d.md) with about
 // 20 % headroom. Losing one unsampled petal lobe of the flower costs about 4 % of ΔÂ and
 // d̂_H jumps by the lobe's depth, so a lost or spurious piece fails them. The thesis's claim is
 // also checked where it holds on our data: sdf+hermite is more accurate than chi (Bermano et al.).
