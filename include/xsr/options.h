@@ -19,8 +19,9 @@ enum class Field { sdf, chi, local };
 // every plane at a right angle.
 enum class Gradient { zero, distance, surface };
 // Inside a cell: Hermite mean-value interpolation (smooth), plain mean-value (linear), or across:
-// in every cell that only parallel planes bound, the cubic Hermite interpolant along their normal
-// between the faces below and above the point (hermite_across.h), Hermite mean-value elsewhere.
+// in every cell with a face on a cutting plane, the cubic Hermite interpolant along the cell's
+// direction between the faces below and above the point (hermite_across.h; always on the CPU),
+// Hermite mean-value in a cell without one.
 enum class Interpolation { hermite, linear, across };
 // Where the grid is evaluated.
 enum class Backend { cpu, opencl };

@@ -64,13 +64,9 @@ void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   // The one place where the backend is chosen. Going across reads two face simplices per point
   // from bucket tables: the CPU's work whatever the backend (evaluate_cpu also takes the rare
   // cell without a direction); a build without OpenCL still refuses the backend asked for.
-  const bool opencl = options.backend == Backend::opencl;
-  if (opencl && options.interpolation == Interpolation::across && !built_with_opencl()) {
-    std::vector<CellBatch> none;
-    evaluate_opencl<D>(cells, none, grid, eps, options, st);   // throws
-  }
-  const Evaluator<D> evaluate =
-      opencl && options.interpolation != Interpolation::across ? &evaluate_opencl<D> : &evaluate_cpu<D>;
+  const bool cpu = options.backend == Backend::cpu ||
+                   (options.interpolation == Interpolation::across && built_with_opencl());
+  const Evaluator<D> evaluate = cpu ? &evaluate_cpu<D> : &evaluate_opencl<D>;
   evaluate(cells, batches, grid, eps, options, st);
   if (stats) {
     stats->points += st.points;
