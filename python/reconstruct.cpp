@@ -100,7 +100,7 @@ const OptionSpec kOptions[] = {
     {"spacing", "face-mesh spacing in world units, 0 = automatic",
      [](xsr::Options& o, py::handle h, const char* n) { o.spacing = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.spacing); }},
-    {"domain_scale", "domain: the contours' box scaled by this (>= 1)",
+    {"domain_scale", "domain: the contours' box scaled by this (>= 1); a stack closes about halfway to its side",
      [](xsr::Options& o, py::handle h, const char* n) { o.domain_scale = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.domain_scale); }},
     {"max_memory_mib", "largest grid storage, MiB; estimated first, enforced while sampling",

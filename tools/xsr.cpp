@@ -261,7 +261,7 @@ int main(int argc, char** argv) {
   add_enum(rec, "--gradient", o.gradient, &parse_gradient, "gradients at the face vertices: zero, distance or surface");
   rec->add_option("--threads", o.threads, "CPU threads (0: every core)")->capture_default_str();
   rec->add_option("--spacing", o.spacing, "face-mesh spacing in world units (0: automatic)")->capture_default_str();
-  rec->add_option("--domain-scale", o.domain_scale, "domain: the contours' box scaled by this")->capture_default_str();
+  rec->add_option("--domain-scale", o.domain_scale, "domain: the contours' box scaled by this (a stack closes about halfway to its side)")->capture_default_str();
   rec->add_option("--max-memory", o.max_memory_mib, "largest grid storage in MiB (estimated first, enforced while sampling)")->capture_default_str();
   rec->add_option("--max-cells", o.max_cells, "most cells the planes may cut the domain into")->capture_default_str();
   rec->add_option("--plane-tolerance", o.plane_tolerance, "on-plane tolerance, relative to the domain's diagonal")

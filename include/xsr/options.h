@@ -54,7 +54,7 @@ struct Options {
   std::string device;                    // OpenCL "platform:device" (indices); "" = the first device
   int threads = 0;                       // CPU threads, 0 = every core (at most 1024)
   double spacing = 0.0;                  // face-mesh spacing in world units, 0 = automatic
-  double domain_scale = 1.1;             // domain: the contours' box scaled by this (>= 1)
+  double domain_scale = 1.1;             // domain: the contours' box scaled by this (>= 1); a stack closes about halfway to its side
   double max_memory_mib = 8192;          // largest grid storage, MiB; estimated before anything is allocated, enforced while sampling
   std::size_t max_cells = 500000;        // most cells the hyperplanes may cut the domain into
   double plane_tolerance = 1e-6;         // × domain diagonal: contour points this close lie on their plane
