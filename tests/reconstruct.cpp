@@ -1,6 +1,8 @@
 // End to end: sections of known shapes -> reconstruct (validation, field, extraction) -> the metrics of docs/metrics.md.
 #include <doctest/doctest.h>
 
+#include <array>
+
 #include "analytic_sections.h"
 #include "mesh_checks.h"
 #include "xsr/eval/metrics.h"
@@ -190,5 +192,35 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
     CAPTURE(a);
     compare(R3, reconstruct<3>(scaled(S3, a), o), a);
     compare(R2, reconstruct<2>(scaled(S2, a), o), a);
+  }
+}
+
+// Beyond a stack's outermost plane no section says where the shape ends; the domain does. Its
+// sides carry minus the distance to the nearest contour and the plane the in-plane distance, so
+// the field crosses zero about halfway between them (docs/options.md, domain_scale). A sphere
+// and a disc of radius 1 cut by four parallel hyperplanes at ±0.2 and ±0.6, two domain scales:
+// how far the output reaches beyond ±0.6, over the margin the scale leaves there.
+TEST_CASE("a stack closes about halfway between its outermost plane and the domain's side") {
+  auto reach = [](const auto& R, int axis) {
+    return std::array<double, 2>{-0.6 - R.V.col(axis).minCoeff(), R.V.col(axis).maxCoeff() - 0.6};
+  };
+  for (double scale : {1.3, 1.6}) {
+    CAPTURE(scale);
+    Options o;
+    o.resolution = 96;
+    o.domain_scale = scale;
+    Sections<3> S3;
+    Sections<2> S2;
+    for (double z : {-0.6, -0.2, 0.2, 0.6}) {
+      S3.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>(0, 0, z), Vec<3>(0, 0, 1)));
+      S2.sections.push_back(test::disc_section(Vec<2>::Zero(), 1.0, Vec<2>(0, z), Vec<2>(0, 1)));
+    }
+    const double margin = 0.6 * (scale - 1);   // the contours span [-0.6, 0.6] along the stack
+    for (const auto& ends : {reach(reconstruct<3>(S3, o), 2), reach(reconstruct<2>(S2, o), 1)})
+      for (double beyond : ends) {
+        CAPTURE(beyond / margin);
+        CHECK(beyond > 0.4 * margin);
+        CHECK(beyond < 0.6 * margin);
+      }
   }
 }
