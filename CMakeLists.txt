@@ -55,8 +55,10 @@ option(XSR_BUILD_EXAMPLES "Build the example programs" ON)
 option(XSR_BUILD_PYTHON "Build the Python module into build/python (needs pybind11)" ${pybind11_FOUND})
 option(XSR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(XSR_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow: part of Clang's undefined (the fuzzers'), not of GCC's.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(XSR_WITH_OPENCL)
   find_package(OpenCL REQUIRED)

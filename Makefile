@@ -24,11 +24,12 @@ demo: build data
 
 # Every test on the Release build (with OpenCL on PoCL, the installed-package test and the Python
 # test), then a fast subset again under AddressSanitizer and UndefinedBehaviorSanitizer (the
-# stages where memory errors would hide, and the command line) in a build without OpenCL, which
-# also shows that the library builds and refuses --backend opencl clearly without it. Line tables
-# only (-g1): sanitizer reports keep file and line, and the build takes half the time of -g.
+# stages where memory errors would hide, the fuzzers' findings and the command line) in a build
+# without OpenCL, which also shows that the library builds and refuses --backend opencl clearly
+# without it. Line tables only (-g1): sanitizer reports keep file and line, and the build takes
+# half the time of -g.
 SAN      = build-sanitize
-SAN_SET  = materials|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
+SAN_SET  = materials|regressions|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
 test: build data
 	@cd $(BUILD) && ctest --output-on-failure
 	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \

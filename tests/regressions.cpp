@@ -180,3 +180,29 @@ TEST_CASE("fuzz reconstruct: a repaired contour beside crossing contours of othe
       R"({"points": [[1.2, 0.5, 0.1], [1.2, 0.5, 0.9], [2, 0.5, 0.9], [2, 0.5, 1.1]], "label": 1}]}]})";
   CHECK(reconstruct_3(text, "labels.json") == "");
 }
+
+// fuzz_reconstruct crash-40c0c461: an empty section whose plane lies far outside the domain.
+// The conforming extraction converted the plane's grid layers (1.7e14 spacings away) to int, an
+// overflow. The output lies in the domain, so such a plane holds without a word and changes
+// nothing: the same surface as without it.
+TEST_CASE("fuzz reconstruct: an empty section whose plane misses the domain changes nothing") {
+  const std::string text = R"({"dimension": 3, "sections": [
+ {"origin": [1, 0, 0], "normal": [0, 0, 1], "contours":
+ [   [[0, 0, 0], [4, 0, 0], [4, 4, 0], [0, 4, 0]], [[1, 1, 0], [1, 3, 0], [4, 3, 0], [2, 1, 0]]]},
+ {"origin": [1, 2, 0], "normal": [0, 1, 0], "contours": [[[0, 2, -1], [4, 2, -1], [4, 2, 1], [0, 2, 1]]]},
+ {"origin": [91531043472032, 2, 0.2], "normal": [1, 1, 0.3], "contours": []}],
+ "domain": {"min": [-1, -1, -2], "max": [5, 5, 2]}})";
+  CHECK(reconstruct_3(text, "far.json") == "");
+  AnySections a = parse_sections_json(text, "far.json");
+  REQUIRE(a.dimension == 3);
+  Options o;
+  o.resolution = 10;
+  o.threads = 1;
+  o.warning = [](const std::string&) {};
+  const Result<3> with = reconstruct<3>(a.s3, o);
+  a.s3.sections.pop_back();
+  const Result<3> without = reconstruct<3>(a.s3, o);
+  REQUIRE(with.F.rows() > 0);
+  CHECK(with.V == without.V);
+  CHECK(with.F == without.F);
+}

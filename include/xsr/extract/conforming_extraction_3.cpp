@@ -74,6 +74,14 @@ bool crosses(P2 a, P2 b, P2 u, P2 v) {
   return side_of_line(u, v, a) != side_of_line(u, v, b) && side_of_segment(a, b, u) != side_of_segment(a, b, v);
 }
 
+// floor((x - origin) / h) clamped to [lo, hi], clamped before the conversion to int: a plane
+// far outside the grid (one that misses the domain) would overflow it.
+int grid_index(double x, double origin, double h, int lo, int hi) {
+  const double k = std::floor((x - origin) / h);
+  if (!(k >= lo)) return lo;
+  return k > hi ? hi : int(k);
+}
+
 // One cutting plane, its contours and a bucket grid over the grid's columns along its dominant axis.
 struct PlaneData {
   Vec3 n = Vec3::UnitZ();
@@ -88,8 +96,8 @@ struct PlaneData {
 
   double s(const Vec3& x) const { return n.dot(x) + d; }
   P2 project(const Vec3& x) const { return {x[u], x[w]}; }
-  int col_u(double x) const { return std::clamp(int(std::floor((x - ou) / h)), -1, cu - 2); }
-  int col_w(double x) const { return std::clamp(int(std::floor((x - ow) / h)), -1, cw - 2); }
+  int col_u(double x) const { return grid_index(x, ou, h, -1, cu - 2); }
+  int col_w(double x) const { return grid_index(x, ow, h, -1, cw - 2); }
   int cell(int iu, int iw) const { return (iw + 1) * cu + (iu + 1); }
 
   // Even-odd inside test of the point (ray towards +u).
@@ -398,8 +406,8 @@ class Extractor {
           hi = std::max(hi, xa);
         }
         const double m = 2 * tol / std::abs(P.n[P.ax]) + 1e-12 * h;
-        const int k0 = std::max(-1, int(std::floor((lo - m - g.origin[P.ax]) / h)));
-        const int k1 = std::min(g.size[P.ax] - 1, int(std::floor((hi + m - g.origin[P.ax]) / h)));
+        const int k0 = grid_index(lo - m, g.origin[P.ax], h, -1, g.size[P.ax]);
+        const int k1 = grid_index(hi + m, g.origin[P.ax], h, -2, g.size[P.ax] - 1);
         const int cell = P.cell(iu, iw);
         const bool contour_here = P.cell_start[cell + 1] > P.cell_start[cell];
         int side = -1;   // p's side in this column (-1: not known yet)
