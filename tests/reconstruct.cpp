@@ -191,6 +191,10 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
   for (double a : {std::ldexp(1.0, -70), std::ldexp(1.0, 40)}) {
     CAPTURE(a);
     compare(R3, reconstruct<3>(scaled(S3, a), o), a);
+  }
+  // 2D down to 2^-30: its polygons need a span of 1e-12 (validate_sections).
+  for (double a : {std::ldexp(1.0, -30), std::ldexp(1.0, 40)}) {
+    CAPTURE(a);
     compare(R2, reconstruct<2>(scaled(S2, a), o), a);
   }
 }

@@ -173,6 +173,17 @@ TEST_CASE("validate_sections: coordinates beyond 1e15 and contours too small for
   Sections<3> minute;
   minute.sections.push_back(plane_z(0.0, {square(0, 0, 1e-200, 0)}));
   CHECK(has(problem(minute), "the contours span only"));
+  // 2D: Boost.Geometry compares coordinates below 1 absolutely, so a span under 1e-12 is refused
+  // even near the origin (fuzz_reconstruct crash-6d93ae9d: an interval 2e-30 long gave a polygon
+  // that Boost found invalid, though scaled by 1e30 it is valid).
+  Sections<2> small;
+  small.sections.push_back(line_y(0.0, {{1e-300, 2e-30}}));
+  m = problem(small);
+  CHECK(has(m, "the contours span only"));
+  CHECK(has(m, "at least 1e-12"));
+  Sections<2> enough;
+  enough.sections.push_back(line_y(0.0, {{0.0, 1e-11}}));
+  CHECK(problem(enough) == "");
 }
 
 TEST_CASE("validate_sections: 2D interval end off its line") {

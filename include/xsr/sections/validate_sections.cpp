@@ -67,13 +67,18 @@ void check_numbers(const Sections<D>& s, const std::string& file) {
     if (s.domain->isEmpty()) throw InputError(file, "domain", "the domain is empty (min exceeds max)");
   }
   // Tolerances are relative to the domain's size; below these bounds they fall under the
-  // coordinates' rounding (1e-12 of the largest) or squared lengths underflow (1e-100).
+  // coordinates' rounding (1e-12 of the largest) or squared lengths underflow (1e-100). 2D:
+  // Boost.Geometry, which holds the polygons, compares coordinates below 1 with an absolute
+  // tolerance (2e-16), so there the span must also reach 1e-12 itself.
   // (A span of 0 is left to the per-contour checks, which name the contour.)
   const double span = extent.isEmpty() ? 0.0 : extent.diagonal().stableNorm();
-  if (span > 0.0 && !(span >= std::max(1e-100, 1e-12 * largest))) {
+  const double least = D == 2 ? 1e-12 * std::max(1.0, largest) : std::max(1e-100, 1e-12 * largest);
+  if (span > 0.0 && !(span >= least)) {
     std::ostringstream m;
-    m << "the contours span only " << span << " at coordinates up to " << largest
-      << "; xsr needs a span of at least 1e-100 and 1e-12 of the largest coordinate (rescale or recentre the input)";
+    m << "the contours span only " << span << " at coordinates up to " << largest << "; xsr needs a span of at least "
+      << (D == 2 ? "1e-12 (2D: the polygons' library compares coordinates below 1 absolutely)"
+                 : "1e-100")
+      << " and 1e-12 of the largest coordinate (rescale or recentre the input)";
     throw InputError(file, "", m.str());
   }
 }
