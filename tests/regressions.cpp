@@ -192,14 +192,14 @@ TEST_CASE("fuzz reconstruct: an empty section whose plane misses the domain chan
  {"origin": [1, 2, 0], "normal": [0, 1, 0], "contours": [[[0, 2, -1], [4, 2, -1], [4, 2, 1], [0, 2, 1]]]},
  {"origin": [91531043472032, 2, 0.2], "normal": [1, 1, 0.3], "contours": []}],
  "domain": {"min": [-1, -1, -2], "max": [5, 5, 2]}})";
-  CHECK(reconstruct_3(text, "far.json") == "");
   AnySections a = parse_sections_json(text, "far.json");
   REQUIRE(a.dimension == 3);
   Options o;
   o.resolution = 10;
   o.threads = 1;
   o.warning = [](const std::string&) {};
-  const Result<3> with = reconstruct<3>(a.s3, o);
+  Result<3> with;
+  CHECK(outcome([&] { with = reconstruct<3>(a.s3, o); }) == "");
   a.s3.sections.pop_back();
   const Result<3> without = reconstruct<3>(a.s3, o);
   REQUIRE(with.F.rows() > 0);
