@@ -85,26 +85,51 @@ __kernel void xsr_far_gather(__global const int* restrict vertex_start, const in
 /* F at four points from their weights (#V rows of Pp, every triangle's share added): lambda_i /
  * their sum, then Langer & Seidel's lift (xsr_hermite_lift4), as the CPU's lift pass and in its
  * order. NaN where a point has no coordinates. V, f, G
- * from the cell's first vertex v0; out from xo. */
+ * from the cell's first vertex v0; out from xo. Corner copies (CellBoundary::copy_start): cs0 < 0
+ * for none; else the copies of row i < n0 are the rows copy_start[cs0 + i] ..
+ * copy_start[cs0 + i + 1], and a row and its copies are one vertex. */
+inline double4 xsr_hermite_term4(__global const double* restrict V, __global const double* restrict f,
+                                 __global const double* restrict G, const int i, const double4 x0, const double4 x1,
+                                 const double4 x2) {
+  return f[i] + (G[3 * i] * (x0 - V[3 * i]) + G[3 * i + 1] * (x1 - V[3 * i + 1]) + G[3 * i + 2] * (x2 - V[3 * i + 2]));
+}
+
 __kernel void xsr_far_lift(__global const double* restrict V, __global const double* restrict f,
-                           __global const double* restrict G, const int v0, const int nv, XSR_POINTS,
+                           __global const double* restrict G, const int v0, const int nv,
+                           __global const int* restrict copy_start, const int cs0, const int n0, XSR_POINTS,
                            const int linear, __global const double* restrict lambda, __global double* restrict out) {
   const size_t q = get_global_id(0);
   const double4 x0 = vload4(q, X0 + xo), x1 = vload4(q, X1 + xo), x2 = vload4(q, X2 + xo);
   double4 sum = (double4)(0.0), lin = (double4)(0.0), num = (double4)(0.0), den = (double4)(0.0);
-  int i;
+  int i, k;
   V += 3 * v0;
   G += 3 * v0;
   f += v0;
   for (i = 0; i < nv; ++i) sum += vload4(q, lambda + (size_t)i * Pp);
-  for (i = 0; i < nv; ++i) {
-    const double4 t = vload4(q, lambda + (size_t)i * Pp) / sum;
+  const int np = cs0 < 0 ? nv : n0;
+  for (i = 0; i < np; ++i) {
+    const int k0 = cs0 < 0 ? 0 : copy_start[cs0 + i], k1 = cs0 < 0 ? 0 : copy_start[cs0 + i + 1];
+    if (k0 == k1) { /* no copies */
+      const double4 t = vload4(q, lambda + (size_t)i * Pp) / sum;
+      lin += t * f[i];
+      if (linear) continue;
+      const double4 mu = xsr_hermite_lift4(t);
+      num += mu * xsr_hermite_term4(V, f, G, i, x0, x1, x2);
+      den += mu;
+      continue;
+    }
+    double4 w = vload4(q, lambda + (size_t)i * Pp);
+    double4 wh = w * xsr_hermite_term4(V, f, G, i, x0, x1, x2);
+    for (k = k0; k < k1; ++k) {
+      const double4 l = vload4(q, lambda + (size_t)k * Pp);
+      w += l;
+      wh += l * xsr_hermite_term4(V, f, G, k, x0, x1, x2);
+    }
+    const double4 t = w / sum;
     lin += t * f[i];
     if (linear) continue;
     const double4 mu = xsr_hermite_lift4(t);
-    const double4 h = f[i] + (G[3 * i] * (x0 - V[3 * i]) + G[3 * i + 1] * (x1 - V[3 * i + 1]) +
-                              G[3 * i + 2] * (x2 - V[3 * i + 2]));
-    num += mu * h;
+    num += mu * (wh / select(w, (double4)(1.0), w == 0.0));
     den += mu;
   }
   const double4 value = linear ? lin : select(lin, num / den, den > 0.0);

@@ -111,19 +111,40 @@ XSR_VECTORISE void near_pass(const CellBoundary<3>& c, const int* __restrict lis
 }
 
 // F from the weights: lambda_i / sum, G(lambda) (xsr_hermite_lift4), h = f_i + g_i . (x - v_i),
-// then the Hermite sum, each lane in the vertices' order. NaN where a point has no coordinates.
+// then the Hermite sum, each lane in the vertices' order (a vertex and its corner copies as one,
+// CellBoundary::copy_start). NaN where a point has no coordinates.
 XSR_VECTORISE void lift_pass(const CellBoundary<3>& c, const CellTables3& t, const xsr_d4* X,
                              const xsr_d4* __restrict lambda, bool linear, double* out) {
   xsr_d4 sum = XSR_D4(0.0), lin = XSR_D4(0.0), num = XSR_D4(0.0), den = XSR_D4(0.0);
   for (int i = 0; i < t.nv; ++i) sum += lambda[i];
-  for (int i = 0; i < t.nv; ++i) {
+  auto h = [&](int i) {
     const std::size_t k = std::size_t(i);
-    const xsr_d4 l = lambda[i] / sum;
+    return c.f[i] + (t.gx[k] * (X[0] - t.vx[k]) + t.gy[k] * (X[1] - t.vy[k]) + t.gz[k] * (X[2] - t.vz[k]));
+  };
+  const int n0 = primary_rows<3>(c);
+  for (int i = 0; i < n0; ++i) {
+    const int k0 = c.copy_start.empty() ? 0 : c.copy_start[std::size_t(i)];
+    const int k1 = c.copy_start.empty() ? 0 : c.copy_start[std::size_t(i) + 1];
+    if (k0 == k1) {   // no copies
+      const xsr_d4 l = lambda[i] / sum;
+      lin += l * c.f[i];
+      if (linear) continue;
+      const xsr_d4 mu = element::xsr_hermite_lift4(l);
+      num += mu * h(i);
+      den += mu;
+      continue;
+    }
+    // A vertex with corner copies: their coordinates summed, their terms weighted by them.
+    xsr_d4 w = lambda[i], wh = lambda[i] * h(i);
+    for (int k = k0; k < k1; ++k) {
+      w += lambda[k];
+      wh += lambda[k] * h(k);
+    }
+    const xsr_d4 l = w / sum;
     lin += l * c.f[i];
     if (linear) continue;
     const xsr_d4 mu = element::xsr_hermite_lift4(l);
-    const xsr_d4 h = c.f[i] + (t.gx[k] * (X[0] - t.vx[k]) + t.gy[k] * (X[1] - t.vy[k]) + t.gz[k] * (X[2] - t.vz[k]));
-    num += mu * h;
+    num += mu * (wh / xsr_select4(w, XSR_D4(1.0), w == 0.0));
     den += mu;
   }
   for (int q = 0; q < 4; ++q)

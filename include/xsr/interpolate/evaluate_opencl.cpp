@@ -286,6 +286,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   // host and device arrays bounded however large the grid.
   struct CellRange {
     int v0 = 0, nv = 0, f0 = 0, nf = 0, e0 = 0, ne = 0, s0 = 0, ve0 = 0, k0 = 0, nk = 0;   // s0: in vertex_start
+    int cs0 = -1, n0 = 0;   // the corner copies' copy_start from cs0 (-1: none); n0 rows no copies
     bool far = false;
   };
   struct Chunk {
@@ -294,7 +295,7 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
   };
   struct Wave {
     std::vector<double> V, f, G, R, mid, X[3];
-    std::vector<int> F, f12, vertex_start, vertex_edges, extra, near, near_range;
+    std::vector<int> F, f12, vertex_start, vertex_edges, extra, near, near_range, copy_start;
     std::vector<CellRange> ranges;
     std::vector<Chunk> chunks;
     std::size_t most_weights = 1, most_T = 1, most_Q = 1;
@@ -313,6 +314,11 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
     w.F.insert(w.F.end(), c.F.data(), c.F.data() + c.F.size());
     w.f.insert(w.f.end(), c.f.data(), c.f.data() + c.f.size());
     w.G.insert(w.G.end(), c.G.data(), c.G.data() + c.G.size());
+    r.n0 = primary_rows<D>(c);
+    if (!c.copy_start.empty()) {
+      r.cs0 = int(w.copy_start.size());
+      w.copy_start.insert(w.copy_start.end(), c.copy_start.begin(), c.copy_start.end());
+    }
     // The far field (3D with records and a positive tolerance): the midpoint-rule triangles by
     // the passes of far_field_3.cl over the cell's edges (cell_tables_3), the rest per point.
     const bool has_records = D == 3 && c.far.size() == std::size_t(nf) * XSR_FAR_RECORD;
@@ -351,7 +357,8 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
     const cl::Buffer bV = upload(cx, w.V), bF = upload(cx, w.F), bf = upload(cx, w.f), bG = upload(cx, w.G),
                      bR = upload(cx, w.R);
     const cl::Buffer bmid = upload(cx, w.mid), bf12 = upload(cx, w.f12), bstart = upload(cx, w.vertex_start),
-                     bedges = upload(cx, w.vertex_edges), bextra = upload(cx, w.extra);
+                     bedges = upload(cx, w.vertex_edges), bextra = upload(cx, w.extra),
+                     bcopies = upload(cx, w.copy_start);
     const cl::Buffer x0 = upload(cx, w.X[0]), x1 = upload(cx, w.X[1]), x2 = upload(cx, w.X[2]);
     const cl::Buffer bnear = upload(cx, w.near), bnear_range = upload(cx, w.near_range);
     const cl::Buffer out(cx, CL_MEM_WRITE_ONLY, sizeof(double) * w.X[0].size());
@@ -398,7 +405,8 @@ void evaluate_opencl(const std::vector<CellBoundary<D>>& cells, std::vector<Cell
         set_args(dp->near_3, bV, r.v0, r.nv, bF, r.f0, r.nf, bR, int(!r.far), bnear, bnear_range, ch.nb0,
                  std::max(ch.width, 8), x0, x1, x2, xo, Pp, eps, r.far ? theta : 0.0, lambda);
         launch(dp->near_3, cl::NDRange(quads), group4);
-        set_args(dp->far_lift, bV, bf, bG, r.v0, r.nv, x0, x1, x2, xo, Pp, linear, lambda, out);
+        set_args(dp->far_lift, bV, bf, bG, r.v0, r.nv, bcopies, r.cs0, r.n0, x0, x1, x2, xo, Pp, linear, lambda,
+                 out);
         launch(dp->far_lift, cl::NDRange(quads), group4);
       } else {
         // 2D: a point per work item. The weights' layout: point-major on CPU devices, where a

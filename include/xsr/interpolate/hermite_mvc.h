@@ -18,7 +18,19 @@ struct CellBoundary {
   std::vector<double> far;   // 3D: F's far-field records (far_records); empty: every simplex exact
   Vec<D> across = Vec<D>::Zero();  // Interpolation::across: the cell's direction
                                    // (hermite_across.h); 0: mean-value
+  // Corner copies (3D; empty: none). Rows from copy_start[0] on repeat earlier rows' positions
+  // and values with gradients of their own, named by the simplex corners that use them
+  // (ContourCorner, cell_boundaries.h); the copies of row p < copy_start[0] are the rows
+  // copy_start[p] .. copy_start[p + 1]. A row and its copies are one vertex: its coordinate is
+  // their sum, its gradient term their mean weighted by their coordinates.
+  std::vector<int> copy_start;
 };
+
+// The number of rows that are no copies.
+template <int D>
+int primary_rows(const CellBoundary<D>& c) {
+  return c.copy_start.empty() ? int(c.V.rows()) : c.copy_start[0];
+}
 
 
 // F(x) from coordinates lambda (#V) of x. Affine functions are reproduced exactly.
@@ -26,11 +38,24 @@ template <int D>
 double interpolate_from_coordinates(const CellBoundary<D>& c, const Vec<D>& x,
                                     const Eigen::VectorXd& lambda, Interpolation how) {
   if (how == Interpolation::linear) return lambda.dot(c.f);
+  auto h = [&](int i) { return c.f[i] + c.G.row(i).dot(x - c.V.row(i).transpose()); };
   double num = 0.0, den = 0.0;
-  for (int i = 0; i < lambda.size(); ++i) {
-    if (lambda[i] == 0.0) continue;
-    const double mu = element::xsr_hermite_lift(lambda[i]);
-    num += mu * (c.f[i] + c.G.row(i).dot(x - c.V.row(i).transpose()));
+  const int n0 = primary_rows<D>(c);
+  for (int i = 0; i < n0; ++i) {
+    const bool copies = !c.copy_start.empty() && c.copy_start[std::size_t(i) + 1] > c.copy_start[std::size_t(i)];
+    if (!copies) {
+      if (lambda[i] == 0.0) continue;
+      const double mu = element::xsr_hermite_lift(lambda[i]);
+      num += mu * h(i);
+      den += mu;
+      continue;
+    }
+    double l = lambda[i], lh = lambda[i] == 0.0 ? 0.0 : lambda[i] * h(i);
+    for (int k = c.copy_start[std::size_t(i)]; k < c.copy_start[std::size_t(i) + 1]; ++k)
+      if (lambda[k] != 0.0) { l += lambda[k]; lh += lambda[k] * h(k); }
+    if (l == 0.0) continue;
+    const double mu = element::xsr_hermite_lift(l);
+    num += mu * (lh / l);
     den += mu;
   }
   return den > 0.0 ? num / den : lambda.dot(c.f);

@@ -14,12 +14,16 @@ namespace {
 template <int D> using Index = typename Grid<D>::Index;
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// The field's largest slope on the face meshes (see sample_grid.h).
+// The field's largest slope on the face meshes (see sample_grid.h). Corner copies are left out:
+// a copy's gradient holds only in its triangle's corner, where it makes the field vanish along a
+// contour edge, and the field follows their mean weighted by the triangles' shares, close to
+// the vertex's own gradient; in a wide triangle at a sharp contour corner a copy's own gradient
+// can be several times larger.
 template <int D>
 double data_slope(const std::vector<CellBoundary<D>>& cells) {
   double L = 0.0;
   for (const auto& c : cells) {
-    for (int i = 0; i < c.G.rows(); ++i) L = std::max(L, c.G.row(i).norm());
+    for (int i = 0; i < primary_rows<D>(c); ++i) L = std::max(L, c.G.row(i).norm());
     for (int s = 0; s < c.F.rows(); ++s)
       for (int j = 0; j < D; ++j) {
         const int a = c.F(s, j), b = c.F(s, (j + 1) % D);

@@ -11,8 +11,8 @@
 //   - a contour passes through it (so a contour is sampled exactly as densely as by dense
 //     sampling, however small it is against the cube).
 // L = sampling_lipschitz_factor * the field's largest slope on the face meshes (the largest
-// |gradient| at a face vertex and the largest |f_i - f_j| / |v_i - v_j| along a face-mesh
-// edge). The interpolant is a weighted mean of these data and their affine extensions, so its
+// |gradient| at a face vertex, its corner copies left out, and the largest |f_i - f_j| /
+// |v_i - v_j| along a face-mesh edge). The interpolant is a weighted mean of these data and their affine extensions, so its
 // slope is of the same order but not bounded by it (beside a sign change it was measured 9
 // times steeper). The factor 2.0 is what the measurements support: against dense sampling (the
 // five meshes of libcgal-demo, 12 spread and 7 random planes, 3 seeds each, both gradients

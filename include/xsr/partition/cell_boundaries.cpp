@@ -51,7 +51,85 @@ struct UniqueFace {
   int owner = -1;
   std::vector<std::pair<int, int>> constraints;   // contour pieces on this face
   std::vector<std::array<int, 3>> triangles;      // outward for the owner
+  std::vector<ContourCorner<3>> corners;          // simplex: index in triangles
 };
+
+// The corners of a face's triangles at the vertices of its contour pieces (ContourCorner).
+// boundary: the face's side vertices in order around it; F: the face's frame.
+std::vector<ContourCorner<3>> face_contour_corners(const UniqueFace& f, const std::vector<int>& boundary,
+                                                    const std::vector<Vec<3>>& X, const PlaneFrame& F) {
+  std::unordered_map<int, std::vector<int>> contour_ends, side_ends;
+  auto add = [](std::vector<int>& list, int b) {
+    if (std::find(list.begin(), list.end(), b) == list.end()) list.push_back(b);
+  };
+  for (const auto& [a, b] : f.constraints) { add(contour_ends[a], b); add(contour_ends[b], a); }
+  if (contour_ends.empty()) return {};
+  for (std::size_t q = 0; q < boundary.size(); ++q) {
+    const int a = boundary[q], b = boundary[(q + 1) % boundary.size()];
+    if (contour_ends.count(a)) add(side_ends[a], b);
+    if (contour_ends.count(b)) add(side_ends[b], a);
+  }
+  constexpr double pi = 3.14159265358979323846, two_pi = 2.0 * pi;
+  auto angle = [&](int a, int b) {
+    const Vec2 d = F(X[std::size_t(b)]) - F(X[std::size_t(a)]);
+    return std::atan2(d.y(), d.x());
+  };
+  auto ccw = [&](double from, double to) {   // the counter-clockwise turn from one angle to another
+    const double t = std::fmod(to - from, two_pi);
+    return t < 0.0 ? t + two_pi : t;
+  };
+  struct Bound { int id; double theta; bool contour; };
+  std::unordered_map<int, std::vector<Bound>> bounds_of;
+  std::vector<ContourCorner<3>> out;
+  for (std::size_t i = 0; i < f.triangles.size(); ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int a = f.triangles[i][std::size_t(j)];
+      const auto ce = contour_ends.find(a);
+      if (ce == contour_ends.end()) continue;
+      std::vector<Bound>& bounds = bounds_of[a];
+      if (bounds.empty()) {
+        for (int b : ce->second) bounds.push_back({b, angle(a, b), true});
+        for (int b : side_ends[a])
+          if (std::find(ce->second.begin(), ce->second.end(), b) == ce->second.end()) bounds.push_back({b, angle(a, b), false});
+      }
+      // The corner spans the counter-clockwise arc from lo to hi (less than a half turn).
+      int lo = f.triangles[i][std::size_t((j + 1) % 3)], hi = f.triangles[i][std::size_t((j + 2) % 3)];
+      double tlo = angle(a, lo), thi = angle(a, hi);
+      if (ccw(tlo, thi) > pi) { std::swap(lo, hi); std::swap(tlo, thi); }
+      // Its sector: from the last bound at or before lo to the first at or after hi.
+      const Bound *A = nullptr, *B = nullptr;
+      double best_a = two_pi, best_b = two_pi;
+      for (const Bound& b : bounds) {
+        const double back = b.id == lo ? 0.0 : ccw(b.theta, tlo), ahead = b.id == hi ? 0.0 : ccw(thi, b.theta);
+        if (back < best_a) { best_a = back; A = &b; }
+        if (ahead < best_b) { best_b = ahead; B = &b; }
+      }
+      if (!A || !B || !(A->contour || B->contour)) continue;
+      const double span = A == B ? two_pi : ccw(A->theta, B->theta);
+      const double u_lo = lo == A->id ? 0.0 : ccw(A->theta, tlo) / span;
+      const double u_hi = hi == B->id ? 1.0 : ccw(A->theta, thi) / span;
+      // The dual basis of the two edge directions: r_lo . d_lo = 1, r_lo . d_hi = 0, and so on.
+      const Vec2 d_lo = (F(X[std::size_t(lo)]) - F(X[std::size_t(a)])).normalized();
+      const Vec2 d_hi = (F(X[std::size_t(hi)]) - F(X[std::size_t(a)])).normalized();
+      const double det = cross2(d_lo, d_hi);
+      if (!(std::abs(det) > 1e-12)) continue;
+      const Vec2 r_lo = Vec2(d_hi.y(), -d_hi.x()) / det, r_hi = Vec2(-d_lo.y(), d_lo.x()) / det;
+      auto in_space = [&](const Vec2& p) { return Vec<3>(p.x() * F.u + p.y() * F.v); };
+      ContourCorner<3> c;
+      c.simplex = int(i);
+      c.corner = j;
+      const Bound* ends[2] = {A, B};
+      const Vec2 shifts[2] = {(1.0 - u_lo) * r_lo + (1.0 - u_hi) * r_hi, u_lo * r_lo + u_hi * r_hi};
+      for (int k = 0; k < 2; ++k) {
+        if (!ends[k]->contour) continue;
+        c.ends[std::size_t(k)] = ends[k]->id;
+        c.edge[std::size_t(k)] = (X[std::size_t(ends[k]->id)] - X[std::size_t(a)]).normalized();
+        c.shift[std::size_t(k)] = in_space(shifts[k]);
+      }
+      out.push_back(c);
+    }
+  return out;
+}
 
 void mesh_faces_3(Builder<3>& bld) {
   const auto& P = bld.P;
@@ -217,15 +295,24 @@ void mesh_faces_3(Builder<3>& bld) {
       }
       f.triangles.push_back(t);
     }
+    f.corners = face_contour_corners(f, boundary, B.vertices, F);
   }
 
   B.cells.assign(P.cells.size(), {});
+  B.contour_corners.assign(P.cells.size(), {});
   for (int c = 0; c < int(P.cells.size()); ++c)
-    for (auto [fi, flip] : cell_faces[c])
+    for (auto [fi, flip] : cell_faces[c]) {
+      const int first = int(B.cells[c].size());
       for (auto t : faces[fi].triangles) {
         if (flip) std::swap(t[1], t[2]);
         B.cells[c].push_back(t);
       }
+      for (ContourCorner<3> k : faces[fi].corners) {
+        k.simplex += first;
+        if (flip && k.corner > 0) k.corner = 3 - k.corner;
+        B.contour_corners[c].push_back(k);
+      }
+    }
 }
 
 void mesh_faces_2(Builder<2>& bld) {

@@ -12,6 +12,23 @@
 
 namespace xsr {
 
+// A triangle corner at a contour vertex a whose gradient is adjusted (3D). The gradient g there
+// (the contour's inward normal, tilted across the plane or not) is perpendicular to neither
+// contour edge at a, so the Hermite term g . (x - a) would not vanish along them and the field's
+// zero set would pass beside the contour, a crease at every plane once the extraction holds the
+// contour. The corner takes g - sum_k shift_k (edge_k . g) instead: its directional derivative
+// along each triangle edge from a is g's minus a correction that runs linearly in angle across
+// the corner's sector around a (between the two contour edges or face sides bounding it), from
+// g's own derivative along a bounding contour edge (so the field vanishes along it) to 0 at a
+// face side. Two triangles sharing an edge agree along it, so the face data stay continuous.
+template <int D>
+struct ContourCorner {
+  int simplex = -1, corner = -1;     // the corner: vertex `corner` of the cell's simplex `simplex`
+  std::array<int, 2> ends{-1, -1};   // the bounding contour edges' other ends (-1: a face side)
+  std::array<Vec<D>, 2> edge{Vec<D>::Zero(), Vec<D>::Zero()};    // their unit directions from a
+  std::array<Vec<D>, 2> shift{Vec<D>::Zero(), Vec<D>::Zero()};   // in the face's plane
+};
+
 template <int D>
 struct CellBoundaries {
   // Every boundary vertex (global ids; the first ones are the partition's vertices):
@@ -21,6 +38,8 @@ struct CellBoundaries {
   std::vector<Vec<D>> contour_normal;        // there: the in-plane inward unit normal, else 0
   // Per cell: its closed, outward oriented boundary as #F by D simplices of global ids.
   std::vector<std::vector<std::array<int, D>>> cells;
+  // Per cell (3D; 2D: empty): its triangles' corners at contour vertices (ContourCorner).
+  std::vector<std::vector<ContourCorner<D>>> contour_corners;
   double spacing = 0.0;                      // the spacing used
 };
 
