@@ -118,8 +118,16 @@ std::vector<ContourCorner<3>> face_contour_corners(const UniqueFace& f, const st
       ContourCorner<3> c;
       c.simplex = int(i);
       c.corner = j;
+      // The correction along d is delta(u) . d, delta running from (e_A . g) e_A at A to
+      // (e_B . g) e_B at B (0 at a face side) linearly in the angle u: a vector that turns
+      // slowly, so a wide triangle's gradient stays near g - delta.
       const Bound* ends[2] = {A, B};
-      const Vec2 shifts[2] = {(1.0 - u_lo) * r_lo + (1.0 - u_hi) * r_hi, u_lo * r_lo + u_hi * r_hi};
+      const double w_lo[2] = {1.0 - u_lo, u_lo}, w_hi[2] = {1.0 - u_hi, u_hi};
+      Vec2 shifts[2];
+      for (int k = 0; k < 2; ++k) {
+        const Vec2 e = (F(X[std::size_t(ends[k]->id)]) - F(X[std::size_t(a)])).normalized();
+        shifts[k] = w_lo[k] * e.dot(d_lo) * r_lo + w_hi[k] * e.dot(d_hi) * r_hi;
+      }
       for (int k = 0; k < 2; ++k) {
         if (!ends[k]->contour) continue;
         c.ends[std::size_t(k)] = ends[k]->id;

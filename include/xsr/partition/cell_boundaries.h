@@ -17,9 +17,9 @@ namespace xsr {
 // contour edge at a, so the Hermite term g . (x - a) would not vanish along them and the field's
 // zero set would pass beside the contour, a crease at every plane once the extraction holds the
 // contour. The corner takes g - sum_k shift_k (edge_k . g) instead: its directional derivative
-// along each triangle edge from a is g's minus a correction that runs linearly in angle across
-// the corner's sector around a (between the two contour edges or face sides bounding it), from
-// g's own derivative along a bounding contour edge (so the field vanishes along it) to 0 at a
+// along each triangle edge d from a is g's minus delta . d, where delta runs linearly in angle
+// across the corner's sector around a (between the two contour edges or face sides bounding
+// it) from (e . g) e at a bounding contour edge e (so the field vanishes along it) to 0 at a
 // face side. Two triangles sharing an edge agree along it, so the face data stay continuous.
 template <int D>
 struct ContourCorner {
