@@ -1,7 +1,7 @@
 // xsr_bench: how fast the field is sampled, and how that scales (docs/performance.md).
 //
 //   xsr_bench [--data=DIR] [--resolutions=64,128,250,512] [--dense-pairs=N] [--threads=N]
-//             [--backends=cpu,opencl] [--inputs=femur,elephant,hand,femur-stack] [--far-field-tolerance=T]
+//             [--backends=cpu] [--inputs=femur,elephant,hand,femur-stack] [--far-field-tolerance=T]
 //             [--seed=S] [--throughput]
 //
 // One Markdown table, one row per input, resolution and mode, every figure from this run:

@@ -1,7 +1,9 @@
 // Interpolation of values f_i and gradients g_i given at boundary vertices (docs/method.md):
 //   hermite: F(x) = sum_i mu_i (f_i + g_i . (x - v_i)),  mu_i = G(lambda_i) / sum_j G(lambda_j)
 //   linear:  F(x) = sum_i lambda_i f_i                    (plain mean value interpolation)
-// lambda are mean value coordinates; G is Langer & Seidel's lift (mvc_element.h).
+// lambda are mean value coordinates; G is Langer & Seidel's lift (mvc_element.h). A vertex with
+// corner copies (CellBoundary::copy_start) counts once: lambda summed over it and its copies, its
+// term their mean weighted by their lambda.
 #pragma once
 #include "xsr/interpolate/mean_value_coordinates.h"
 #include "xsr/options.h"
