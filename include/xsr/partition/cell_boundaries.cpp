@@ -106,6 +106,7 @@ std::vector<ContourCorner<3>> face_contour_corners(const UniqueFace& f, const st
       }
       if (!A || !B || !(A->contour || B->contour)) continue;
       const double span = A == B ? two_pi : ccw(A->theta, B->theta);
+      if (!(span > 0.0)) continue;   // two bounds in one direction: rounding; leave the corner
       const double u_lo = lo == A->id ? 0.0 : ccw(A->theta, tlo) / span;
       const double u_hi = hi == B->id ? 1.0 : ccw(A->theta, thi) / span;
       // The dual basis of the two edge directions: r_lo . d_lo = 1, r_lo . d_hi = 0, and so on.
