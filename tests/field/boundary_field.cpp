@@ -6,6 +6,8 @@
 // what they leave to interpolation.
 #include <doctest/doctest.h>
 
+#include <array>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -158,7 +160,7 @@ Comparison compare(const Shape& s, const std::vector<Section<3>>& planes, const 
 }  // namespace
 
 // Parallel stacks, the case the surface gradient is for. Measured at resolution 48 (mean angle,
-// distance -> surface): sphere 6 planes 13.0 -> 5.2 degrees, ellipsoid 8 planes 12.9 -> 5.2,
+// distance -> surface): sphere 6 planes 13.0 -> 5.0 degrees, ellipsoid 8 planes 12.9 -> 5.1,
 // volume errors 11.0 % -> 9.7 % and 7.2 % -> 5.8 %; the bounds are those with a little headroom.
 TEST_CASE("surface gradient: parallel planes, a sphere and an ellipsoid") {
   for (const auto& [shape, size, k] : {std::make_tuple(sphere(), Vec<3>(1, 1, 1), 6),
@@ -170,12 +172,12 @@ TEST_CASE("surface gradient: parallel planes, a sphere and an ellipsoid") {
 }
 
 // A torus cut across its ring by 10 planes, where the sections change shape fastest (two discs,
-// a figure of eight, one oval): 13.8 -> 8.6 degrees, 1.6 times smaller, short of the 2 times
+// a figure of eight, one oval): 13.7 -> 8.7 degrees, 1.6 times smaller, short of the 2 times
 // of the sphere; with the torus's exact signed distance and gradient at every face vertex the
 // same grid gives 6.1.
 TEST_CASE("surface gradient: parallel planes across a torus") {
   const Comparison c = compare(torus(), stack(torus_box, 0, 10), "10 parallel planes across the ring", 48);
-  CHECK(c.surface.angle <= 0.65 * c.distance.angle);   // 0.63
+  CHECK(c.surface.angle <= 0.65 * c.distance.angle);   // 0.64
   CHECK(c.surface.volume_error <= c.distance.volume_error);
 }
 
@@ -250,13 +252,54 @@ TEST_CASE("surface gradient: an outermost section's surface closes beyond it") {
   CHECK(bottom >= 16);
 }
 
+// Three parallel sections of a flat ellipsoid (x² + y² + (z/0.3)² = 1), the middle one the
+// widest: from its contour the chords to the two others both bend inwards, further (0.26) than
+// the planes lie apart (0.2) at z = 0. The principal direction of those chords lies in the
+// plane, which would make the surface lie in the plane there (|n·z| 0.98); the parabola through
+// the three contours has its tangent along z, and the normal stays in the plane, as the
+// ellipsoid's does at its equator. Off the equator (sections at z = -0.1, 0.1, 0.2) the normal
+// at the middle one is within a few degrees of the ellipsoid's.
+TEST_CASE("surface gradient: the widest of three parallel sections") {
+  const Shape flat = ellipsoid(1.0, 1.0, 0.3);
+  for (const auto& [levels, bound] : {std::make_tuple(std::array<double, 3>{-0.2, 0.0, 0.2}, 1.0),
+                                      std::make_tuple(std::array<double, 3>{-0.1, 0.1, 0.2}, 8.0)}) {
+    std::vector<Section<3>> planes(3);
+    for (int i = 0; i < 3; ++i) {
+      planes[std::size_t(i)].normal = Vec<3>::UnitZ();
+      planes[std::size_t(i)].origin = Vec<3>(0, 0, levels[std::size_t(i)]);
+    }
+    const Sections<3> S = flat.cut(planes);
+    Options o;
+    o.gradient = Gradient::surface;
+    const Box<3> domain = default_domain(S, o.domain_scale);
+    std::vector<Hyperplane<3>> cuts;
+    for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
+    const Partition<3> P = partition_domain<3>(domain, cuts, o);
+    const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o, [](const std::string&) {});
+    const BoundaryField<3> F = boundary_field<3>(P, B, S, o, [](const std::string&) {});
+    int middle = 0;
+    double worst = 0.0;
+    for (std::size_t v = 0; v < B.vertices.size(); ++v) {
+      const Vec<3>& x = B.vertices[v];
+      if (!B.on_contour[v] || std::abs(x.z() - levels[1]) > 1e-9) continue;
+      ++middle;
+      const Vec<3> inward = -flat.normal(x);
+      worst = std::max(worst, std::acos(std::clamp(F.g[v].normalized().dot(inward), -1.0, 1.0)) * 180 / M_PI);
+    }
+    MESSAGE("sections at z = ", levels[0], ", ", levels[1], ", ", levels[2], ": the middle contour's normals at most ",
+            worst, " degrees from the ellipsoid's");
+    CHECK(middle >= 64);
+    CHECK(worst <= bound);
+  }
+}
+
 // Between the planes the Hermite mean-value interpolant blends the first-order predictors of
 // vertices up to a gap away, whose errors grow with the square of the distance; going across
 // (Interpolation::across) takes the cubic along the stack's normal between the faces right
 // below and above. Measured at resolution 48, mean angle with distance and hermite -> distance
-// and across -> surface and across: sphere 6 planes 13.0 -> 5.5 -> 1.4 degrees, ellipsoid 8
-// planes 12.9 -> 3.9 -> 0.65, torus 10 planes across the ring 13.8 -> 5.4 -> 2.8 (the surface
-// gradient 1.9 times below the distance gradient there, 3.9 and 6 times on the others); volume
+// and across -> surface and across: sphere 6 planes 13.0 -> 5.5 -> 1.3 degrees, ellipsoid 8
+// planes 12.9 -> 3.9 -> 0.63, torus 10 planes across the ring 13.7 -> 5.4 -> 2.9 (the surface
+// gradient 1.9 times below the distance gradient there, 4.3 and 6.2 times on the others); volume
 // errors 11.0 % -> 10.6 % -> 9.7 %, 7.2 % -> 6.2 % -> 5.6 %, 13.2 % -> 9.3 % -> 8.5 %.
 TEST_CASE("interpolation across: parallel planes, a sphere, an ellipsoid and a torus") {
   for (const auto& [shape, box, k] : {std::make_tuple(sphere(), Box<3>(Vec<3>::Constant(-1), Vec<3>::Constant(1)), 6),
@@ -273,7 +316,7 @@ TEST_CASE("interpolation across: parallel planes, a sphere, an ellipsoid and a t
     CHECK(surface.closed);
     CHECK(surface.section_error <= surface.spacing);   // still through the contours
     CHECK(surface.angle <= 0.25 * before.angle);     // 0.21 at most
-    CHECK(surface.angle <= 0.55 * distance.angle);   // 0.52 at most
+    CHECK(surface.angle <= 0.55 * distance.angle);   // 0.53 at most
     CHECK(surface.volume_error <= distance.volume_error);
     CHECK(distance.volume_error <= before.volume_error);
   }

@@ -152,7 +152,12 @@ int outermost_side(const std::vector<ContourDistance<D>>& own, const std::vector
 // left out, and so are those beyond 1.5 times the nearest q off x's hyperplane
 // (|(q - x)·N| >= 0.2 |q - x|): the next section on each side, as a central difference.
 // n is perpendicular to the principal direction of those directions and keeps a positive part
-// along a (at least 0.2: the surface never lies in the plane at its contour). Without such a
+// along a (at least 0.2: the surface never lies in the plane at its contour). Where those
+// sections are parallel to x's and lie on both sides, the trace of the surface in the (a, N)
+// plane is taken as the parabola u = s v + c v^2 through x (u along a, v along N) fitted to the
+// chords, and n is normal to its tangent (1 along N, s along a): a central difference. The
+// principal direction would read a contour that is the widest of three (chords bending inwards
+// on both sides) as a surface lying in the plane. Without such a
 // neighbour (a single section) it stays a. On the outermost section of a stack (outer: the side
 // where all the others lie, outermost_side) the slope is seen from one side only; a tilt that
 // would open the surface away from the stack is dropped (n = a), since the shape closes beyond
@@ -164,10 +169,13 @@ struct SurfaceNormal {
   bool learned;   // some section showed the slope (else n = a)
 };
 template <int D>
-SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& N, int k,
-                                const std::vector<ContourDistance<D>>& own, int outer) {
+SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, int k, const std::vector<ContourDistance<D>>& own,
+                                const std::vector<Vec<D>>& normals, int outer) {
+  const Vec<D>& N = normals[std::size_t(k)];
   struct Seen { double d, u, v, w; };   // distance, unit direction in the (a, N) plane, weight
   std::vector<Seen> seen;
+  struct Chord { double d, u, v; bool parallel; };   // distance, parts along a and N; its section parallel to x's
+  std::vector<Chord> chords;
   double reach = std::numeric_limits<double>::infinity();
   auto see = [&](double d, const Vec<D>& dir, double scale) {
     const double u = dir.dot(a), v = dir.dot(N), length = std::sqrt(u * u + v * v);
@@ -180,6 +188,7 @@ SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& 
     const Vec<D> r = hit.q - x;
     if (std::abs(r.dot(N)) >= 0.2 * hit.d) reach = std::min(reach, hit.d);
     see(hit.d, r, std::pow(hit.d, 4));
+    chords.push_back({hit.d, r.dot(a), r.dot(N), std::abs(normals[std::size_t(j)].dot(N)) > 1.0 - 1e-12});
     if (D == 3) see(hit.d, hit.tangent, hit.d * hit.d);
   }
   double m00 = 0, m01 = 0, m11 = 0;
@@ -190,10 +199,35 @@ SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, const Vec<D>& 
     m11 += s.w * s.v * s.v;
   }
   if (!std::isfinite(reach) || !(m00 + m11 > 0)) return {a, false};
-  // Principal direction (cos t, sin t) of the scatter; the normal is perpendicular to it.
-  const double t = 0.5 * std::atan2(2 * m01, m00 - m11);
-  double nu = -std::sin(t), nv = std::cos(t);
-  if (nu < 0) { nu = -nu; nv = -nv; }
+  // The parabola: each chord's u / v = s + c v, a line in v fitted by least squares with
+  // weights 1 / d^2; s = du/dv at x.
+  double w0 = 0, w1 = 0, w2 = 0, m0 = 0, m1 = 0;
+  bool above = false, below = false, parallel = true;
+  for (const Chord& c : chords) {
+    if (c.d > 1.5 * reach) continue;
+    parallel = parallel && c.parallel;
+    if (std::abs(c.v) < 0.2 * c.d) continue;
+    (c.v > 0 ? above : below) = true;
+    const double w = 1.0 / (c.d * c.d), m = c.u / c.v;
+    w0 += w;
+    w1 += w * c.v;
+    w2 += w * c.v * c.v;
+    m0 += w * m;
+    m1 += w * c.v * m;
+  }
+  const double det = w0 * w2 - w1 * w1;
+  double nu, nv;
+  if (parallel && above && below && det > 1e-12 * w0 * w2) {
+    const double slope = (w2 * m0 - w1 * m1) / det;
+    nu = 1.0 / std::sqrt(1.0 + slope * slope);
+    nv = -slope * nu;
+  } else {
+    // Principal direction (cos t, sin t) of the scatter; the normal is perpendicular to it.
+    const double t = 0.5 * std::atan2(2 * m01, m00 - m11);
+    nu = -std::sin(t);
+    nv = std::cos(t);
+    if (nu < 0) { nu = -nu; nv = -nv; }
+  }
   if (outer != 0 && nv * outer < 0) { nu = 1.0; nv = 0.0; }   // an outermost section's surface closes beyond it
   if (nu < 0.2) { nu = 0.2; nv = std::copysign(std::sqrt(1 - 0.04), nv); }
   return {nu * a + nv * N, true};
@@ -276,7 +310,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       for (std::size_t k = 0; k < own.size(); ++k) {
         outer[k] = outermost_side<D>(own, normals, int(k), P.tolerance_length());
         for (std::size_t i = 0; i < own[k].points.size(); ++i) {
-          const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], normals[k], int(k), own, outer[k]);
+          const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], int(k), own, normals, outer[k]);
           own[k].normal[i] = s.n;
           learned = learned || s.learned;
         }
@@ -312,7 +346,7 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
         int k = -1;
         for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
-        out.g[v] = surface_normal<D>(x, B.contour_normal[v], normals[k], k, own, outer[k]).n;
+        out.g[v] = surface_normal<D>(x, B.contour_normal[v], k, own, normals, outer[k]).n;
       }
       continue;
     }
