@@ -157,6 +157,24 @@ Comparison compare(const Shape& s, const std::vector<Section<3>>& planes, const 
 }
 
 
+// The face data Gradient::surface gives the sections (their partition and face meshes too).
+struct SurfaceData {
+  Partition<3> P;
+  CellBoundaries<3> B;
+  BoundaryField<3> F;
+};
+SurfaceData surface_data(const Sections<3>& S) {
+  Options o;
+  o.gradient = Gradient::surface;
+  std::vector<Hyperplane<3>> cuts;
+  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
+  SurfaceData d;
+  d.P = partition_domain<3>(default_domain(S, o.domain_scale), cuts, o);
+  d.B = mesh_cell_boundaries<3>(d.P, S, o, [](const std::string&) {});
+  d.F = boundary_field<3>(d.P, d.B, S, o, [](const std::string&) {});
+  return d;
+}
+
 }  // namespace
 
 // Parallel stacks, the case the surface gradient is for. Measured at resolution 48 (mean angle,
@@ -227,14 +245,9 @@ TEST_CASE("surface gradient: an outermost section's surface closes beyond it") {
   S.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>(0, 0, 0.6), Vec<3>::UnitZ()));
   for (const double z : {-1.2, -1.6, -2.0})
     S.sections.push_back(test::sphere_section(Vec<3>(0, 0, z), 0.3, Vec<3>(0, 0, z), Vec<3>::UnitZ()));
-  Options o;
-  o.gradient = Gradient::surface;
-  const Box<3> domain = default_domain(S, o.domain_scale);
-  std::vector<Hyperplane<3>> cuts;
-  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
-  const Partition<3> P = partition_domain<3>(domain, cuts, o);
-  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o, [](const std::string&) {});
-  const BoundaryField<3> F = boundary_field<3>(P, B, S, o, [](const std::string&) {});
+  const SurfaceData d = surface_data(S);
+  const CellBoundaries<3>& B = d.B;
+  const BoundaryField<3>& F = d.F;
   int top = 0, bottom = 0;
   for (std::size_t v = 0; v < B.vertices.size(); ++v) {
     if (!B.on_contour[v]) continue;
@@ -268,15 +281,9 @@ TEST_CASE("surface gradient: the widest of three parallel sections") {
       planes[std::size_t(i)].normal = Vec<3>::UnitZ();
       planes[std::size_t(i)].origin = Vec<3>(0, 0, levels[std::size_t(i)]);
     }
-    const Sections<3> S = flat.cut(planes);
-    Options o;
-    o.gradient = Gradient::surface;
-    const Box<3> domain = default_domain(S, o.domain_scale);
-    std::vector<Hyperplane<3>> cuts;
-    for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
-    const Partition<3> P = partition_domain<3>(domain, cuts, o);
-    const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o, [](const std::string&) {});
-    const BoundaryField<3> F = boundary_field<3>(P, B, S, o, [](const std::string&) {});
+    const SurfaceData d = surface_data(flat.cut(planes));
+    const CellBoundaries<3>& B = d.B;
+    const BoundaryField<3>& F = d.F;
     int middle = 0;
     double worst = 0.0;
     for (std::size_t v = 0; v < B.vertices.size(); ++v) {
