@@ -1,4 +1,4 @@
-// Degenerate arrangements (issue 5): sections as scanners and hand tracing give them — nearly
+// Degenerate arrangements: sections as scanners and hand tracing give them — nearly
 // parallel or repeated planes, many planes through one line, contours touching each other or the
 // domain, sliver cells, many planes, data that disagree. Every case runs the whole pipeline
 // (xsr::reconstruct: merge_duplicate_sections, validate_sections, field, extraction) and checks
