@@ -6,8 +6,8 @@
 // what they leave to interpolation.
 #include <doctest/doctest.h>
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
