@@ -16,6 +16,7 @@
 
 #include "mesh_checks.h"
 #include "analytic_sections.h"
+#include "face_data.h"
 #include "xsr/eval/metrics.h"
 #include "xsr/eval/slice.h"
 #include "xsr/field/boundary_field.h"
@@ -157,22 +158,11 @@ Comparison compare(const Shape& s, const std::vector<Section<3>>& planes, const 
 }
 
 
-// The face data Gradient::surface gives the sections (their partition and face meshes too).
-struct SurfaceData {
-  Partition<3> P;
-  CellBoundaries<3> B;
-  BoundaryField<3> F;
-};
-SurfaceData surface_data(const Sections<3>& S) {
+// The face data Gradient::surface gives the sections.
+test::FaceData surface_data(const Sections<3>& S) {
   Options o;
   o.gradient = Gradient::surface;
-  std::vector<Hyperplane<3>> cuts;
-  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
-  SurfaceData d;
-  d.P = partition_domain<3>(default_domain(S, o.domain_scale), cuts, o);
-  d.B = mesh_cell_boundaries<3>(d.P, S, o, [](const std::string&) {});
-  d.F = boundary_field<3>(d.P, d.B, S, o, [](const std::string&) {});
-  return d;
+  return test::face_data(S, o);
 }
 
 }  // namespace
@@ -245,7 +235,7 @@ TEST_CASE("surface gradient: an outermost section's surface closes beyond it") {
   S.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>(0, 0, 0.6), Vec<3>::UnitZ()));
   for (const double z : {-1.2, -1.6, -2.0})
     S.sections.push_back(test::sphere_section(Vec<3>(0, 0, z), 0.3, Vec<3>(0, 0, z), Vec<3>::UnitZ()));
-  const SurfaceData d = surface_data(S);
+  const test::FaceData d = surface_data(S);
   const CellBoundaries<3>& B = d.B;
   const BoundaryField<3>& F = d.F;
   int top = 0, bottom = 0;
@@ -281,7 +271,7 @@ TEST_CASE("surface gradient: the widest of three parallel sections") {
       planes[std::size_t(i)].normal = Vec<3>::UnitZ();
       planes[std::size_t(i)].origin = Vec<3>(0, 0, levels[std::size_t(i)]);
     }
-    const SurfaceData d = surface_data(flat.cut(planes));
+    const test::FaceData d = surface_data(flat.cut(planes));
     const CellBoundaries<3>& B = d.B;
     const BoundaryField<3>& F = d.F;
     int middle = 0;

@@ -2,11 +2,10 @@
 
 #include <random>
 #include "analytic_sections.h"
+#include "face_data.h"
 #include "test_meshes.h"
 #include "xsr/interpolate/cell_tables_3.h"
 #include "xsr/interpolate/evaluate_grid.h"
-#include "xsr/partition/cell_boundaries.h"
-#include "xsr/partition/partition_domain.h"
 
 using namespace xsr;
 
@@ -17,13 +16,9 @@ std::vector<CellBoundary<3>> sphere_cells(int k, unsigned seed, Box<3>& domain) 
   Sections<3> S;
   for (const auto& h : test::random_hyperplanes<3>(k, seed, 0.5))
     S.sections.push_back(test::sphere_section(Vec<3>(0.05, -0.1, 0.02), 1.0, Vec<3>(-h.offset() * h.normal()), h.normal(), 48));
-  const Options o;
-  domain = default_domain(S, o.domain_scale);
-  std::vector<Hyperplane<3>> cuts;
-  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
-  const Partition<3> P = partition_domain<3>(domain, cuts, o);
-  const CellBoundaries<3> B = mesh_cell_boundaries<3>(P, S, o, [](const std::string&) {});
-  return cell_boundaries_with_field<3>(B, boundary_field<3>(P, B, S, o));
+  const test::FaceData d = test::face_data(S);
+  domain = d.P.domain;
+  return cell_boundaries_with_field<3>(d.B, d.F);
 }
 
 // hermite_mvc_3x4 against hermite_mvc, relative to the cell's largest |f|. Points are queued and

@@ -3,13 +3,11 @@
 #include <map>
 #include <random>
 #include "analytic_sections.h"
+#include "face_data.h"
 #include "test_meshes.h"
-#include "xsr/field/boundary_field.h"
 #include "xsr/interpolate/cell_tables_3.h"
 #include "xsr/interpolate/evaluate_grid.h"
 #include "xsr/interpolate/hermite_mvc.h"
-#include "xsr/partition/cell_boundaries.h"
-#include "xsr/partition/partition_domain.h"
 
 using namespace xsr;
 
@@ -113,11 +111,9 @@ std::vector<CellBoundary<3>> coarse_sphere_cells(Gradient gradient, CellBoundari
   S.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>(0.1, 0.0, 0.0), Vec<3>(1.0, 0.2, 0.3), 16));
   Options o;
   o.gradient = gradient;
-  std::vector<Hyperplane<3>> cuts;
-  for (const auto& s : S.sections) cuts.push_back(s.hyperplane());
-  const Partition<3> P = partition_domain<3>(default_domain(S, o.domain_scale), cuts, o);
-  B = mesh_cell_boundaries<3>(P, S, o, [](const std::string&) {});
-  return cell_boundaries_with_field<3>(B, boundary_field<3>(P, B, S, o, [](const std::string&) {}));
+  const test::FaceData d = test::face_data(S, o);
+  B = d.B;
+  return cell_boundaries_with_field<3>(d.B, d.F);
 }
 
 // The same cell with every corner's gradient its vertex's own (the copies folded back).
