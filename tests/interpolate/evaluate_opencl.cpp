@@ -255,27 +255,15 @@ TEST_CASE("OpenCL and CPU agree on single cells, points on vertices, edges and f
     // 5 takes a gradient of its own, so the lift groups each vertex with its copies.
     CellBoundary<3> copied = c3;
     {
-      std::vector<int> copy_of;
+      std::vector<CornerCopy<3>> copies;
       for (int p : {0, 5})
         for (int t = 0; t < copied.F.rows(); ++t)
           for (int j = 0; j < 3; ++j)
             if (copied.F(t, j) == p) {
-              copied.F(t, j) = 8 + int(copy_of.size());
-              copy_of.push_back(p);
+              const double gx = u(rng), gy = u(rng), gz = u(rng);
+              copies.push_back({p, t, j, Vec<3>(gx, gy, gz)});
             }
-      const int n = 8 + int(copy_of.size());
-      copied.V.conservativeResize(n, 3);
-      copied.G.conservativeResize(n, 3);
-      copied.f.conservativeResize(n);
-      copied.copy_start.assign(9, 0);
-      for (int k = 0; k < int(copy_of.size()); ++k) {
-        copied.V.row(8 + k) = copied.V.row(copy_of[std::size_t(k)]);
-        copied.f[8 + k] = copied.f[copy_of[std::size_t(k)]];
-        copied.G.row(8 + k) << u(rng), u(rng), u(rng);
-        ++copied.copy_start[std::size_t(copy_of[std::size_t(k)]) + 1];
-      }
-      copied.copy_start[0] = 8;
-      for (int i = 0; i < 8; ++i) copied.copy_start[std::size_t(i) + 1] += copied.copy_start[std::size_t(i)];
+      append_corner_copies(copied, copies);
     }
     for (const bool copies : {false, true})
     for (double tolerance : {-1.0, Options().far_field_tolerance, 3.0}) {

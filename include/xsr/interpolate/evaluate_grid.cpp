@@ -9,15 +9,13 @@ namespace xsr {
 
 namespace {
 
-// The cell's corners at contour vertices (ContourCorner) with their adjusted gradients, as
-// copies of their vertices appended to cb, grouped by vertex (CellBoundary::copy_start). A
-// contour edge counts where the field vanishes at both ends (so not where another label's
-// contour runs).
-void add_corner_copies(const CellBoundaries<3>& B, const BoundaryField<3>& field,
-                       const std::vector<ContourCorner<3>>& corners, const std::vector<std::array<int, 3>>& simplices,
-                       const std::vector<int>& local, CellBoundary<3>& cb) {
-  struct Copy { int vertex, simplex, corner; Vec<3> g; };
-  std::vector<Copy> copies;
+// The cell's corners at contour vertices (ContourCorner) whose adjusted gradients differ from
+// their vertices' own, as copies of their vertices (CornerCopy). A contour edge counts where the
+// field vanishes at both ends (so not where another label's contour runs).
+std::vector<CornerCopy<3>> corner_copies(const CellBoundaries<3>& B, const BoundaryField<3>& field,
+                                         const std::vector<ContourCorner<3>>& corners,
+                                         const std::vector<std::array<int, 3>>& simplices, const std::vector<int>& local) {
+  std::vector<CornerCopy<3>> copies;
   auto zero = [&](int v) { return B.on_contour[std::size_t(v)] && field.f[v] == 0.0; };
   for (const ContourCorner<3>& k : corners) {
     const int v = simplices[std::size_t(k.simplex)][std::size_t(k.corner)];
@@ -29,23 +27,7 @@ void add_corner_copies(const CellBoundaries<3>& B, const BoundaryField<3>& field
         h -= k.shift[std::size_t(e)] * k.edge[std::size_t(e)].dot(g);
     if (h != g) copies.push_back({local[std::size_t(v)], k.simplex, k.corner, h});
   }
-  if (copies.empty()) return;
-  std::stable_sort(copies.begin(), copies.end(), [](const Copy& a, const Copy& b) { return a.vertex < b.vertex; });
-  const int n0 = int(cb.V.rows()), n = n0 + int(copies.size());
-  cb.V.conservativeResize(n, 3);
-  cb.G.conservativeResize(n, 3);
-  cb.f.conservativeResize(n);
-  cb.copy_start.assign(std::size_t(n0) + 1, 0);
-  for (int k = 0; k < int(copies.size()); ++k) {
-    const Copy& c = copies[std::size_t(k)];
-    cb.V.row(n0 + k) = cb.V.row(c.vertex);
-    cb.G.row(n0 + k) = c.g.transpose();
-    cb.f[n0 + k] = cb.f[c.vertex];
-    cb.F(c.simplex, c.corner) = n0 + k;
-    ++cb.copy_start[std::size_t(c.vertex) + 1];
-  }
-  cb.copy_start[0] = n0;
-  for (int i = 0; i < n0; ++i) cb.copy_start[std::size_t(i) + 1] += cb.copy_start[std::size_t(i)];
+  return copies;
 }
 
 }  // namespace
@@ -72,7 +54,8 @@ std::vector<CellBoundary<D>> cell_boundaries_with_field(const CellBoundaries<D>&
     for (std::size_t s = 0; s < B.cells[c].size(); ++s)
       for (int j = 0; j < D; ++j) cb.F(s, j) = local[B.cells[c][s][j]];
     if constexpr (D == 3)
-      if (!B.contour_corners.empty()) add_corner_copies(B, field, B.contour_corners[c], B.cells[c], local, cb);
+      if (!B.contour_corners.empty())
+        append_corner_copies(cb, corner_copies(B, field, B.contour_corners[c], B.cells[c], local));
     for (int v : ids) local[v] = -1;
     if constexpr (D == 3) cb.far = far_records(cb.V, cb.F);
   }

@@ -5,6 +5,8 @@
 // corner copies (CellBoundary::copy_start) counts once: lambda summed over it and its copies, its
 // term their mean weighted by their lambda.
 #pragma once
+#include <algorithm>
+#include <vector>
 #include "xsr/interpolate/mean_value_coordinates.h"
 #include "xsr/options.h"
 
@@ -32,6 +34,37 @@ struct CellBoundary {
 template <int D>
 int primary_rows(const CellBoundary<D>& c) {
   return c.copy_start.empty() ? int(c.V.rows()) : c.copy_start[0];
+}
+
+// A corner copy: corner `corner` of simplex `simplex`, at row `vertex`, takes the gradient g.
+template <int D>
+struct CornerCopy {
+  int vertex, simplex, corner;
+  Vec<D> g;
+};
+
+// Appends the copies as rows, grouped by vertex (copy_start), and points their simplex corners
+// at them. c must have no copies yet.
+template <int D>
+void append_corner_copies(CellBoundary<D>& c, std::vector<CornerCopy<D>> copies) {
+  if (copies.empty()) return;
+  std::stable_sort(copies.begin(), copies.end(),
+                   [](const CornerCopy<D>& a, const CornerCopy<D>& b) { return a.vertex < b.vertex; });
+  const int n0 = int(c.V.rows()), n = n0 + int(copies.size());
+  c.V.conservativeResize(n, D);
+  c.G.conservativeResize(n, D);
+  c.f.conservativeResize(n);
+  c.copy_start.assign(std::size_t(n0) + 1, 0);
+  for (int k = 0; k < int(copies.size()); ++k) {
+    const CornerCopy<D>& q = copies[std::size_t(k)];
+    c.V.row(n0 + k) = c.V.row(q.vertex);
+    c.G.row(n0 + k) = q.g.transpose();
+    c.f[n0 + k] = c.f[q.vertex];
+    c.F(q.simplex, q.corner) = n0 + k;
+    ++c.copy_start[std::size_t(q.vertex) + 1];
+  }
+  c.copy_start[0] = n0;
+  for (int i = 0; i < n0; ++i) c.copy_start[std::size_t(i) + 1] += c.copy_start[std::size_t(i)];
 }
 
 
