@@ -90,8 +90,9 @@ ContourCubes<D> contour_cubes(const Sections<D>& S, const Grid<D>& g) {
     Index<D> lo, hi;
     for (int a = 0; a < D; ++a) {
       if (!std::isfinite(t[a])) return;
-      lo[a] = std::max(0, int(std::ceil(t[a] - 1.25)));
-      hi[a] = std::min(g.size[a] - 2, int(std::floor(t[a] + 0.25)));
+      // Clamped before the conversion: a point far outside the grid must not overflow an int.
+      lo[a] = int(std::clamp(std::ceil(t[a] - 1.25), 0.0, double(g.size[a])));
+      hi[a] = int(std::clamp(std::floor(t[a] + 0.25), -1.0, double(g.size[a] - 2)));
       if (lo[a] > hi[a]) return;
     }
     for_each_in_box<D>(lo, hi, [&](const Index<D>& c) { unit.push_back(out.key(c, 1)); });
