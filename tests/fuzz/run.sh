@@ -7,7 +7,7 @@
 # when it or a header is newer than its object (after a change of flags here, remove
 # build-fuzz/obj).
 #
-# Environment: FUZZ_SECONDS (per harness), FUZZ_HARNESSES (default "json csl wkt rtstruct reconstruct"),
+# Environment: FUZZ_SECONDS (per harness), FUZZ_HARNESSES (default "json csl wkt rtstruct mesh reconstruct"),
 # CXX (default clang++), FUZZ_BUILD (default build-fuzz), FUZZ_BUILD_ONLY=1 to only build,
 # FUZZ_KEEP_GOING=1 to keep fuzzing after a crash (libFuzzer's fork mode, one worker) so that a
 # known open finding does not end a harness's run early.
@@ -20,7 +20,7 @@ cd "$ROOT"
 CXX="${CXX:-clang++}"
 OUT="${FUZZ_BUILD:-build-fuzz}"
 SECONDS_EACH="${FUZZ_SECONDS:-150}"
-HARNESSES="${FUZZ_HARNESSES:-json csl wkt rtstruct reconstruct}"
+HARNESSES="${FUZZ_HARNESSES:-json csl wkt rtstruct mesh reconstruct}"
 
 LOCK=()
 if command -v flock > /dev/null; then LOCK=(flock /tmp/xsr-build.lock); fi

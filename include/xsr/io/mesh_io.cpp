@@ -11,9 +11,11 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include "xsr/core/error.h"
+#include "xsr/io/mesh_formats.h"
 #include "xsr/io/text_io.h"
 
 namespace xsr {
@@ -39,9 +41,15 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<K::Point_3
   std::vector<VI> vs;
   for (std::size_t i : poly) vs.push_back(one.add_vertex(pts[i]));
   std::vector<std::array<int, 3>> out;
+  // A polygon folded onto a line (or crossing itself, seen from its normal) CGAL cannot split.
   if (one.add_face(vs) == Mesh::null_face()) return out;
-  PMP::triangulate_faces(one);
+  try {
+    if (!PMP::triangulate_faces(one)) return out;
+  } catch (const std::exception&) {
+    return out;
+  }
   for (auto f : one.faces()) {
+    if (CGAL::degree(f, one) != 3) return {};
     std::array<int, 3> t{};
     int k = 0;
     for (auto v : CGAL::vertices_around_face(one.halfedge(f), one)) t[k++] = int(poly[std::size_t(v)]);
@@ -50,42 +58,76 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<K::Point_3
   return out;
 }
 
-// Polygon soup path: keeps the file's vertex and face lists as they are, whatever the topology.
-bool read_as_soup(const std::string& path, TriangleMesh& m) {
+struct Soup {
   std::vector<K::Point_3> pts;
   std::vector<std::vector<std::size_t>> polys;
-  if (!CGAL::IO::read_polygon_soup(path, pts, polys, CGAL::parameters::verbose(false))) return false;
-  m.V.resize(Eigen::Index(pts.size()), 3);
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    m.V.row(Eigen::Index(i)) << pts[i].x(), pts[i].y(), pts[i].z();
-  std::vector<std::array<int, 3>> tris;
-  for (std::size_t p = 0; p < polys.size(); ++p) {
-    const auto& poly = polys[p];
-    for (std::size_t i : poly)
-      if (i >= pts.size())
+};
+
+// Every face's indices in range (CGAL's readers into a Surface_mesh index the points with them
+// unchecked), and three corners or more.
+void check_faces(const std::string& path, const Soup& s) {
+  for (std::size_t p = 0; p < s.polys.size(); ++p) {
+    for (std::size_t i : s.polys[p])
+      if (i >= s.pts.size())
         throw InputError(path, "face " + std::to_string(p), "vertex index " + std::to_string(i) + " out of range");
-    if (poly.size() < 3) continue;
+    if (s.polys[p].size() < 3) throw InputError(path, "face " + std::to_string(p), "fewer than three vertices");
+    // A polygon is triangulated with a constrained triangulation, whose constraints need distinct
+    // ends (a precondition, so without this check undefined in a release build).
+    if (s.polys[p].size() > 3) {
+      std::vector<K::Point_3> corners;
+      for (std::size_t i : s.polys[p]) corners.push_back(s.pts[i]);
+      std::sort(corners.begin(), corners.end());
+      if (std::adjacent_find(corners.begin(), corners.end()) != corners.end())
+        throw InputError(path, "face " + std::to_string(p), "a polygon with two corners at the same point");
+    }
+  }
+}
+
+// The soup as a triangle mesh: the file's vertex and face lists as they are, whatever the
+// topology, polygons triangulated.
+TriangleMesh triangulated(const std::string& path, const Soup& s) {
+  TriangleMesh m;
+  m.V.resize(Eigen::Index(s.pts.size()), 3);
+  for (std::size_t i = 0; i < s.pts.size(); ++i)
+    m.V.row(Eigen::Index(i)) << s.pts[i].x(), s.pts[i].y(), s.pts[i].z();
+  std::vector<std::array<int, 3>> tris;
+  for (std::size_t p = 0; p < s.polys.size(); ++p) {
+    const auto& poly = s.polys[p];
     if (poly.size() == 3) {
       tris.push_back({int(poly[0]), int(poly[1]), int(poly[2])});
     } else {
-      auto t = triangulate_polygon(pts, poly);
+      auto t = triangulate_polygon(s.pts, poly);
       if (t.empty())
-        throw InputError(path, "face " + std::to_string(p), "polygon with repeated vertices cannot be triangulated");
+        throw InputError(path, "face " + std::to_string(p),
+                         "a polygon that cannot be triangulated (its corners on a line, or crossing itself?)");
       tris.insert(tris.end(), t.begin(), t.end());
     }
   }
   m.F.resize(Eigen::Index(tris.size()), 3);
   for (std::size_t i = 0; i < tris.size(); ++i) m.F.row(Eigen::Index(i)) << tris[i][0], tris[i][1], tris[i][2];
   m.N.resize(0, 3);
-  return true;
+  return m;
 }
 
 template <class NP>
 bool read_format(const std::string& e, const std::string& path, Mesh& sm, const NP& np) {
-  if (e == "off") return CGAL::IO::read_OFF(path, sm, np);
   if (e == "obj") return CGAL::IO::read_OBJ(path, sm, np);
-  if (e == "ply") return false;  // read through Surface_mesh's reader instead
   return CGAL::IO::read_STL(path, sm, np);
+}
+
+// OFF or PLY as xsr reads it (mesh_formats.h): triangulated, with its vertex normals.
+TriangleMesh soup_mesh(const std::string& path, const PolygonSoup& ply) {
+  Soup soup;
+  for (const auto& p : ply.points) soup.pts.emplace_back(p[0], p[1], p[2]);
+  soup.polys = ply.polygons;
+  check_faces(path, soup);
+  TriangleMesh m = triangulated(path, soup);
+  if (!ply.normals.empty()) {
+    m.N.resize(Eigen::Index(ply.normals.size()), 3);
+    for (std::size_t i = 0; i < ply.normals.size(); ++i)
+      m.N.row(Eigen::Index(i)) << ply.normals[i][0], ply.normals[i][1], ply.normals[i][2];
+  }
+  return m;
 }
 
 }  // namespace
@@ -93,48 +135,56 @@ bool read_format(const std::string& e, const std::string& path, Mesh& sm, const 
 TriangleMesh read_mesh(const std::string& path) {
   const std::string e = extension_of(path);
   if (!known_format(e)) throw InputError(path, "", "unknown mesh format '." + e + "' (expected .off .obj .ply .stl)");
-  if (!std::ifstream(path).good()) throw InputError(path, "", "cannot open the file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in.good()) throw InputError(path, "", "cannot open the file");
 
   TriangleMesh m;
-  Mesh sm;
-  auto vnm = sm.add_property_map<VI, K::Vector_3>("v:normal", K::Vector_3(0, 0, 0)).first;
-  bool ok = false;
-  if (e == "ply") {
-    // Surface_mesh's own PLY reader (stream only) fills its "v:normal" map; the generic
-    // file-name reader would drop the normals.
-    std::ifstream is(path, std::ios::binary);
-    CGAL::IO::set_mode(is, CGAL::IO::BINARY);
-    std::string comments;
-    ok = CGAL::IO::read_PLY(is, sm, comments, false);
-  } else
-    ok = read_format(e, path, sm, CGAL::parameters::vertex_normal_map(vnm).verbose(false));
-  if (ok && !sm.is_empty()) {
-    if (!CGAL::is_triangle_mesh(sm)) PMP::triangulate_faces(sm);
-    // A freshly read mesh has no removed elements, but index through a map all the same.
-    std::map<VI, int> id;
-    m.V.resize(Eigen::Index(sm.number_of_vertices()), 3);
-    m.N.resize(Eigen::Index(sm.number_of_vertices()), 3);
-    vnm = sm.property_map<VI, K::Vector_3>("v:normal").first;
-    bool any_normal = false;
-    for (VI v : sm.vertices()) {
-      const int i = int(id.size());
-      id[v] = i;
-      const auto& p = sm.point(v);
-      m.V.row(i) << p.x(), p.y(), p.z();
-      const K::Vector_3 n = vnm[v];
-      m.N.row(i) << n.x(), n.y(), n.z();
-      any_normal = any_normal || n.squared_length() > 0;
+  if (e == "off" || e == "ply") {
+    const std::string text(std::istreambuf_iterator<char>(in), {});
+    m = soup_mesh(path, e == "off" ? read_off(path, text) : read_ply(path, text));
+  } else {
+    // The soup first, to check its faces before CGAL's readers into a Surface_mesh use them.
+    Soup soup;
+    if (!CGAL::IO::read_polygon_soup(path, soup.pts, soup.polys, CGAL::parameters::verbose(false)))
+      throw InputError(path, "", "not a readable ." + e + " mesh");
+    check_faces(path, soup);
+    Mesh sm;
+    auto vnm = sm.add_property_map<VI, K::Vector_3>("v:normal", K::Vector_3(0, 0, 0)).first;
+    bool ok = read_format(e, path, sm, CGAL::parameters::vertex_normal_map(vnm).verbose(false));
+    // A polygon that CGAL cannot split sends the file down the soup's path, which names it.
+    if (ok && !sm.is_empty() && !CGAL::is_triangle_mesh(sm)) {
+      try {
+        ok = PMP::triangulate_faces(sm) && CGAL::is_triangle_mesh(sm);
+      } catch (const std::exception&) {
+        ok = false;
+      }
     }
-    if (!any_normal) m.N.resize(0, 3);
-    m.F.resize(Eigen::Index(sm.number_of_faces()), 3);
-    int r = 0;
-    for (auto f : sm.faces()) {
-      int k = 0;
-      for (VI v : CGAL::vertices_around_face(sm.halfedge(f), sm)) m.F(r, k++) = id[v];
-      ++r;
+    if (ok && !sm.is_empty()) {
+      // A freshly read mesh has no removed elements, but index through a map all the same.
+      std::map<VI, int> id;
+      m.V.resize(Eigen::Index(sm.number_of_vertices()), 3);
+      m.N.resize(Eigen::Index(sm.number_of_vertices()), 3);
+      bool any_normal = false;
+      for (VI v : sm.vertices()) {
+        const int i = int(id.size());
+        id[v] = i;
+        const auto& p = sm.point(v);
+        m.V.row(i) << p.x(), p.y(), p.z();
+        const K::Vector_3 n = vnm[v];
+        m.N.row(i) << n.x(), n.y(), n.z();
+        any_normal = any_normal || n.squared_length() > 0;
+      }
+      if (!any_normal) m.N.resize(0, 3);
+      m.F.resize(Eigen::Index(sm.number_of_faces()), 3);
+      int r = 0;
+      for (auto f : sm.faces()) {
+        int k = 0;
+        for (VI v : CGAL::vertices_around_face(sm.halfedge(f), sm)) m.F(r, k++) = id[v];
+        ++r;
+      }
+    } else {
+      m = triangulated(path, soup);
     }
-  } else if (!read_as_soup(path, m)) {
-    throw InputError(path, "", "not a readable ." + e + " mesh");
   }
 
   if (m.V.rows() == 0 || m.F.rows() == 0) throw InputError(path, "", "the mesh has no triangle");

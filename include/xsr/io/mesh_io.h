@@ -13,7 +13,9 @@ namespace xsr {
 // triangulated. Files that are not a clean polygon mesh (non-manifold, STL soups) are read as a
 // polygon soup, so the vertex/face lists are kept as written.
 // Throws InputError when the file is missing or unreadable, has an unknown extension, holds no
-// triangle, or has a non-finite coordinate or a face index out of range.
+// triangle, has a face of fewer than three vertices, a non-finite coordinate or a face index out
+// of range, or announces more than it holds (check_mesh_counts: OFF and PLY counts; binary OFF is
+// refused).
 TriangleMesh read_mesh(const std::string& path);
 
 // Writes m by the extension of path (.off .obj .ply .stl; ASCII, 17 digits so a round trip is
