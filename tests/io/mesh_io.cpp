@@ -151,7 +151,50 @@ TEST_CASE("mesh_io: bad files are InputError naming the file") {
   CHECK_THROWS_AS(xsr::write_mesh(temp_path("bad.off"), m), xsr::InputError);
 }
 
-// A binary PLY of a tetrahedron's four vertices and one face whose list count is `count`.
+// Files the fuzzer (tests/fuzz/fuzz_mesh.cpp) or a hand found: counts beyond what the file holds
+// made CGAL's readers reserve gigabytes (std::bad_alloc, exit status 1) or loop for minutes, and
+// short lines, unexpected types and bad indices made them read out of bounds. OFF and PLY are
+// read by xsr itself now; each case is an InputError naming the file and the place.
+namespace {
+void refused(const std::string& p, const std::string& what) {
+  CAPTURE(p);
+  const std::string expected = p + ": " + what;
+  CHECK_THROWS_WITH_AS(xsr::read_mesh(p), doctest::Contains(expected.c_str()), xsr::InputError);
+}
+void refused(const std::string& name, const std::string& text, const std::string& what) {
+  refused(write_text(name, text), what);
+}
+
+const std::string tri = "0 0 0\n1 0 0\n0 1 0\n";   // three vertex lines
+}  // namespace
+
+TEST_CASE("mesh_io: hostile OFF files are InputError naming the place") {
+  refused("many_vertices.off", "OFF\n1000000000 1 0\n" + tri,
+          "the header announces 1000000000 vertices, the file ends after 3");
+  refused("many_faces.off", "OFF\n3 4000000000 0\n" + tri + "3 0 1 2\n",
+          "the header announces 4000000000 faces, the file ends after 1");
+  refused("negative.off", "OFF\n-3 1 0\n" + tri + "3 0 1 2\n", "header: a negative vertex or face count");
+  refused("long_face.off", "OFF\n3 1 0\n" + tri + "4000000000 0 1 2\n",
+          "face 0: announces 4000000000 vertices, its line holds 3 indices");
+  refused("short_face.off", "OFF\n3 1 0\n" + tri + "4 0 1 2\n", "face 0: announces 4 vertices, its line holds 3 indices");
+  refused("negative_index.off", "OFF\n3 1 0\n" + tri + "3 0 1 -3\n", "face 0: vertex index -3 out of range");
+  refused("edge.off", "OFF\n3 2 0\n" + tri + "3 0 1 2\n2 0 1\n", "face 1: fewer than three vertices");
+  refused("binary.off", "OFF BINARY\n", "binary OFF is not supported");
+  refused("homogeneous.off", "4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n", "header: '4OFF' is not supported");
+  refused("short_vertex.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0\n0 1 0 0 0 1\n3 0 1 2\n",
+          "vertex 1: 3 numbers, expected at least 6");
+  refused("word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "vertex 1: 'zero' is not a finite number");
+  // What is well formed is read: comments, counts on the header's line, colours read past.
+  CHECK(xsr::read_mesh(write_text("one_face.off", "OFF\n3 1 0\n# a comment\n" + tri + "3 0 1 2\n")).F.rows() == 1);
+  const xsr::TriangleMesh coloured = xsr::read_mesh(write_text(
+      "coloured.off", "CNOFF 3 1 0\n0 0 0 0 0 1 255 0 0\n1 0 0 0 0 1 0 255 0 # red\n0 1 0 0 0 1 0 0 255\n3 0 1 2 7 7 7\n"));
+  CHECK(coloured.F.rows() == 1);
+  CHECK(coloured.N.rows() == 3);
+  CHECK(coloured.N.row(1) == Eigen::RowVector3d(0, 0, 1));
+}
+
+namespace {
+// A binary PLY of a tetrahedron's four vertices and one face whose list length is `count`.
 std::string binary_ply(const std::string& name, std::uint32_t count) {
   const std::string p = temp_path(name);
   std::ofstream out(p, std::ios::binary);
@@ -164,80 +207,64 @@ std::string binary_ply(const std::string& name, std::uint32_t count) {
   out.write(reinterpret_cast<const char*>(f), sizeof f);
   return p;
 }
+}  // namespace
 
-// Files the fuzzer (tests/fuzz/fuzz_mesh.cpp) or a hand found: counts beyond what the file holds
-// made CGAL's readers reserve gigabytes (std::bad_alloc, exit status 1) or loop for minutes, and
-// short lines, unexpected types and bad indices made them read out of bounds. OFF and PLY are
-// read by xsr itself now; each case is an InputError naming the file and the place.
-TEST_CASE("mesh_io: hostile files are InputError naming the place") {
-  auto refused = [](const std::string& p, const std::string& what) {
-    CAPTURE(p);
-    const std::string expected = p + ": " + what;
-    CHECK_THROWS_WITH_AS(xsr::read_mesh(p), doctest::Contains(expected.c_str()), xsr::InputError);
-  };
-  const std::string tri = "0 0 0\n1 0 0\n0 1 0\n";
-  refused(write_text("many_vertices.off", "OFF\n1000000000 1 0\n" + tri), "the header announces 1000000000 vertices, the file ends after 3");
-  refused(write_text("many_faces.off", "OFF\n3 4000000000 0\n" + tri + "3 0 1 2\n"), "the header announces 4000000000 faces, the file ends after 1");
-  refused(write_text("negative.off", "OFF\n-3 1 0\n" + tri + "3 0 1 2\n"), "header: a negative vertex or face count");
-  refused(write_text("long_face.off", "OFF\n3 1 0\n" + tri + "4000000000 0 1 2\n"), "face 0: announces 4000000000 vertices, its line holds 3 indices");
-  refused(write_text("short_face.off", "OFF\n3 1 0\n" + tri + "4 0 1 2\n"), "face 0: announces 4 vertices, its line holds 3 indices");
-  refused(write_text("negative_index.off", "OFF\n3 1 0\n" + tri + "3 0 1 -3\n"), "face 0: vertex index -3 out of range");
-  refused(write_text("binary.off", "OFF BINARY\n"), "binary OFF is not supported");
-  refused(write_text("homogeneous.off", "4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n"), "header: '4OFF' is not supported");
-  refused(write_text("short_vertex.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0\n0 1 0 0 0 1\n3 0 1 2\n"),
-          "vertex 1: 3 numbers, expected at least 6");
-  refused(write_text("word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n"), "vertex 1: 'zero' is not a finite number");
-  refused(write_text("edge.off", "OFF\n3 2 0\n" + tri + "3 0 1 2\n2 0 1\n"), "face 1: fewer than three vertices");
-  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+TEST_CASE("mesh_io: hostile PLY files are InputError naming the place") {
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const std::string vertices = "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz;
   const std::string faces = "element face 1\nproperty list uchar int vertex_indices\n";
-  refused(write_text("many_items.ply", "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
-                                       "property float z\n" + faces + "end_header\n0 0\n"),
+  const std::string ply = vertices + faces + "end_header\n" + tri;   // a face line follows
+  refused("many_items.ply", "ply\nformat ascii 1.0\nelement vertex 4000000000\n" + xyz + faces + "end_header\n0 0\n",
           "element vertex: the header announces 4000000000 items, more than the 4 bytes after it can hold");
-  refused(write_text("no_properties.ply", header + faces + "element junk 1000000000000\nend_header\n" + tri + "3 0 1 2\n"),
+  refused("no_properties.ply", vertices + faces + "element junk 1000000000000\nend_header\n" + tri + "3 0 1 2\n",
           "element junk: the header announces 1000000000000 items");
-  refused(write_text("negative.ply", header + "element face -1\nproperty list uchar int vertex_indices\nend_header\n" + tri),
+  refused("negative.ply", vertices + "element face -1\nproperty list uchar int vertex_indices\nend_header\n" + tri,
           "header line 7: element face: '-1' is not a count");
-  refused(write_text("long_list.ply", header + "element face 1\nproperty list uint int vertex_indices\nend_header\n" + tri + "4000000000 0 1 2\n"),
+  refused("long_list.ply", vertices + "element face 1\nproperty list uint int vertex_indices\nend_header\n" + tri +
+                               "4000000000 0 1 2\n",
           "face 0: a list of 4000000000 values, more than the rest of the file holds");
-  refused(write_text("not_a_number.ply", header + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 x\n1 0 0\n0 1 0\n3 0 1 2\n"),
+  refused(binary_ply("long_list_binary.ply", 4000000000u),
+          "face 0: a list of 4000000000 values, more than the rest of the file holds");
+  refused("not_a_number.ply", vertices + faces + "end_header\n0 0 x\n1 0 0\n0 1 0\n3 0 1 2\n",
           "vertex 0: 'x' is not a value of its property's type");
-  refused(write_text("truncated.ply", header + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + tri + "3 0 1\n"),
-          "face 0: the file ends before this item");
-  refused(write_text("type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty quad x\nend_header\n0\n0\n0\n"),
+  refused("truncated.ply", ply + "3 0 1\n", "face 0: the file ends before this item");
+  refused("past_end.ply", ply + "3 0 1 3\n", "face 0: vertex index 3 out of range");
+  refused("type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty quad x\nend_header\n0\n0\n0\n",
           "header line 4: property 'quad' is not of a PLY type");
   // A face element without its corners made CGAL's reader test a flag it never set; coordinates
-  // of an integer type tripped its assertion (a null pointer without assertions): both are read by
-  // xsr itself now, which needs the corners and takes coordinates of any numeric type.
-  refused(write_text("no_corners.ply", header + "element face 1\nproperty uchar junk\nend_header\n" + tri + "3\n"),
+  // of an integer type tripped its assertion (a null pointer without assertions). xsr's reader
+  // needs the corners and takes coordinates of any numeric type.
+  refused("no_corners.ply", vertices + "element face 1\nproperty uchar junk\nend_header\n" + tri + "3\n",
           "element face: no list of integers named vertex_indices");
-  CHECK(xsr::read_mesh(write_text("int_coordinates.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty int x\n"
-                                                         "property short y\nproperty uchar z\n" + faces + "end_header\n" + tri + "3 0 1 2\n"))
-            .V.row(2) == Eigen::RowVector3d(0, 1, 0));
-  refused(binary_ply("long_list_binary.ply", 4000000000u), "face 0: a list of 4000000000 values, more than the rest of the file holds");
-  // A polygon whose corners coincide: CGAL cannot split it, and its corners overflowed a triangle.
-  refused(write_text("point_quad.off", "OFF\n7 2 0\n" + tri + "2 2 2\n2 2 2\n2 2 2\n2 2 2\n3 0 1 2\n4 3 4 5 6\n"),
-          "face 1: a polygon with two corners at the same point");
-  refused(write_text("repeated_quad.off", "OFF\n4 2 0\n" + tri + "0 0 1\n3 0 1 2\n4 3 3 3 3\n"),
-          "face 1: a polygon with two corners at the same point");
-  // Two corners at one point broke a precondition of the triangulation that splits polygons.
-  refused(write_text("pinched_quad.obj", "v 0 0 1\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4 3\n"),
-          "face 1: a polygon with two corners at the same point");
-  refused(write_text("flat_quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n4 0 1 2 3\n"),
-          "face 0: a polygon that cannot be triangulated");
-  // Indices one past the last vertex: CGAL's OBJ check lets them through, and its readers into a
-  // Surface_mesh index the points with them unchecked.
-  refused(write_text("past_end.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), "face 0: vertex index 3 out of range");
-  refused(write_text("past_end.ply", header + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + tri + "3 0 1 3\n"),
-          "face 0: vertex index 3 out of range");
-  // The same files with counts that fit are read.
+  const std::string ints = "property int x\nproperty short y\nproperty uchar z\n";
+  const std::string int_ply = "ply\nformat ascii 1.0\nelement vertex 3\n" + ints + faces + "end_header\n" + tri + "3 0 1 2\n";
+  CHECK(xsr::read_mesh(write_text("int_coordinates.ply", int_ply)).V.row(2) == Eigen::RowVector3d(0, 1, 0));
+  // The same files with lengths that fit are read.
   CHECK(xsr::read_mesh(binary_ply("one_face.ply", 3)).F.rows() == 1);
-  CHECK(xsr::read_mesh(write_text("one_face.ply", header + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + tri + "3 0 1 2\n")).F.rows() == 1);
-  CHECK(xsr::read_mesh(write_text("one_face.off", "OFF\n3 1 0\n# a comment\n" + tri + "3 0 1 2\n")).F.rows() == 1);
-  const xsr::TriangleMesh coloured = xsr::read_mesh(
-      write_text("coloured.off", "CNOFF 3 1 0\n0 0 0 0 0 1 255 0 0\n1 0 0 0 0 1 0 255 0 # red\n0 1 0 0 0 1 0 0 255\n3 0 1 2 7 7 7\n"));
-  CHECK(coloured.F.rows() == 1);
-  CHECK(coloured.N.rows() == 3);
-  CHECK(coloured.N.row(1) == Eigen::RowVector3d(0, 0, 1));
+  CHECK(xsr::read_mesh(write_text("one_face.ply", ply + "3 0 1 2\n")).F.rows() == 1);
+}
+
+TEST_CASE("mesh_io: polygons and indices CGAL cannot take are InputError naming the face") {
+  // Corners that coincide: CGAL cannot split the polygon, and its corners overflowed a triangle;
+  // in a Surface_mesh they broke a precondition of the triangulation that splits polygons.
+  refused("point_quad.off", "OFF\n7 2 0\n" + tri + "2 2 2\n2 2 2\n2 2 2\n2 2 2\n3 0 1 2\n4 3 4 5 6\n",
+          "face 1: a polygon with two corners at the same point");
+  refused("repeated_quad.off", "OFF\n4 2 0\n" + tri + "0 0 1\n3 0 1 2\n4 3 3 3 3\n",
+          "face 1: a polygon with two corners at the same point");
+  refused("pinched_quad.obj", "v 0 0 1\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4 3\n",
+          "face 1: a polygon with two corners at the same point");
+  // A pentagon far from planar: CGAL reported success and left two triangles with broken links,
+  // which the reader then walked for ever.
+  refused("twisted.obj", "v 0 0 0\nv 1 0 0\nv 0 0 1\nv 0 1 0\nv 20 1 1\nf 1 2 3\nf 1 2 3 4 5\n",
+          "face 1: a polygon that cannot be triangulated");
+  refused("flat_quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n4 0 1 2 3\n", "face 0: a polygon that cannot be triangulated");
+  // A huge coordinate reached the exact predicates that split polygons, which trapped (SIGFPE):
+  // coordinates are checked before any polygon is split.
+  refused("huge_quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1e200 0\nv 0 1 0\nf 1 2 3 4\n",
+          "vertex 2: a coordinate exceeds the supported magnitude");
+  // An index one past the last vertex: CGAL's OBJ check lets it through, and its readers into a
+  // Surface_mesh index the points with it unchecked.
+  refused("past_end.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "face 0: vertex index 3 out of range");
 }
 
 TEST_CASE("mesh_io: non-manifold meshes are read and written as they are") {

@@ -43,8 +43,10 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<K::Point_3
   std::vector<std::array<int, 3>> out;
   // A polygon folded onto a line (or crossing itself, seen from its normal) CGAL cannot split.
   if (one.add_face(vs) == Mesh::null_face()) return out;
+  // It can also report success for a polygon far from planar and leave a broken mesh (two
+  // triangles for a pentagon), so the result is checked before it is walked.
   try {
-    if (!PMP::triangulate_faces(one)) return out;
+    if (!PMP::triangulate_faces(one) || !one.is_valid(false) || one.number_of_faces() != poly.size() - 2) return out;
   } catch (const std::exception&) {
     return out;
   }
@@ -63,9 +65,16 @@ struct Soup {
   std::vector<std::vector<std::size_t>> polys;
 };
 
-// Every face's indices in range (CGAL's readers into a Surface_mesh index the points with them
-// unchecked), and three corners or more.
-void check_faces(const std::string& path, const Soup& s) {
+// Before any of CGAL's code builds or splits faces: every point finite and within the supported
+// magnitude (the exact predicates of the triangulation that splits polygons trap on an infinite
+// one), every face's indices in range (CGAL's readers into a Surface_mesh index the points with
+// them unchecked), and three corners or more.
+void check_soup(const std::string& path, const Soup& s) {
+  for (std::size_t i = 0; i < s.pts.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(s.pts[i][k])) throw InputError(path, "vertex " + std::to_string(i), "non-finite coordinate");
+      else if (!(std::abs(s.pts[i][k]) <= max_coordinate))
+        throw InputError(path, "vertex " + std::to_string(i), "a coordinate exceeds the supported magnitude of 1e15");
   for (std::size_t p = 0; p < s.polys.size(); ++p) {
     for (std::size_t i : s.polys[p])
       if (i >= s.pts.size())
@@ -99,7 +108,7 @@ TriangleMesh triangulated(const std::string& path, const Soup& s) {
       auto t = triangulate_polygon(s.pts, poly);
       if (t.empty())
         throw InputError(path, "face " + std::to_string(p),
-                         "a polygon that cannot be triangulated (its corners on a line, or crossing itself?)");
+                         "a polygon that cannot be triangulated (its corners on a line, far from a plane or crossing?)");
       tris.insert(tris.end(), t.begin(), t.end());
     }
   }
@@ -120,7 +129,7 @@ TriangleMesh soup_mesh(const std::string& path, const PolygonSoup& ply) {
   Soup soup;
   for (const auto& p : ply.points) soup.pts.emplace_back(p[0], p[1], p[2]);
   soup.polys = ply.polygons;
-  check_faces(path, soup);
+  check_soup(path, soup);
   TriangleMesh m = triangulated(path, soup);
   if (!ply.normals.empty()) {
     m.N.resize(Eigen::Index(ply.normals.size()), 3);
@@ -147,14 +156,17 @@ TriangleMesh read_mesh(const std::string& path) {
     Soup soup;
     if (!CGAL::IO::read_polygon_soup(path, soup.pts, soup.polys, CGAL::parameters::verbose(false)))
       throw InputError(path, "", "not a readable ." + e + " mesh");
-    check_faces(path, soup);
+    check_soup(path, soup);
     Mesh sm;
     auto vnm = sm.add_property_map<VI, K::Vector_3>("v:normal", K::Vector_3(0, 0, 0)).first;
     bool ok = read_format(e, path, sm, CGAL::parameters::vertex_normal_map(vnm).verbose(false));
     // A polygon that CGAL cannot split sends the file down the soup's path, which names it.
     if (ok && !sm.is_empty() && !CGAL::is_triangle_mesh(sm)) {
       try {
-        ok = PMP::triangulate_faces(sm) && CGAL::is_triangle_mesh(sm);
+        std::size_t triangles = 0;   // a polygon of k corners becomes k - 2 triangles
+        for (auto f : sm.faces()) triangles += CGAL::degree(f, sm) - 2;
+        ok = PMP::triangulate_faces(sm) && sm.is_valid(false) && sm.number_of_faces() == triangles &&
+             CGAL::is_triangle_mesh(sm);
       } catch (const std::exception&) {
         ok = false;
       }
@@ -188,10 +200,6 @@ TriangleMesh read_mesh(const std::string& path) {
   }
 
   if (m.V.rows() == 0 || m.F.rows() == 0) throw InputError(path, "", "the mesh has no triangle");
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
-    if (!m.V.row(i).allFinite()) throw InputError(path, "vertex " + std::to_string(i), "non-finite coordinate");
-    else if (!(m.V.row(i).cwiseAbs().maxCoeff() <= max_coordinate))
-      throw InputError(path, "vertex " + std::to_string(i), "a coordinate exceeds the supported magnitude of 1e15");
   if (m.N.rows() && !m.N.allFinite()) m.N.resize(0, 3);
   return m;
 }
