@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -257,6 +258,22 @@ TEST_CASE("mesh_io: polygons and indices CGAL cannot take are InputError naming 
   // which the reader then walked for ever.
   refused("twisted.obj", "v 0 0 0\nv 1 0 0\nv 0 0 1\nv 0 1 0\nv 20 1 1\nf 1 2 3\nf 1 2 3 4 5\n",
           "face 1: a polygon that cannot be triangulated");
+  // The fuzzer's input on which CGAL's triangulation looped for ever (its first byte picks the
+  // format): polygons are split by xsr's own ear clipping now, and this one has no ear.
+  std::ifstream seed(std::string(XSR_SOURCE_DIR) + "/tests/fuzz/corpus/mesh/regression_hang_polygon.obj", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(seed)), {});
+  REQUIRE(bytes.size() > 1);
+  refused("hang.obj", bytes.substr(1), "face 3: a polygon that cannot be triangulated");
+  // Non-convex polygons are split into triangles that cover them (the L-shape above), convex ones
+  // of any size into a fan.
+  std::string circle = "OFF\n2000 1 0\n";
+  for (int i = 0; i < 2000; ++i)
+    circle += std::to_string(std::cos(i * 3.14159265358979 / 1000)) + " " + std::to_string(std::sin(i * 3.14159265358979 / 1000)) + " 0\n";
+  circle += "2000";
+  for (int i = 0; i < 2000; ++i) circle += " " + std::to_string(i);
+  const xsr::TriangleMesh disc = xsr::read_mesh(write_text("disc.off", circle + "\n"));
+  CHECK(disc.F.rows() == 1998);
+  CHECK(total_area(disc) == doctest::Approx(3.14159265358979).epsilon(1e-5));
   refused("flat_quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n4 0 1 2 3\n", "face 0: a polygon that cannot be triangulated");
   // A huge coordinate reached the exact predicates that split polygons, which trapped (SIGFPE):
   // coordinates are checked before any polygon is split.

@@ -2,7 +2,6 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
-#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/IO/polygon_mesh_io.h>
 
@@ -24,7 +23,6 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<K::Point_3>;
 using VI = Mesh::Vertex_index;
-namespace PMP = CGAL::Polygon_mesh_processing;
 
 // The extension without its dot, lower case ("off").
 std::string extension_of(const std::string& path) {
@@ -34,29 +32,60 @@ std::string extension_of(const std::string& path) {
 
 bool known_format(const std::string& e) { return e == "off" || e == "obj" || e == "ply" || e == "stl"; }
 
-// Triangulates one planar-ish polygon through CGAL (handles non-convex polygons, unlike a fan).
+// Splits one polygon into triangles by ear clipping in the plane that its Newell normal faces (a
+// fan would cover area outside a non-convex polygon). CGAL's polygon triangulation was tried
+// here and hangs or reports success with a broken mesh on hostile polygons. Empty when the
+// polygon has no area seen from its normal (its corners on a line), crosses itself or is too
+// far from planar to have an ear, or is non-convex with more corners than ear clipping should
+// meet (its cost grows as the cube of that).
 std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<K::Point_3>& pts,
                                                     const std::vector<std::size_t>& poly) {
-  Mesh one;
-  std::vector<VI> vs;
-  for (std::size_t i : poly) vs.push_back(one.add_vertex(pts[i]));
+  const std::size_t n = poly.size();
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const K::Point_3 &a = pts[poly[i]], &b = pts[poly[(i + 1) % n]];
+    normal += Eigen::Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()),
+                              (a.x() - b.x()) * (a.y() + b.y()));
+  }
+  if (!(normal.norm() > 0.0)) return {};
+  // The two axes of the plane seen from the normal, counter-clockwise around it.
+  int drop = 0;
+  normal.cwiseAbs().maxCoeff(&drop);
+  const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+  const double sign = normal[drop] > 0.0 ? 1.0 : -1.0;
+  std::vector<Eigen::Vector2d> q(n);
+  for (std::size_t i = 0; i < n; ++i) q[i] = Eigen::Vector2d(pts[poly[i]][u], sign * pts[poly[i]][v]);
+  auto cross = [&](std::size_t a, std::size_t b, std::size_t c) {
+    return (q[b] - q[a]).x() * (q[c] - q[a]).y() - (q[b] - q[a]).y() * (q[c] - q[a]).x();
+  };
   std::vector<std::array<int, 3>> out;
-  // A polygon folded onto a line (or crossing itself, seen from its normal) CGAL cannot split.
-  if (one.add_face(vs) == Mesh::null_face()) return out;
-  // It can also report success for a polygon far from planar and leave a broken mesh (two
-  // triangles for a pentagon), so the result is checked before it is walked.
-  try {
-    if (!PMP::triangulate_faces(one) || !one.is_valid(false) || one.number_of_faces() != poly.size() - 2) return out;
-  } catch (const std::exception&) {
+  bool convex = true;
+  for (std::size_t i = 0; i < n && convex; ++i) convex = cross(i, (i + 1) % n, (i + 2) % n) > 0.0;
+  if (convex) {   // a fan, for polygons of any size
+    for (std::size_t i = 1; i + 1 < n; ++i) out.push_back({int(poly[0]), int(poly[i]), int(poly[i + 1])});
     return out;
   }
-  for (auto f : one.faces()) {
-    if (CGAL::degree(f, one) != 3) return {};
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : CGAL::vertices_around_face(one.halfedge(f), one)) t[k++] = int(poly[std::size_t(v)]);
-    out.push_back(t);
+  if (n > 1000) return {};
+  std::vector<std::size_t> left(n);
+  for (std::size_t i = 0; i < n; ++i) left[i] = i;
+  while (left.size() > 3) {
+    bool clipped = false;
+    for (std::size_t k = 0; k < left.size() && !clipped; ++k) {
+      const std::size_t a = left[(k + left.size() - 1) % left.size()], b = left[k], c = left[(k + 1) % left.size()];
+      if (!(cross(a, b, c) > 0.0)) continue;   // a reflex or flat corner is no ear
+      bool empty = true;   // no other corner inside or on the ear
+      for (std::size_t r : left)
+        if (r != a && r != b && r != c && cross(a, b, r) >= 0.0 && cross(b, c, r) >= 0.0 && cross(c, a, r) >= 0.0)
+          empty = false;
+      if (!empty) continue;
+      out.push_back({int(poly[a]), int(poly[b]), int(poly[c])});
+      left.erase(left.begin() + std::ptrdiff_t(k));
+      clipped = true;
+    }
+    if (!clipped) return {};
   }
+  if (!(cross(left[0], left[1], left[2]) > 0.0)) return {};
+  out.push_back({int(poly[left[0]]), int(poly[left[1]]), int(poly[left[2]])});
   return out;
 }
 
@@ -108,7 +137,8 @@ TriangleMesh triangulated(const std::string& path, const Soup& s) {
       auto t = triangulate_polygon(s.pts, poly);
       if (t.empty())
         throw InputError(path, "face " + std::to_string(p),
-                         "a polygon that cannot be triangulated (its corners on a line, far from a plane or crossing?)");
+                         "a polygon that cannot be triangulated (its corners on a line, crossing, far from a plane, "
+                         "or over 1000 of them around a non-convex polygon?)");
       tris.insert(tris.end(), t.begin(), t.end());
     }
   }
@@ -116,12 +146,6 @@ TriangleMesh triangulated(const std::string& path, const Soup& s) {
   for (std::size_t i = 0; i < tris.size(); ++i) m.F.row(Eigen::Index(i)) << tris[i][0], tris[i][1], tris[i][2];
   m.N.resize(0, 3);
   return m;
-}
-
-template <class NP>
-bool read_format(const std::string& e, const std::string& path, Mesh& sm, const NP& np) {
-  if (e == "obj") return CGAL::IO::read_OBJ(path, sm, np);
-  return CGAL::IO::read_STL(path, sm, np);
 }
 
 // OFF or PLY as xsr reads it (mesh_formats.h): triangulated, with its vertex normals.
@@ -152,50 +176,27 @@ TriangleMesh read_mesh(const std::string& path) {
     const std::string text(std::istreambuf_iterator<char>(in), {});
     m = soup_mesh(path, e == "off" ? read_off(path, text) : read_ply(path, text));
   } else {
-    // The soup first, to check its faces before CGAL's readers into a Surface_mesh use them.
+    // The soup, its faces checked before CGAL's reader into a Surface_mesh indexes with them.
     Soup soup;
     if (!CGAL::IO::read_polygon_soup(path, soup.pts, soup.polys, CGAL::parameters::verbose(false)))
       throw InputError(path, "", "not a readable ." + e + " mesh");
     check_soup(path, soup);
+    m = triangulated(path, soup);
+    // OBJ's vertex normals: CGAL's reader into a Surface_mesh maps them to the vertices (safe
+    // now that the soup's faces are checked), in the soup's order of points.
     Mesh sm;
     auto vnm = sm.add_property_map<VI, K::Vector_3>("v:normal", K::Vector_3(0, 0, 0)).first;
-    bool ok = read_format(e, path, sm, CGAL::parameters::vertex_normal_map(vnm).verbose(false));
-    // A polygon that CGAL cannot split sends the file down the soup's path, which names it.
-    if (ok && !sm.is_empty() && !CGAL::is_triangle_mesh(sm)) {
-      try {
-        std::size_t triangles = 0;   // a polygon of k corners becomes k - 2 triangles
-        for (auto f : sm.faces()) triangles += CGAL::degree(f, sm) - 2;
-        ok = PMP::triangulate_faces(sm) && sm.is_valid(false) && sm.number_of_faces() == triangles &&
-             CGAL::is_triangle_mesh(sm);
-      } catch (const std::exception&) {
-        ok = false;
-      }
-    }
-    if (ok && !sm.is_empty()) {
-      // A freshly read mesh has no removed elements, but index through a map all the same.
-      std::map<VI, int> id;
-      m.V.resize(Eigen::Index(sm.number_of_vertices()), 3);
-      m.N.resize(Eigen::Index(sm.number_of_vertices()), 3);
+    if (e == "obj" && CGAL::IO::read_OBJ(path, sm, CGAL::parameters::vertex_normal_map(vnm).verbose(false)) &&
+        sm.number_of_vertices() == soup.pts.size()) {
+      m.N.resize(m.V.rows(), 3);
       bool any_normal = false;
+      Eigen::Index i = 0;
       for (VI v : sm.vertices()) {
-        const int i = int(id.size());
-        id[v] = i;
-        const auto& p = sm.point(v);
-        m.V.row(i) << p.x(), p.y(), p.z();
         const K::Vector_3 n = vnm[v];
-        m.N.row(i) << n.x(), n.y(), n.z();
+        m.N.row(i++) << n.x(), n.y(), n.z();
         any_normal = any_normal || n.squared_length() > 0;
       }
       if (!any_normal) m.N.resize(0, 3);
-      m.F.resize(Eigen::Index(sm.number_of_faces()), 3);
-      int r = 0;
-      for (auto f : sm.faces()) {
-        int k = 0;
-        for (VI v : CGAL::vertices_around_face(sm.halfedge(f), sm)) m.F(r, k++) = id[v];
-        ++r;
-      }
-    } else {
-      m = triangulated(path, soup);
     }
   }
 
