@@ -109,13 +109,18 @@ PolygonSoup read_off(const std::string& path, const std::string& s) {
 
   PolygonSoup out;
   std::vector<double> entries;
-  std::string bad;
-  for (long long i = 0; i < nv; ++i) {
-    const std::string place = "vertex " + std::to_string(i);
+  // The numbers of the next vertex or face line, the i-th of the `count` the header announces.
+  auto next_line = [&](const char* one, const char* many, long long count, long long i) {
     if (c.at_end())
-      throw InputError(path, "", "the header announces " + std::to_string(nv) + " vertices, the file ends after " +
-                                     std::to_string(i));
-    if (!numbers(c.line(), entries, bad)) throw InputError(path, place, "'" + bad + "' is not a finite number");
+      throw InputError(path, "", "the header announces " + std::to_string(count) + " " + many +
+                                     ", the file ends after " + std::to_string(i));
+    std::string bad;
+    if (!numbers(c.line(), entries, bad))
+      throw InputError(path, one + (" " + std::to_string(i)), "'" + bad + "' is not a finite number");
+    return one + (" " + std::to_string(i));
+  };
+  for (long long i = 0; i < nv; ++i) {
+    const std::string place = next_line("vertex", "vertices", nv, i);
     // x y z, then (NOFF) the normal; a colour or texture coordinates may follow.
     const std::size_t need = with_normals ? 6 : 3;
     if (entries.size() < need)
@@ -124,11 +129,7 @@ PolygonSoup read_off(const std::string& path, const std::string& s) {
     if (with_normals) out.normals.push_back({entries[3], entries[4], entries[5]});
   }
   for (long long f = 0; f < nf; ++f) {
-    const std::string place = "face " + std::to_string(f);
-    if (c.at_end())
-      throw InputError(path, "", "the header announces " + std::to_string(nf) + " faces, the file ends after " +
-                                     std::to_string(f));
-    if (!numbers(c.line(), entries, bad)) throw InputError(path, place, "'" + bad + "' is not a finite number");
+    const std::string place = next_line("face", "faces", nf, f);
     // n, then n indices; a colour may follow.
     if (entries.empty() || !(entries[0] >= 0.0 && entries[0] == std::floor(entries[0]) &&
                              entries[0] <= double(entries.size() - 1)))
