@@ -274,6 +274,12 @@ TEST_CASE("mesh_io: polygons and indices CGAL cannot take are InputError naming 
   const xsr::TriangleMesh disc = xsr::read_mesh(write_text("disc.off", circle + "\n"));
   CHECK(disc.F.rows() == 1998);
   CHECK(total_area(disc) == doctest::Approx(3.14159265358979).epsilon(1e-5));
+  // A pentagram turns left at every corner, like a convex polygon, but twice around: a fan would
+  // cover its middle twice.
+  std::string star = "OFF\n5 1 0\n";
+  for (int k = 0; k < 5; ++k)
+    star += std::to_string(std::cos(1.5707963 + 1.2566371 * k)) + " " + std::to_string(std::sin(1.5707963 + 1.2566371 * k)) + " 0\n";
+  refused("star.off", star + "5 0 2 4 1 3\n", "face 0: a polygon that cannot be triangulated");
   refused("flat_quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n4 0 1 2 3\n", "face 0: a polygon that cannot be triangulated");
   // A huge coordinate reached the exact predicates that split polygons, which trapped (SIGFPE):
   // coordinates are checked before any polygon is split.

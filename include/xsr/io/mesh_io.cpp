@@ -11,7 +11,6 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
-#include <map>
 
 #include "xsr/core/error.h"
 #include "xsr/io/mesh_formats.h"
@@ -59,8 +58,16 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<K::Point_3
     return (q[b] - q[a]).x() * (q[c] - q[a]).y() - (q[b] - q[a]).y() * (q[c] - q[a]).x();
   };
   std::vector<std::array<int, 3>> out;
+  // Convex: every turn to the left, and one turn around in all (a star turns left at every
+  // corner too, but twice around).
   bool convex = true;
-  for (std::size_t i = 0; i < n && convex; ++i) convex = cross(i, (i + 1) % n, (i + 2) % n) > 0.0;
+  double turning = 0.0;
+  for (std::size_t i = 0; i < n && convex; ++i) {
+    const std::size_t a = i, b = (i + 1) % n, c = (i + 2) % n;
+    convex = cross(a, b, c) > 0.0;
+    turning += std::atan2(cross(a, b, c), (q[b] - q[a]).dot(q[c] - q[b]));
+  }
+  convex = convex && turning < 3.0 * 3.14159265358979323846;
   if (convex) {   // a fan, for polygons of any size
     for (std::size_t i = 1; i + 1 < n; ++i) out.push_back({int(poly[0]), int(poly[i]), int(poly[i + 1])});
     return out;
@@ -94,10 +101,9 @@ struct Soup {
   std::vector<std::vector<std::size_t>> polys;
 };
 
-// Before any of CGAL's code builds or splits faces: every point finite and within the supported
-// magnitude (the exact predicates of the triangulation that splits polygons trap on an infinite
-// one), every face's indices in range (CGAL's readers into a Surface_mesh index the points with
-// them unchecked), and three corners or more.
+// Before any face is built or split: every point finite and within the supported magnitude (so
+// that the products of splitting stay finite), every face's indices in range (CGAL's reader into
+// a Surface_mesh indexes the points with them unchecked), and three corners or more.
 void check_soup(const std::string& path, const Soup& s) {
   for (std::size_t i = 0; i < s.pts.size(); ++i)
     for (int k = 0; k < 3; ++k)
@@ -109,8 +115,8 @@ void check_soup(const std::string& path, const Soup& s) {
       if (i >= s.pts.size())
         throw InputError(path, "face " + std::to_string(p), "vertex index " + std::to_string(i) + " out of range");
     if (s.polys[p].size() < 3) throw InputError(path, "face " + std::to_string(p), "fewer than three vertices");
-    // A polygon is triangulated with a constrained triangulation, whose constraints need distinct
-    // ends (a precondition, so without this check undefined in a release build).
+    // Two corners at one point: the polygon touches itself, and no split into triangles covers
+    // it as it is.
     if (s.polys[p].size() > 3) {
       std::vector<K::Point_3> corners;
       for (std::size_t i : s.polys[p]) corners.push_back(s.pts[i]);
