@@ -5,6 +5,7 @@
 // misread.
 #pragma once
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
