@@ -37,14 +37,14 @@ bool known_format(const std::string& e) { return e == "off" || e == "obj" || e =
 // polygon has no area seen from its normal (its corners on a line), crosses itself or is too
 // far from planar to have an ear, or is non-convex with more corners than ear clipping should
 // meet (its cost grows as the cube of that).
-std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<K::Point_3>& pts,
+std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<std::array<double, 3>>& pts,
                                                     const std::vector<std::size_t>& poly) {
   const std::size_t n = poly.size();
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
-    const K::Point_3 &a = pts[poly[i]], &b = pts[poly[(i + 1) % n]];
-    normal += Eigen::Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()),
-                              (a.x() - b.x()) * (a.y() + b.y()));
+    const std::array<double, 3>& a = pts[poly[i]];
+    const std::array<double, 3>& b = pts[poly[(i + 1) % n]];
+    normal += Eigen::Vector3d((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]));
   }
   if (!(normal.norm() > 0.0)) return {};
   // The two axes of the plane seen from the normal, counter-clockwise around it.
@@ -96,30 +96,26 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<K::Point_3
   return out;
 }
 
-struct Soup {
-  std::vector<K::Point_3> pts;
-  std::vector<std::vector<std::size_t>> polys;
-};
-
 // Before any face is built or split: every point finite and within the supported magnitude (so
 // that the products of splitting stay finite), every face's indices in range (CGAL's reader into
 // a Surface_mesh indexes the points with them unchecked), and three corners or more.
-void check_soup(const std::string& path, const Soup& s) {
-  for (std::size_t i = 0; i < s.pts.size(); ++i)
-    for (int k = 0; k < 3; ++k)
-      if (!std::isfinite(s.pts[i][k])) throw InputError(path, "vertex " + std::to_string(i), "non-finite coordinate");
-      else if (!(std::abs(s.pts[i][k]) <= max_coordinate))
+void check_soup(const std::string& path, const PolygonSoup& s) {
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    for (double x : s.points[i])
+      if (!std::isfinite(x)) throw InputError(path, "vertex " + std::to_string(i), "non-finite coordinate");
+      else if (!(std::abs(x) <= max_coordinate))
         throw InputError(path, "vertex " + std::to_string(i), "a coordinate exceeds the supported magnitude of 1e15");
-  for (std::size_t p = 0; p < s.polys.size(); ++p) {
-    for (std::size_t i : s.polys[p])
-      if (i >= s.pts.size())
+  for (std::size_t p = 0; p < s.polygons.size(); ++p) {
+    const auto& poly = s.polygons[p];
+    for (std::size_t i : poly)
+      if (i >= s.points.size())
         throw InputError(path, "face " + std::to_string(p), "vertex index " + std::to_string(i) + " out of range");
-    if (s.polys[p].size() < 3) throw InputError(path, "face " + std::to_string(p), "fewer than three vertices");
+    if (poly.size() < 3) throw InputError(path, "face " + std::to_string(p), "fewer than three vertices");
     // Two corners at one point: the polygon touches itself, and no split into triangles covers
     // it as it is.
-    if (s.polys[p].size() > 3) {
-      std::vector<K::Point_3> corners;
-      for (std::size_t i : s.polys[p]) corners.push_back(s.pts[i]);
+    if (poly.size() > 3) {
+      std::vector<std::array<double, 3>> corners;
+      for (std::size_t i : poly) corners.push_back(s.points[i]);
       std::sort(corners.begin(), corners.end());
       if (std::adjacent_find(corners.begin(), corners.end()) != corners.end())
         throw InputError(path, "face " + std::to_string(p), "a polygon with two corners at the same point");
@@ -127,20 +123,19 @@ void check_soup(const std::string& path, const Soup& s) {
   }
 }
 
-// The soup as a triangle mesh: the file's vertex and face lists as they are, whatever the
-// topology, polygons triangulated.
-TriangleMesh triangulated(const std::string& path, const Soup& s) {
+// The checked soup as a triangle mesh: the file's vertex and face lists as they are, whatever
+// the topology, polygons triangulated, with the soup's normals.
+TriangleMesh triangulated(const std::string& path, const PolygonSoup& s) {
   TriangleMesh m;
-  m.V.resize(Eigen::Index(s.pts.size()), 3);
-  for (std::size_t i = 0; i < s.pts.size(); ++i)
-    m.V.row(Eigen::Index(i)) << s.pts[i].x(), s.pts[i].y(), s.pts[i].z();
+  m.V.resize(Eigen::Index(s.points.size()), 3);
+  for (std::size_t i = 0; i < s.points.size(); ++i) m.V.row(Eigen::Index(i)) << s.points[i][0], s.points[i][1], s.points[i][2];
   std::vector<std::array<int, 3>> tris;
-  for (std::size_t p = 0; p < s.polys.size(); ++p) {
-    const auto& poly = s.polys[p];
+  for (std::size_t p = 0; p < s.polygons.size(); ++p) {
+    const auto& poly = s.polygons[p];
     if (poly.size() == 3) {
       tris.push_back({int(poly[0]), int(poly[1]), int(poly[2])});
     } else {
-      auto t = triangulate_polygon(s.pts, poly);
+      auto t = triangulate_polygon(s.points, poly);
       if (t.empty())
         throw InputError(path, "face " + std::to_string(p),
                          "a polygon that cannot be triangulated (its corners on a line, crossing, far from a plane, "
@@ -150,22 +145,8 @@ TriangleMesh triangulated(const std::string& path, const Soup& s) {
   }
   m.F.resize(Eigen::Index(tris.size()), 3);
   for (std::size_t i = 0; i < tris.size(); ++i) m.F.row(Eigen::Index(i)) << tris[i][0], tris[i][1], tris[i][2];
-  m.N.resize(0, 3);
-  return m;
-}
-
-// OFF or PLY as xsr reads it (mesh_formats.h): triangulated, with its vertex normals.
-TriangleMesh soup_mesh(const std::string& path, const PolygonSoup& ply) {
-  Soup soup;
-  for (const auto& p : ply.points) soup.pts.emplace_back(p[0], p[1], p[2]);
-  soup.polys = ply.polygons;
-  check_soup(path, soup);
-  TriangleMesh m = triangulated(path, soup);
-  if (!ply.normals.empty()) {
-    m.N.resize(Eigen::Index(ply.normals.size()), 3);
-    for (std::size_t i = 0; i < ply.normals.size(); ++i)
-      m.N.row(Eigen::Index(i)) << ply.normals[i][0], ply.normals[i][1], ply.normals[i][2];
-  }
+  m.N.resize(Eigen::Index(s.normals.size()), 3);
+  for (std::size_t i = 0; i < s.normals.size(); ++i) m.N.row(Eigen::Index(i)) << s.normals[i][0], s.normals[i][1], s.normals[i][2];
   return m;
 }
 
@@ -177,23 +158,26 @@ TriangleMesh read_mesh(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in.good()) throw InputError(path, "", "cannot open the file");
 
-  TriangleMesh m;
+  // OFF and PLY as xsr reads them (mesh_formats.h), OBJ and STL as CGAL's soup reader does.
+  PolygonSoup soup;
   if (e == "off" || e == "ply") {
     const std::string text(std::istreambuf_iterator<char>(in), {});
-    m = soup_mesh(path, e == "off" ? read_off(path, text) : read_ply(path, text));
+    soup = e == "off" ? read_off(path, text) : read_ply(path, text);
   } else {
-    // The soup, its faces checked before CGAL's reader into a Surface_mesh indexes with them.
-    Soup soup;
-    if (!CGAL::IO::read_polygon_soup(path, soup.pts, soup.polys, CGAL::parameters::verbose(false)))
+    std::vector<K::Point_3> pts;
+    if (!CGAL::IO::read_polygon_soup(path, pts, soup.polygons, CGAL::parameters::verbose(false)))
       throw InputError(path, "", "not a readable ." + e + " mesh");
-    check_soup(path, soup);
-    m = triangulated(path, soup);
+    for (const K::Point_3& p : pts) soup.points.push_back({p.x(), p.y(), p.z()});
+  }
+  check_soup(path, soup);
+  TriangleMesh m = triangulated(path, soup);
+  if (e == "obj") {
     // OBJ's vertex normals: CGAL's reader into a Surface_mesh maps them to the vertices (safe
     // now that the soup's faces are checked), in the soup's order of points.
     Mesh sm;
     auto vnm = sm.add_property_map<VI, K::Vector_3>("v:normal", K::Vector_3(0, 0, 0)).first;
-    if (e == "obj" && CGAL::IO::read_OBJ(path, sm, CGAL::parameters::vertex_normal_map(vnm).verbose(false)) &&
-        sm.number_of_vertices() == soup.pts.size()) {
+    if (CGAL::IO::read_OBJ(path, sm, CGAL::parameters::vertex_normal_map(vnm).verbose(false)) &&
+        sm.number_of_vertices() == soup.points.size()) {
       m.N.resize(m.V.rows(), 3);
       bool any_normal = false;
       Eigen::Index i = 0;
