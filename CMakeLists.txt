@@ -119,8 +119,8 @@ if(XSR_BUILD_EXAMPLES)
     target_link_libraries(${name} PRIVATE xsr)
   endforeach()
   add_custom_target(experiments_programs)
-  foreach(example examples2d/thesis_2d examples3d/thesis_3d examples3d/gradients_3d examples3d/materials_3d
-                  examples2d/materials_2d)
+  foreach(example examples2d/thesis_2d examples3d/thesis_3d examples3d/gradients_3d examples3d/normals_3d
+                  examples3d/materials_3d examples2d/materials_2d)
     get_filename_component(name ${example} NAME)
     add_executable(${name} EXCLUDE_FROM_ALL ${example}.cpp)
     target_link_libraries(${name} PRIVATE xsr)

@@ -56,6 +56,8 @@ experiments: build data
 	cp $(BUILD)/experiments/results_3d.md docs/3d/results_3d.md
 	$(BUILD)/bin/gradients_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/gradients_3d.md docs/3d/gradients_3d.md
+	$(BUILD)/bin/normals_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
+	cp $(BUILD)/experiments/normals_3d.md docs/3d/normals_3d.md
 	python3 tools/render_mesh.py $(BUILD)/data/meshes/hand.off $(BUILD)/experiments/hand_parallel20_distance.off \
 	  $(BUILD)/experiments/hand_parallel20_surface.off $(BUILD)/experiments/hand_parallel20_surface_across.off \
 	  docs/3d/gradients_hand_parallel20.png --view x --size 360

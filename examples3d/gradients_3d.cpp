@@ -35,19 +35,6 @@
 using namespace xsr;
 
 namespace {
-// k planes perpendicular to the box's longest axis, evenly spaced inside it.
-std::vector<Section<3>> parallel_stack(const Box<3>& box, int k) {
-  int axis = 0;
-  box.sizes().maxCoeff(&axis);
-  std::vector<Section<3>> planes(k);
-  for (int i = 0; i < k; ++i) {
-    planes[i].normal = Vec<3>::Unit(axis);
-    planes[i].origin = box.center();
-    planes[i].origin[axis] = box.min()[axis] + (i + 0.5) * box.sizes()[axis] / k;
-  }
-  return planes;
-}
-
 // CGAL's Poisson reconstruction of the points where the face meshes meet the contours, with the
 // outward normals Gradient::surface gives them there (the stages of reconstruct up to the
 // boundary field). Empty if Poisson fails.
@@ -128,8 +115,8 @@ int main(int argc, char** argv) {
     const TriangleMesh original = read_mesh(dir + "/" + name + ".off");
     Box<3> box;
     for (int i = 0; i < original.V.rows(); ++i) box.extend(original.V.row(i).transpose());
-    const std::pair<std::string, std::vector<Section<3>>> cuts[] = {{"parallel10", parallel_stack(box, 10)},
-                                                                    {"parallel20", parallel_stack(box, 20)},
+    const std::pair<std::string, std::vector<Section<3>>> cuts[] = {{"parallel10", parallel_planes<3>(box, 10)},
+                                                                    {"parallel20", parallel_planes<3>(box, 20)},
                                                                     {"spread12", spread_planes<3>(box, 12, 1)}};
     for (const auto& [cut, planes] : cuts) {
       const Sections<3> S = slice_mesh(original, planes);

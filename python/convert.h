@@ -110,6 +110,22 @@ struct PySection {
     for (py::handle item : h) l.append(numbers(item, "contour " + std::to_string(c++), D));
     contours = l;
   }
+  // Per contour the shape's outward normal at each point (an array shaped as the contour), or
+  // empty: none given.
+  py::list normals;
+  void set_normals(py::handle h) {
+    if (h.is_none()) {
+      normals = py::list();
+      return;
+    }
+    if (py::isinstance<py::str>(h) || !py::isinstance<py::iterable>(h))
+      throw py::type_error("normals: expected a list of arrays of shape (n, " + std::to_string(D) +
+                           ") (one per contour), got " + type_name(h));
+    py::list l;
+    int c = 0;
+    for (py::handle item : h) l.append(numbers(item, "normals of contour " + std::to_string(c++), D));
+    normals = l;
+  }
   // Per contour its label (an int >= 0; >= 1 in 2D), or empty: every contour 1.
   py::list labels;
   void set_labels(py::handle h) {
@@ -188,6 +204,13 @@ xsr::Sections<D> to_cpp(const PySections<D>& ps) {
       if (a.size()) std::memcpy(P.data(), a.data(), sizeof(double) * std::size_t(a.size()));
       sec.contours.push_back(std::move(P));
     }
+    int c1 = 0;
+    for (py::handle normals : p.normals) {
+      const py::array_t<double> a = numbers(normals, where + ", normals of contour " + std::to_string(c1++), D);
+      xsr::Points<D> G(a.shape(0), D);
+      if (a.size()) std::memcpy(G.data(), a.data(), sizeof(double) * std::size_t(a.size()));
+      sec.surface_normals.push_back(std::move(G));
+    }
     int c2 = 0;
     for (py::handle l : p.labels) sec.labels.push_back(label_of<D>(l, where + ", labels[" + std::to_string(c2++) + "]"));
     if (!sec.labels.empty() && sec.labels.size() != sec.contours.size())
@@ -211,6 +234,7 @@ PySections<D> from_cpp(const xsr::Sections<D>& s) {
     p.origin = from_vec<D>(sec.origin);
     p.normal = from_vec<D>(sec.normal);
     for (const xsr::Points<D>& P : sec.contours) p.contours.append(from_matrix<double>(P, D));
+    for (const xsr::Points<D>& G : sec.surface_normals) p.normals.append(from_matrix<double>(G, D));
     for (int l : sec.labels) p.labels.append(l);
     ps.sections.append(py::cast(std::move(p)));
   }

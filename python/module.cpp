@@ -111,14 +111,16 @@ const char* const kModuleDoc = R"doc(xsr: smooth closed curves (2D) and surfaces
     print(r.timings["total"], r.warnings)
 
 Sections (the input)
-  Section3(origin, normal, contours=[], labels=[])   one cutting plane: origin and normal are
+  Section3(origin, normal, contours=[], labels=[], normals=[])   one cutting plane: origin and normal are
       arrays of shape (3,); contours a list of closed polygons on the plane, each an array (n, 3)
       with its first point not repeated; the section's region is their even-odd fill (one label).
-  Section2(origin, normal, contours=[], labels=[])   one cutting line: origin, normal of shape
+  Section2(origin, normal, contours=[], labels=[], normals=[])   one cutting line: origin, normal of shape
       (2,); each contour is one inside interval of the line, an array (2, 2) holding its two ends.
       labels: per contour its label (material; int >= 0, >= 1 in 2D), or []: every contour 1. A
       point has the label of the innermost contour around it; a contour of label 0 or of the
       label around it is a hole, inside which the label around its parent returns.
+      normals: per contour the shape's outward normal at each point (an array shaped as the
+      contour), or []: none given; gradient="surface" uses them in place of its estimate.
       A section without contours is a hyperplane that misses the shape.
   Sections3(sections=[], domain=None, source=""), Sections2(...)   sections: a list of Section3
       (Section2); domain: None (the contours' box scaled by domain_scale) or (min, max), two

@@ -35,18 +35,22 @@ void bind_sections(py::module_& m) {
                            (std::string("One cutting ") + (D == 3 ? "plane" : "line") +
                             " and what it cuts: origin, normal (arrays of shape (" + d +
                             ",)), contours (a list of " + contour_doc +
-                            ") and labels (per contour its label, a list of int; []: every contour 1). No contours: "
-                            "the hyperplane misses the shape.")
+                            "), labels (per contour its label, a list of int; []: every contour 1) and normals "
+                            "(per contour the shape's outward normal at each point, an array shaped as the contour; "
+                            "[]: none given, Gradient 'surface' estimates them). No contours: the hyperplane misses "
+                            "the shape.")
                                .c_str())
-      .def(py::init([](py::handle origin, py::handle normal, py::handle contours, py::handle labels) {
+      .def(py::init([](py::handle origin, py::handle normal, py::handle contours, py::handle labels,
+                       py::handle normals) {
              PySection<D> s;
              s.set_origin(origin);
              s.set_normal(normal);
              s.set_contours(contours);
              s.set_labels(labels);
+             s.set_normals(normals);
              return s;
            }),
-           "origin"_a, "normal"_a, "contours"_a = py::list(), "labels"_a = py::list())
+           "origin"_a, "normal"_a, "contours"_a = py::list(), "labels"_a = py::list(), "normals"_a = py::list())
       .def_property("origin", [](const PySection<D>& s) { return s.origin; }, &PySection<D>::set_origin,
                     "a point on the hyperplane, float64 array of shape (D,)")
       .def_property("normal", [](const PySection<D>& s) { return s.normal; }, &PySection<D>::set_normal,
@@ -59,13 +63,18 @@ void bind_sections(py::module_& m) {
                              "contour of label 0 or of the label around it is a hole"
                            : "per interval its label (material, the label of its inside), a list of int >= 1, or [] "
                              "(None assigns []): every interval 1")
+      .def_property("normals", [](const PySection<D>& s) { return s.normals; }, &PySection<D>::set_normals,
+                    "per contour the shape's outward normal at each of its points, float64 arrays shaped as the "
+                    "contours, or [] (None assigns []): none given. Only gradient 'surface' uses them, in place of "
+                    "its estimate")
       .def_property_readonly_static("dimension", [](py::handle) { return D; })
       .def("__repr__", [section](const PySection<D>& s) {
         std::string labels;
         for (py::handle l : s.labels) labels += (labels.empty() ? "" : ", ") + std::string(py::str(l));
         return section + "(origin=" + repr_array<D>(s.origin) + ", normal=" + repr_array<D>(s.normal) + ", " +
                std::to_string(py::len(s.contours)) + " contours" +
-               (labels.empty() ? std::string() : ", labels [" + labels + "]") + ")";
+               (labels.empty() ? std::string() : ", labels [" + labels + "]") +
+               (py::len(s.normals) ? ", with normals" : "") + ")";
       });
 
   py::class_<PySections<D>>(m, sections.c_str(),

@@ -131,6 +131,29 @@ TEST_CASE("eval --sections: a 3D reconstruction holds its contours (section erro
   CHECK(eval(json) > 1e-3);
 }
 
+TEST_CASE("slice --parallel --normals: sections with the mesh's normals, which --gradient surface takes") {
+  const std::string sphere = std::string(XSR_DATA_DIR) + "/meshes/sphere.off";
+  const std::string in = (scratch() / "sphere_normals.json").string(), out = (scratch() / "sphere_normals.off").string();
+  REQUIRE(xsr("slice " + sphere + " --parallel 5 --normals -o " + in).status == 0);
+  std::ifstream f(in);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::size_t sections = 0, normals = 0;
+  for (std::size_t at = 0; (at = text.find("\"origin\"", at)) != std::string::npos; ++at) ++sections;
+  for (std::size_t at = 0; (at = text.find("\"normals\": [[", at)) != std::string::npos; ++at) ++normals;
+  CHECK(sections == 5);
+  CHECK(normals == 5);   // each plane cuts the sphere in one contour, each with its normals
+  Run r = xsr("reconstruct " + in + " -o " + out + " --resolution 24 --quiet");
+  CHECK(r.status == 0);
+  CHECK(r.err.find("only gradient 'surface' uses") != std::string::npos);
+  r = xsr("reconstruct " + in + " -o " + out + " --resolution 24 --quiet --gradient surface");
+  CHECK(r.status == 0);
+  CHECK(r.err.find("surface normals") == std::string::npos);
+  bad("slice " + sphere + " --parallel 5 --normals -o " + (scratch() / "n.csl").string(), {"n.csl", "no surface normals"});
+  bad("slice " + write("sqn.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --parallel 2 --normals -o " +
+          (scratch() / "s.json").string(),
+      {"--normals", "meshes (3D)"});
+}
+
 TEST_CASE("contours narrower than the grid spacing and an empty result are reported with a warning") {
   const std::string out = (scratch() / "small.wkt").string();
   // a short interval beside the unit cross: kept, with a warning naming it

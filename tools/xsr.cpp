@@ -1,6 +1,6 @@
 // xsr: reconstruct shapes from cross sections (docs/cli.md).
 //   xsr reconstruct INPUT -o OUTPUT [--roi NAME|NUMBER] [options]
-//   xsr slice SHAPE -o OUT (--random K | --spread K | --planes PLANES.json) [--seed S]
+//   xsr slice SHAPE -o OUT (--random K | --spread K | --parallel K | --planes PLANES.json) [--seed S] [--normals]
 //   xsr eval REFERENCE RECONSTRUCTION [--sections INPUT [--roi NAME|NUMBER]]
 //   xsr info --devices
 // Exit status: 0 success, 2 bad usage or invalid input, 1 any other failure.
@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 #include "xsr/eval/metrics.h"
@@ -145,16 +146,25 @@ int reconstruct_command(const ReconstructArgs& a, Options o) {
 
 struct SliceArgs {
   std::string shape, output, planes;
-  int random = 0, spread = 0;
+  int random = 0, spread = 0, parallel = 0;
   unsigned seed = 1;
+  bool normals = false;
 };
 
 int slice_command(const SliceArgs& a) {
-  if (int(!a.planes.empty()) + int(a.random > 0) + int(a.spread > 0) != 1)
-    throw InputError("", "slice", "give one of --random K, --spread K (K >= 1) or --planes PLANES.json");
-  if (a.random > 10000 || a.spread > 10000)
-    throw InputError("", a.random ? "--random" : "--spread", "at most 10000 planes (far more than a reconstruction can use)");
+  if (int(!a.planes.empty()) + int(a.random > 0) + int(a.spread > 0) + int(a.parallel > 0) != 1)
+    throw InputError("", "slice", "give one of --random K, --spread K, --parallel K (K >= 1) or --planes PLANES.json");
+  if (a.random > 10000 || a.spread > 10000 || a.parallel > 10000)
+    throw InputError("", a.random ? "--random" : a.spread ? "--spread" : "--parallel",
+                     "at most 10000 planes (far more than a reconstruction can use)");
+  // The planes through the shape's box, as the flag says.
+  const auto planes_in = [&a](const auto& box) {
+    constexpr int D = std::decay_t<decltype(box)>::AmbientDimAtCompileTime;
+    return a.random > 0 ? random_planes<D>(box, a.random, a.seed)
+                        : a.spread > 0 ? spread_planes<D>(box, a.spread, a.seed) : parallel_planes<D>(box, a.parallel);
+  };
   if (extension(a.shape) == ".wkt") {
+    if (a.normals) throw InputError("", "--normals", "is for meshes (3D): 2D sections carry no normals from a .wkt shape");
     const MultiPolygon2 shape = read_wkt(a.shape);
     std::vector<Section<2>> lines;
     if (!a.planes.empty()) {
@@ -163,7 +173,7 @@ int slice_command(const SliceArgs& a) {
       bg::model::box<Point2> b;
       bg::envelope(shape, b);
       const Box<2> box(Vec<2>(b.min_corner().x(), b.min_corner().y()), Vec<2>(b.max_corner().x(), b.max_corner().y()));
-      lines = a.random > 0 ? random_planes<2>(box, a.random, a.seed) : spread_planes<2>(box, a.spread, a.seed);
+      lines = planes_in(box);
     }
     write_sections<2>(a.output, slice_polygon(shape, lines));
     return 0;
@@ -175,9 +185,9 @@ int slice_command(const SliceArgs& a) {
   } else {
     Box<3> b;
     for (int i = 0; i < mesh.V.rows(); ++i) b.extend(mesh.V.row(i).transpose());
-    planes = a.random > 0 ? random_planes<3>(b, a.random, a.seed) : spread_planes<3>(b, a.spread, a.seed);
+    planes = planes_in(b);
   }
-  write_sections<3>(a.output, slice_mesh(mesh, planes));
+  write_sections<3>(a.output, slice_mesh(mesh, planes, a.normals));
   return 0;
 }
 
@@ -281,8 +291,10 @@ int main(int argc, char** argv) {
   sl->add_option("-o,--output", s.output, "sections file (.json, or .csl in 3D)")->required();
   sl->add_option("--random", s.random, "K random planes through the shape's box");
   sl->add_option("--spread", s.spread, "K planes spread over the shape: most across its longest axis");
+  sl->add_option("--parallel", s.parallel, "K parallel planes across the shape's longest axis, evenly spaced");
   sl->add_option("--seed", s.seed, "random seed")->capture_default_str();
   sl->add_option("--planes", s.planes, "planes file {\"planes\": [{\"origin\": .., \"normal\": ..}]}");
+  sl->add_flag("--normals", s.normals, "3D: write the mesh's outward normal at every contour point (.json only)");
 
   std::string ref, recon, sections, eval_roi;
   auto* ev = app.add_subcommand("eval", "compare a reconstruction with the original (docs/metrics.md)");

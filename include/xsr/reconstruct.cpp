@@ -102,6 +102,17 @@ std::string Timings::to_json() const {
 
 namespace {
 
+// Consecutive contour points closer than tol count once (validate_sections warns about them), and
+// so do their surface normals: the face meshes never see two coincident vertices.
+void drop_repeated_points(Sections<3>& S, double tol) {
+  for (auto& sec : S.sections)
+    for (std::size_t c = 0; c < sec.contours.size(); ++c) {
+      const std::vector<Eigen::Index> rows = distinct_point_rows<3>(sec.contours[c], tol);
+      sec.contours[c] = sec.contours[c](rows, Eigen::all).eval();
+      if (!sec.surface_normals.empty()) sec.surface_normals[c] = sec.surface_normals[c](rows, Eigen::all).eval();
+    }
+}
+
 // What the field of every label is built on: the sections as the face meshes see them, the
 // partition and the face meshes.
 template <int D>
@@ -126,12 +137,8 @@ Stage<D> partition_and_mesh(const Sections<D>& input, const Options& o, Result<D
     m << "must be at least 1e-4 of the domain's diagonal (" << diagonal << "), got " << o.spacing;
     throw InputError("", "spacing", m.str());
   }
-  // Consecutive contour points closer than the plane tolerance count once (validate_sections
-  // warns about them): the face meshes never see two coincident vertices.
   Stage<D> st{input, {}, {}};
-  if constexpr (D == 3)
-    for (auto& sec : st.S.sections)
-      for (auto& c : sec.contours) c = without_repeated_points(c, o.plane_tolerance * diagonal);
+  if constexpr (D == 3) drop_repeated_points(st.S, o.plane_tolerance * diagonal);
   double bytes = fields * sampling_memory<D>(R.domain, st.S, o);
   if (fields > 1) bytes += double(make_grid<D>(R.domain, o.resolution).count());
   if (!(bytes <= o.max_memory_mib * double(1 << 20))) {
@@ -171,9 +178,13 @@ void reconstruct_labels(const Sections<D>& input, const Options& o, Result<D>& R
   const Box<D> domain = input.domain ? *input.domain : default_domain(input, o.domain_scale);
   const double diagonal = domain.diagonal().norm();
   Sections<D> S = input;
-  if constexpr (D == 3)
-    for (auto& sec : S.sections)
-      for (auto& c : sec.contours) c = without_repeated_points(c, o.plane_tolerance * diagonal);
+  bool normals = false;
+  for (auto& sec : S.sections) {
+    normals = normals || !sec.surface_normals.empty();
+    sec.surface_normals.clear();
+  }
+  if (normals) warn("the sections' surface normals are not used with several materials (labels)");
+  if constexpr (D == 3) drop_repeated_points(S, o.plane_tolerance * diagonal);
   const LabelRegions<D> regions = label_regions<D>(S, input.source, o.plane_tolerance * diagonal, warn);
   Sections<D> boundaries = regions.boundaries;
   boundaries.domain = domain;

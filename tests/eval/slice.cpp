@@ -5,6 +5,7 @@
 #include "mesh_checks.h"
 #include "test_meshes.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -77,6 +78,35 @@ TEST_CASE("slice_mesh: a sphere's cut is one circle of radius sqrt(R^2 - d^2) on
     CHECK((c.row(i) - c.row((i + 1) % c.rows())).norm() > 1e-12);
   }
   CHECK(signed_area(c, n) > 0);  // an outer ring runs counter-clockwise seen from the normal
+}
+
+// with_normals: the mesh's interpolated vertex normals at the contour points. On an icosphere
+// they are the sphere's normals within the facets' angle, and a mesh whose triangles face
+// inwards gives the same (outward) normals.
+TEST_CASE("slice_mesh: with normals, a sphere's contour points carry its outward normals") {
+  const xsr::TriangleMesh m = icosphere(4, 1.0);
+  xsr::TriangleMesh flipped = m;
+  flipped.F.col(1).swap(flipped.F.col(2));
+  const Eigen::Vector3d n = Eigen::Vector3d(1, 2, 3).normalized();
+  const double facet = 2 * std::asin(max_edge(m) / 2);   // the angle between neighbouring vertices
+  for (const xsr::TriangleMesh* mesh : std::array<const xsr::TriangleMesh*, 2>{&m, &flipped}) {
+    const auto s = xsr::slice_mesh(*mesh, {plane(0.3 * n, n), plane({0, 0, 1.5}, {0, 0, 1})}, true);
+    REQUIRE(s.sections.size() == 2);
+    CHECK(s.sections[1].surface_normals.empty());   // no contours, no normals
+    REQUIRE(s.sections[0].surface_normals.size() == 1);
+    const auto& c = s.sections[0].contours[0];
+    const auto& g = s.sections[0].surface_normals[0];
+    REQUIRE(g.rows() == c.rows());
+    double worst = 0;
+    for (Eigen::Index i = 0; i < c.rows(); ++i) {
+      CHECK(g.row(i).norm() == doctest::Approx(1.0));
+      worst = std::max(worst, std::acos(std::clamp(g.row(i).dot(c.row(i).normalized()), -1.0, 1.0)));
+    }
+    MESSAGE("normals at most ", worst * 180 / M_PI, " degrees from the sphere's (facets ", facet * 180 / M_PI, ")");
+    CHECK(worst <= facet);
+  }
+  // Without: none.
+  CHECK(xsr::slice_mesh(m, {plane(0.3 * n, n)}).sections[0].surface_normals.empty());
 }
 
 TEST_CASE("slice_mesh: a plane missing the mesh gives an empty section") {
@@ -256,6 +286,22 @@ TEST_CASE("read_planes: reads planes and lines, names the bad entry") {
   // huge normal components are fine: only the direction counts
   const auto big = temp_file("big.json", R"({"planes":[{"origin":[0,0,1],"normal":[0,1e300,1e300]}]})");
   CHECK((xsr::read_planes<3>(big)[0].normal - xsr::Vec<3>(0, 1, 1).normalized()).norm() < 1e-15);
+}
+
+TEST_CASE("parallel_planes: k planes across the longest axis, at the middles of k equal slabs") {
+  const xsr::Box<3> box(Eigen::Vector3d(0, -1, 2), Eigen::Vector3d(1, 3, 2.5));   // longest along y
+  const auto p = xsr::parallel_planes<3>(box, 4);
+  REQUIRE(p.size() == 4);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(p[std::size_t(i)].normal == Eigen::Vector3d::UnitY());
+    CHECK(p[std::size_t(i)].origin.y() == doctest::Approx(-1 + (i + 0.5)));
+    CHECK(box.contains(p[std::size_t(i)].origin));
+  }
+  const auto l = xsr::parallel_planes<2>(xsr::Box<2>(Eigen::Vector2d(0, 0), Eigen::Vector2d(4, 1)), 2);
+  REQUIRE(l.size() == 2);
+  CHECK(l[1].normal == Eigen::Vector2d::UnitX());
+  CHECK(l[1].origin.x() == doctest::Approx(3.0));
+  CHECK_THROWS_AS(xsr::parallel_planes<3>(box, 0), xsr::InputError);
 }
 
 TEST_CASE("spread_planes: k planes, most across the longest axis within 25 degrees, the rest along it") {

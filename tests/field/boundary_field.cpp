@@ -23,6 +23,7 @@
 #include "xsr/partition/cell_boundaries.h"
 #include "xsr/partition/partition_domain.h"
 #include "xsr/reconstruct.h"
+#include "xsr/sections/surface_normals.h"
 
 using namespace xsr;
 
@@ -104,9 +105,22 @@ struct Run {
   bool closed;
 };
 
+// The sections' surface normals from the shape's analytic normal at each contour point.
+void give_normals(Sections<3>& S, const Normal& normal) {
+  for (Section<3>& sec : S.sections) {
+    sec.surface_normals.clear();
+    for (const Points<3>& C : sec.contours) {
+      Points<3> G(C.rows(), 3);
+      for (Eigen::Index i = 0; i < C.rows(); ++i) G.row(i) = normal(C.row(i).transpose()).transpose();
+      sec.surface_normals.push_back(G);
+    }
+  }
+}
+
 Run run(const Shape& s, const std::vector<Section<3>>& planes, Gradient g, int resolution,
-        Interpolation how = Interpolation::hermite) {
-  const Sections<3> S = s.cut(planes);
+        Interpolation how = Interpolation::hermite, bool given_normals = false) {
+  Sections<3> S = s.cut(planes);
+  if (given_normals) give_normals(S, s.normal);
   Options o;
   o.resolution = resolution;
   o.gradient = g;
@@ -339,5 +353,67 @@ TEST_CASE("interpolation across: oblique planes, a sphere, an ellipsoid and a to
     CHECK(surface.section_error <= surface.spacing);   // still through the contours
     CHECK(surface.angle <= 0.45 * before.angle);       // 0.37 at most
     CHECK(surface.volume_error <= before.volume_error);
+  }
+}
+
+// Normals given with the sections (Section::surface_normals) take the estimate's place at the
+// contours: the gradient there is the given normal's (its floor aside). With the shapes' exact
+// normals the field follows them between the planes better than with the estimate, by a little:
+// measured at resolution 48 (mean angle, surface estimated -> given), sphere 6 parallel planes
+// 5.00 -> 4.62 degrees, 7 spread 7.55 -> 7.23, ellipsoid 8 parallel 5.13 -> 4.84, 8 spread
+// 8.16 -> 7.87, torus 10 parallel across the ring 8.72 -> 8.61, the volume error lower on each.
+// (Not the torus's 8 spread planes, 15.97 -> 16.09: what is left there lies on the domain's
+// sides, docs/3d/gradients_tried.md.)
+TEST_CASE("surface gradient: normals given with the sections") {
+  const Shape ball = sphere();
+  Sections<3> S = ball.cut(stack(Box<3>(Vec<3>::Constant(-1), Vec<3>::Constant(1)), 2, 6));
+  give_normals(S, ball.normal);
+  Options o;
+  o.gradient = Gradient::surface;
+  const test::FaceData d = test::face_data(S, o);
+  int contour = 0;
+  double worst = 0.0;
+  for (std::size_t v = 0; v < d.B.vertices.size(); ++v) {
+    if (!d.B.on_contour[v]) continue;
+    ++contour;
+    const Vec<3>& x = d.B.vertices[v];
+    // Between two contour points the given normals are interpolated along the edge: within
+    // half an edge's turn (360 / 256 degrees) of the sphere's normal at the point of the chord.
+    worst = std::max(worst, std::acos(std::clamp(d.F.g[v].dot(-ball.normal(x)), -1.0, 1.0)) * 180 / M_PI);
+  }
+  MESSAGE("sphere / 6 parallel planes, normals given: contour gradients at most ", worst,
+          " degrees from the sphere's inward normal");
+  CHECK(contour >= 6 * 256);
+  CHECK(worst <= 0.75);
+
+  // Other gradients leave them out, and say so.
+  o.gradient = Gradient::distance;
+  o.resolution = 24;
+  Sections<3> plain = S;
+  for (auto& sec : plain.sections) sec.surface_normals.clear();
+  const Result<3> a = sample_field<3>(plain, o), b = sample_field<3>(S, o);
+  REQUIRE(a.grid.count() == b.grid.count());
+  for (std::int64_t i = 0; i < a.grid.count(); ++i) CHECK(a.grid.value(i) == b.grid.value(i));
+  CHECK(std::any_of(b.warnings.begin(), b.warnings.end(),
+                    [](const std::string& w) { return w.find("only gradient 'surface' uses") != std::string::npos; }));
+
+  const Box<3> cube(Vec<3>::Constant(-1), Vec<3>::Constant(1)), egg(Vec<3>(-1, -0.7, -1.4), Vec<3>(1, 0.7, 1.4));
+  for (const auto& [shape, planes, cut] :
+       {std::make_tuple(sphere(), stack(cube, 2, 6), std::string("6 parallel planes")),
+        std::make_tuple(sphere(), spread_planes<3>(cube, 7, 3), std::string("7 spread planes")),
+        std::make_tuple(ellipsoid(1.0, 0.7, 1.4), stack(egg, 2, 8), std::string("8 parallel planes")),
+        std::make_tuple(ellipsoid(1.0, 0.7, 1.4), spread_planes<3>(egg, 8, 3), std::string("8 spread planes")),
+        std::make_tuple(torus(), stack(torus_box, 0, 10), std::string("10 parallel planes across the ring"))}) {
+    const Run distance = run(shape, planes, Gradient::distance, 48);
+    const Run estimate = run(shape, planes, Gradient::surface, 48);
+    const Run given = run(shape, planes, Gradient::surface, 48, Interpolation::hermite, true);
+    MESSAGE(shape.name, " / ", cut, ": normal angle between the planes ", distance.angle, " (distance) -> ",
+            estimate.angle, " (surface, estimated) -> ", given.angle, " (surface, given) degrees; volume error ",
+            distance.volume_error, " -> ", estimate.volume_error, " -> ", given.volume_error, "; section error ",
+            given.section_error, " (grid spacing ", given.spacing, ")");
+    CHECK(given.closed);
+    CHECK(given.section_error <= given.spacing);
+    CHECK(given.angle < estimate.angle);
+    CHECK(given.volume_error <= estimate.volume_error);
   }
 }

@@ -372,6 +372,62 @@ TEST_CASE("sections_io: JSON labels round trip in 3D, as objects, bit for bit") 
   CHECK(has(input_error([&] { to_json(bad); }), "section 0, contour 1: label -1 cannot be written"));
 }
 
+// Surface normals: one per contour point, in the contour's object; written back and read bit for
+// bit, refused where a .csl file would lose them.
+TEST_CASE("sections_io: JSON surface normals round trip; bad ones name the contour") {
+  Sections<3> s = sample_3d();
+  for (const Points<3>& C : s.sections[0].contours) {
+    Points<3> G(C.rows(), 3);
+    for (Eigen::Index i = 0; i < C.rows(); ++i) G.row(i) = Vec<3>(0.6, -0.8 * double(i % 2), 0.1 * double(i)).normalized().transpose();
+    s.sections[0].surface_normals.push_back(G);
+  }
+  const std::string text = to_json(s);
+  CHECK(has(text, "{\"points\": [["));
+  CHECK(has(text, "\"normals\": [["));
+  const AnySections r = parse_sections_json(text, "n.json");
+  REQUIRE(r.s3.sections.size() == 2);
+  CHECK(r.s3.sections[1].surface_normals.empty());
+  REQUIRE(r.s3.sections[0].surface_normals.size() == 2);
+  for (std::size_t c = 0; c < 2; ++c) {
+    CHECK(r.s3.sections[0].contours[c] == s.sections[0].contours[c]);
+    CHECK(r.s3.sections[0].surface_normals[c] == s.sections[0].surface_normals[c]);
+  }
+  CHECK(r.s3.sections[0].labels.empty());
+  // With labels too; normals are read as written (validate_sections makes them unit).
+  const AnySections l = parse_sections_json(
+      json3("{\"origin\": [0, 0, 0], \"normal\": [0, 0, 1], \"contours\": [{\"label\": 2, "
+            "\"points\": [[0,0,0],[1,0,0],[0,1,0]], \"normals\": [[0,-3,-4],[2,0,0],[1,1,0]]}]}"),
+      "l.json");
+  CHECK(l.s3.sections[0].labels == std::vector<int>{2});
+  CHECK(l.s3.sections[0].surface_normals[0].row(0) == Eigen::RowVector3d(0, -3, -4));
+  CHECK(l.s3.sections[0].surface_normals[0].row(1) == Eigen::RowVector3d(2, 0, 0));
+
+  auto err = [](const std::string& contours) {
+    return input_error([&] {
+      parse_sections_json(json3("{\"origin\": [0, 0, 0], \"normal\": [0, 0, 1], \"contours\": [" + contours + "]}"),
+                          "bad.json");
+    });
+  };
+  const std::string tri = "[[0,0,0],[1,0,0],[0,1,0]]";
+  CHECK(has(err("{\"points\": " + tri + ", \"normals\": [[0,-1,0],[1,0,0]]}"),
+            "bad.json: section 0, contour 0: has 2 normals for 3 points"));
+  CHECK(has(err("{\"points\": " + tri + ", \"normals\": [[0,-1,0],[0,0,0],[1,1,0]]}"),
+            "section 0, contour 0: the normal at point 1 is zero"));
+  CHECK(has(err("{\"points\": " + tri + ", \"normals\": [[0,-1,0],[1,0,1e999],[1,1,0]]}"),
+            "normal 1[2] is not a finite number"));
+  CHECK(has(err("{\"points\": " + tri + ", \"normals\": \"up\"}"), "\"normals\" must be an array"));
+  CHECK(has(err("{\"points\": " + tri + ", \"normals\": [[0,-1],[1,0],[1,1]]}"), "normal 0 has 2 numbers"));
+  CHECK(has(err("{\"points\": " + tri + ", \"normals\": [[0,-1,0],[1,0,0],[1,1,0]]}, " + tri),
+            "section 0, contour 1: has no \"normals\" but the section's first contours have them"));
+  CHECK(has(err(tri + ", {\"points\": " + tri + ", \"normals\": [[0,-1,0],[1,0,0],[1,1,0]]}"),
+            "section 0, contour 1: has \"normals\" but the section's first contours have none"));
+
+  CHECK(has(input_error([&] { write_sections(temp_path("normals.csl"), s); }), "a .csl file holds no surface normals"));
+  Sections<3> bad = s;
+  bad.sections[0].surface_normals[1].conservativeResize(1, 3);
+  CHECK(has(input_error([&] { to_json(bad); }), "section 0, contour 1: 1 surface normals for 4 points"));
+}
+
 TEST_CASE("sections_io: JSON labels round trip in 2D; label 0 is refused there") {
   Sections<2> s;
   Section<2> a;

@@ -297,6 +297,34 @@ class SectionsObjects(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, "section 0: 3 labels for 2 contours"):
                 xsr.write_sections(os.path.join(d, "bad.json"), s)
 
+    def test_normals(self):
+        sq = lambda r: np.array([[-r, -r, 0], [r, -r, 0], [r, r, 0], [-r, r, 0]], float)
+        out = lambda r: sq(r) / np.linalg.norm(sq(r), axis=1)[:, None]   # outward at the corners
+        sec = xsr.Section3((0, 0, 0), (0, 0, 1), [sq(2), sq(1)[::-1]], normals=[out(2), -out(1)[::-1]])
+        self.assertEqual(len(sec.normals), 2)
+        self.assertEqual(sec.normals[0].shape, (4, 3))
+        self.assertIn("with normals", repr(sec))
+        self.assertEqual(xsr.Section3((0, 0, 0), (0, 0, 1), [sq(2)]).normals, [])
+        with self.assertRaisesRegex(ValueError, "normals of contour 0"):
+            sec.normals = [np.zeros((4, 2))]
+        s = xsr.Sections3([sec, xsr.Section3((0, 0, 1), (0, 0, 1), [sq(1) + (0, 0, 1)])])
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "normals.json")
+            xsr.write_sections(path, s)
+            back = xsr.read_sections(path)
+            np.testing.assert_allclose(back[0].normals[1], -out(1)[::-1])
+            self.assertEqual(back[1].normals, [])
+            with self.assertRaisesRegex(ValueError, "holds no surface normals"):
+                xsr.write_sections(os.path.join(d, "normals.csl"), s)
+        # The reconstruction takes them with gradient "surface"; the others say they leave them out.
+        r = xsr.reconstruct(s, resolution=16, gradient="surface")
+        self.assertGreater(len(r.F), 0)
+        r = xsr.reconstruct(s, resolution=16)
+        self.assertTrue(any("only gradient 'surface' uses" in w for w in r.warnings))
+        sec.normals.append(out(1))                         # in place: checked when used
+        with self.assertRaisesRegex(ValueError, "3 lists of surface normals for 2 contours"):
+            xsr.reconstruct(s, resolution=16, gradient="surface")
+
     def test_shape_checks(self):
         with self.assertRaisesRegex(ValueError, "origin"):
             xsr.Section3((0, 0), (0, 0, 1))

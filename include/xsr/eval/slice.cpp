@@ -1,5 +1,8 @@
 #include "xsr/eval/slice.h"
 
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_slicer.h>
 #include <CGAL/Surface_mesh.h>
@@ -13,6 +16,7 @@
 
 #include "xsr/core/error.h"
 #include "xsr/core/planar.h"
+#include "xsr/core/vertex_normals.h"
 #include "xsr/eval/surface_mesh.h"
 
 namespace xsr {
@@ -88,10 +92,46 @@ std::vector<Section<D>> read_planes(const std::string& path) {
   return out;
 }
 
-Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Section<3>>& planes) {
+Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Section<3>>& planes, bool with_normals) {
   Sections<3> out;
   if (closed_mesh.F.rows() == 0) throw InputError("", "mesh", "no triangle to slice");
   const Mesh sm = to_surface_mesh(closed_mesh);
+  // The normal at a contour point: the mesh's area-weighted vertex normals, interpolated over
+  // the triangle nearest the point (it lies on an edge, where both triangles agree).
+  TriangleMesh normals{closed_mesh.V, closed_mesh.F, {}};
+  using FaceTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_face_graph_triangle_primitive<Mesh>>>;
+  FaceTree faces;
+  double outward = 1.0;   // -1 for a mesh whose triangles face inwards (negative volume)
+  if (with_normals) {
+    area_weighted_normals(normals);
+    double volume = 0.0;
+    for (Eigen::Index f = 0; f < closed_mesh.F.rows(); ++f)
+      volume += closed_mesh.V.row(closed_mesh.F(f, 0)).dot(
+          closed_mesh.V.row(closed_mesh.F(f, 1)).cross(closed_mesh.V.row(closed_mesh.F(f, 2))));
+    if (volume < 0) outward = -1.0;
+    faces.insert(CGAL::faces(sm).first, CGAL::faces(sm).second, sm);
+    faces.accelerate_distance_queries();
+  }
+  const auto normal_at = [&](const Vec<3>& p) {
+    const auto hit = faces.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
+    const Vec<3> q(hit.first.x(), hit.first.y(), hit.first.z());
+    std::array<int, 3> v{};
+    int i = 0;
+    for (const auto w : CGAL::vertices_around_face(sm.halfedge(hit.second), sm)) v[std::size_t(i++)] = int(w);
+    const Vec<3> a = closed_mesh.V.row(v[0]).transpose(), b = closed_mesh.V.row(v[1]).transpose(),
+                 c = closed_mesh.V.row(v[2]).transpose();
+    // Barycentric coordinates of q from the areas of the sub-triangles.
+    const Vec<3> n = (b - a).cross(c - a);
+    const double area = n.squaredNorm();
+    Vec<3> m = normals.N.row(v[0]).transpose();
+    if (area > 0) {
+      const double wa = (c - b).cross(q - b).dot(n) / area, wb = (a - c).cross(q - c).dot(n) / area;
+      m = wa * normals.N.row(v[0]).transpose() + wb * normals.N.row(v[1]).transpose() +
+          (1 - wa - wb) * normals.N.row(v[2]).transpose();
+      if (!(m.norm() > 1e-12)) m = n;
+    }
+    return Vec<3>(outward * m.normalized());
+  };
   const double diag = (closed_mesh.V.colwise().maxCoeff() - closed_mesh.V.colwise().minCoeff()).norm();
   const double dup = 1e-12 * diag;
   CGAL::Polygon_mesh_slicer<Mesh, K> slicer(sm);  // builds the AABB tree once for all planes
@@ -119,6 +159,12 @@ Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Sectio
     const std::vector<int> depth = nesting_depths(flat);
     for (std::size_t c = 0; c < flat.size(); ++c)
       if ((signed_area(flat[c]) > 0) != (depth[c] % 2 == 0)) s.contours[c] = s.contours[c].colwise().reverse().eval();
+    if (with_normals)
+      for (const Points<3>& P : s.contours) {
+        Points<3> G(P.rows(), 3);
+        for (Eigen::Index i = 0; i < P.rows(); ++i) G.row(i) = normal_at(P.row(i).transpose()).transpose();
+        s.surface_normals.push_back(std::move(G));
+      }
     out.sections.push_back(std::move(s));
   }
   return out;
@@ -189,6 +235,22 @@ std::vector<Section<D>> random_planes(const Box<D>& box, int k, unsigned seed) {
 }
 
 template <int D>
+std::vector<Section<D>> parallel_planes(const Box<D>& box, int k) {
+  if (k < 1) throw InputError("", "", "the number of parallel planes must be >= 1");
+  if (box.isEmpty()) throw InputError("", "", "parallel planes need a non-empty box");
+  int axis = 0;
+  box.sizes().maxCoeff(&axis);
+  std::vector<Section<D>> out(static_cast<std::size_t>(k));
+  for (int i = 0; i < k; ++i) {
+    Section<D>& s = out[std::size_t(i)];
+    s.normal = Vec<D>::Unit(axis);
+    s.origin = box.center();
+    s.origin[axis] = box.min()[axis] + (i + 0.5) * box.sizes()[axis] / k;
+  }
+  return out;
+}
+
+template <int D>
 std::vector<Section<D>> spread_planes(const Box<D>& box, int k, unsigned seed) {
   if (k < 1) throw InputError("", "", "the number of spread planes must be >= 1");
   if (box.isEmpty()) throw InputError("", "", "spread planes need a non-empty box");
@@ -225,6 +287,8 @@ template std::vector<Section<2>> read_planes<2>(const std::string&);
 template std::vector<Section<3>> read_planes<3>(const std::string&);
 template std::vector<Section<2>> random_planes<2>(const Box<2>&, int, unsigned);
 template std::vector<Section<3>> random_planes<3>(const Box<3>&, int, unsigned);
+template std::vector<Section<2>> parallel_planes<2>(const Box<2>&, int);
+template std::vector<Section<3>> parallel_planes<3>(const Box<3>&, int);
 template std::vector<Section<2>> spread_planes<2>(const Box<2>&, int, unsigned);
 template std::vector<Section<3>> spread_planes<3>(const Box<3>&, int, unsigned);
 

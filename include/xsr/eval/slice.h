@@ -21,8 +21,12 @@ std::vector<Section<D>> read_planes(const std::string& path);
 // (#P by 3, no repeated last point, no consecutive duplicates); contours are oriented
 // counter-clockwise seen from the normal's side when they bound the region (even nesting
 // depth) and clockwise for holes, as .csl expects. A plane that misses the mesh gives a section
-// with no contours. Throws InputError if a cut gives an open polyline (the mesh is not closed).
-Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Section<3>>& planes);
+// with no contours. with_normals: each contour point also gets the mesh's outward normal there
+// (Section::surface_normals: the area-weighted vertex normals, interpolated over the triangle
+// nearest the point, turned outwards when the mesh's triangles face inwards). Throws InputError if a cut gives
+// an open polyline (the mesh is not closed).
+Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Section<3>>& planes,
+                       bool with_normals = false);
 
 // Cuts a 2D shape by lines (origin and normal of each entry): the inside intervals of each
 // line, each a 2 by 2 contour (its two ends), sorted along the line's direction
@@ -36,6 +40,11 @@ Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<
 // explicit transforms, so the same on every standard library).
 template <int D>
 std::vector<Section<D>> random_planes(const Box<D>& box, int k, unsigned seed);
+
+// k parallel hyperplanes across the box's longest axis (their normal along it), at the middles of
+// k equal slabs of the box: the first and last half a spacing inside it.
+template <int D>
+std::vector<Section<D>> parallel_planes(const Box<D>& box, int k);
 
 // k hyperplanes spread over the box the way one samples an object's main features: k - 2 of
 // them (3D, k >= 4; 2D: k - 1 for k >= 3) across the longest axis, evenly spaced over its middle 90 % and tilted

@@ -12,6 +12,7 @@
 
 #include "xsr/core/error.h"
 #include "xsr/core/planar.h"
+#include "xsr/sections/surface_normals.h"
 
 namespace xsr {
 namespace {
@@ -24,49 +25,43 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 // Distance queries to a set of contours: 3D polylines through an AABB tree, 2D interval ends.
 // With normals (one section's contours), each contour point also carries its in-plane inward unit
-// normal and the surface's normal there, which Gradient::surface tilts out of the hyperplane
-// (until then the two are the same); the distance to all sections' contours needs neither.
+// normal and the surface's normal there (pointing inwards), which Gradient::surface tilts out of
+// the hyperplane (until then the two are the same), or which the section gives (`given`); the
+// distance to all sections' contours needs neither.
 template <int D>
 struct ContourDistance {
   Segments segments;
   std::vector<std::array<int, 2>> segment_ends;   // 3D: per segment its two points
   Tree tree;
-  std::vector<Vec<D>> points, inward, normal;
+  std::vector<Vec<D>> points, inward, normal, given_normal;
   Box<D> box;
   bool empty() const { return points.empty(); }
+  bool given() const { return !given_normal.empty(); }
 
   void add(const Section<D>& s, bool normals) {
-    if constexpr (D == 3) {
-      const std::vector<std::vector<Vec<3>>> edge_inward =
-          normals ? inward_edge_normals(s.contours, s.normal.normalized()) : std::vector<std::vector<Vec<3>>>();
-      for (std::size_t c = 0; c < s.contours.size(); ++c) {
-        const auto& C = s.contours[c];
-        const int m = int(C.rows()), first = int(points.size());
-        for (int j = 0; j < m; ++j) {
+    for (const auto& C : s.contours) {
+      const int m = int(C.rows()), first = int(points.size());
+      for (int j = 0; j < m; ++j) {
+        points.push_back(C.row(j).transpose());
+        if constexpr (D == 3) {
           const auto a = C.row(j), b = C.row((j + 1) % m);
           segments.emplace_back(K::Point_3(a[0], a[1], a[2]), K::Point_3(b[0], b[1], b[2]));
           segment_ends.push_back({first + j, first + (j + 1) % m});
-          points.push_back(a.transpose());
-          if (!normals) continue;
-          const auto& E = edge_inward[c];
-          const Vec<3> w = E[(j + m - 1) % m] + E[j];
-          inward.push_back(w.norm() > 1e-12 ? Vec<3>(w.normalized()) : E[j]);
         }
       }
-    } else {
-      for (const auto& c : s.contours) {
-        const Vec<2> a = c.row(0).transpose(), b = c.row(1).transpose();
-        points.push_back(a);
-        points.push_back(b);
-        if (!normals) continue;
-        const Vec<2> t = (b - a).norm() > 0 ? Vec<2>((b - a).normalized()) : Vec<2>::Zero();
-        inward.push_back(t);
-        inward.push_back(-t);
-      }
     }
+    if (!normals) return;
+    const Vec<D> N = s.normal.normalized();
+    const std::vector<Points<D>> A = inward_point_normals<D>(s);
+    for (std::size_t c = 0; c < A.size(); ++c)
+      for (Eigen::Index j = 0; j < A[c].rows(); ++j) {
+        inward.push_back(A[c].row(j).transpose());
+        if (!s.surface_normals.empty())
+          given_normal.push_back(gradient_from_normal<D>(s.surface_normals[c].row(j).transpose(), inward.back(), N));
+      }
   }
   void build() {
-    normal = inward;
+    normal = given() ? given_normal : inward;
     for (const auto& p : points) box.extend(p);
     if constexpr (D == 3)
       if (!segments.empty()) {
@@ -309,6 +304,10 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
     if (options.gradient == Gradient::surface)   // every contour point's tilted normal, once
       for (std::size_t k = 0; k < own.size(); ++k) {
         outer[k] = outermost_side<D>(own, normals, int(k), P.tolerance_length());
+        if (own[k].given()) {   // the section's own normals, not an estimate
+          learned = true;
+          continue;
+        }
         for (std::size_t i = 0; i < own[k].points.size(); ++i) {
           const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], int(k), own, normals, outer[k]);
           own[k].normal[i] = s.n;
@@ -346,7 +345,8 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
         int k = -1;
         for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
-        out.g[v] = surface_normal<D>(x, B.contour_normal[v], k, own, normals, outer[k]).n;
+        out.g[v] = own[k].given() ? own[k].nearest(x).normal
+                                  : surface_normal<D>(x, B.contour_normal[v], k, own, normals, outer[k]).n;
       }
       continue;
     }
@@ -384,6 +384,13 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       if (m.norm() > 0) out.g[v] = m.normalized();
     }
   }
+  if (options.gradient != Gradient::surface)
+    for (const auto& s : S.sections)
+      if (!s.surface_normals.empty()) {
+        warn(std::string("the sections give surface normals, which only gradient 'surface' uses (the gradient is '") +
+             to_string(options.gradient) + "')");
+        break;
+      }
   if (out.disagreements)
     warn(std::to_string(out.disagreements) +
          " face-mesh vertices lie where sections disagree on inside/outside; they take the mean of the votes");

@@ -107,6 +107,9 @@ void write_sections(const std::string& path, const Sections<D>& s) {
   const std::string ext = extension(path);
   if (ext == ".json") return write_text(path, to_json(s));
   if (ext == ".csl") {
+    for (const auto& sec : s.sections)
+      if (!sec.surface_normals.empty())
+        throw InputError(path, "", "a .csl file holds no surface normals; write .json to keep them");
     if constexpr (D == 3) return write_text(path, to_csl(s));
     throw InputError(path, "", "the .csl format holds 3D sections only; write 2D sections as .json");
   }

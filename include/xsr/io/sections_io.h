@@ -4,7 +4,7 @@
 //
 // Readers check the file's form (syntax, field types, vector lengths, counts, indices, finite
 // numbers, non-zero normals, labels) and throw InputError(file, "section K[, contour C]", problem),
-// K and C counting from 0 in the order of the file. Normals are normalised on read. Geometric
+// K and C counting from 0 in the order of the file. Plane normals are normalised on read. Geometric
 // checks (points on their plane, crossings, duplicates) are validate_sections's job.
 // Labels (Section::labels): a file whose contours all have label 1 (every file without labels)
 // reads with `labels` empty in every section, as a single-label file; a file with another label
@@ -77,7 +77,9 @@ std::vector<RtstructRoi> rtstruct_rois(const std::string& path);
 
 // Writes s to path; the extension picks the format: .json, or .csl when D = 3.
 // Numbers are written so that they read back bit for bit. JSON: the contours of a section with
-// labels as {"label": K, "points": [...]}, the others as arrays of points.
+// labels or surface normals as {"label": K, "points": [...], "normals": [...]} (each key only
+// where it applies), the others as arrays of points; a .csl file holds no normals (InputError
+// for sections that have them).
 // CSL: outer rings counter-clockwise and holes clockwise seen from the normal's side (contours
 // are reversed where needed); a hole's parent is the smallest outer ring of its plane that
 // contains it. Without labels, outer or hole follows the even-odd nesting depth and every
@@ -94,8 +96,10 @@ void write_sections(const std::string& path, const Sections<D>& s);
 
 // String versions (tests, fuzzers). `name` stands for the file name in error messages.
 AnySections parse_sections_json(const std::string& text, const std::string& name);
-// JSON: a contour is an array of points (label 1) or an object {"points": [...], "label": K},
-// K an integer >= 0 (>= 1 in 2D), 1 when absent.
+// JSON: a contour is an array of points (label 1) or an object {"points": [...], "label": K,
+// "normals": [...]}, K an integer >= 0 (>= 1 in 2D), 1 when absent; "normals" (optional, on every
+// contour of a section or on none) the shape's outward normal at each point, non-zero, read as
+// written (Section::surface_normals; validate_sections makes them unit).
 // CSL vertices are projected onto their plane (as OReX does; a warning says when that moves a
 // vertex by more than 1e-6 of the data's diagonal). A section's origin is the point of its
 // plane closest to the centroid of its vertices (to 0 when it has none). Labels (materials):

@@ -143,16 +143,36 @@ Sections<D> sections_from_json(const json& root, const std::string& name) {
     if (!jc.is_array()) throw InputError(name, where, std::string("\"contours\" must be an array, not ") + jc.type_name());
     for (std::size_t c = 0; c < jc.size(); ++c) {
       const std::string cw = contour_where(k, c);
-      // An array of points (label 1), or {"points": [...], "label": K}.
+      // An array of points (label 1), or {"points": [...], "label": K, "normals": [...]}.
       const json* jp = &jc[c];
+      const json* jn = nullptr;
       int label = 1;
       if (jp->is_object()) {
         label = contour_label<D>(*jp, name, cw);
+        const auto normals = jp->find("normals");
+        if (normals != jp->end()) jn = &*normals;
         jp = &field(*jp, "points", name, cw);
         if (!jp->is_array()) throw InputError(name, cw, std::string("\"points\" must be an array of points, not ") + jp->type_name());
       } else if (!jp->is_array()) {
         throw InputError(name, cw, std::string("a contour must be an array of points or an object "
                                                "{\"points\": [...], \"label\": K}, not ") + jp->type_name());
+      }
+      // Surface normals: every contour of the section has them, or none does.
+      if (c > 0 && (jn != nullptr) != !sec.surface_normals.empty())
+        throw InputError(name, cw, jn ? "has \"normals\" but the section's first contours have none (all or none)"
+                                      : "has no \"normals\" but the section's first contours have them (all or none)");
+      if (jn) {
+        if (!jn->is_array()) throw InputError(name, cw, std::string("\"normals\" must be an array of vectors, not ") + jn->type_name());
+        if (jn->size() != jp->size())
+          throw InputError(name, cw, "has " + std::to_string(jn->size()) + " normals for " + std::to_string(jp->size()) +
+                                         " points (one per point)");
+        Points<D> G(Eigen::Index(jn->size()), D);
+        for (std::size_t i = 0; i < jn->size(); ++i) {
+          const Vec<D> n = vector<D>((*jn)[i], name, cw, "normal " + std::to_string(i));
+          if (!(n.stableNorm() > 0)) throw InputError(name, cw, "the normal at point " + std::to_string(i) + " is zero");
+          G.row(Eigen::Index(i)) = n.transpose();   // as written (bit for bit); validate_sections makes it unit
+        }
+        sec.surface_normals.push_back(std::move(G));
       }
       const json& pts = *jp;
       labelled = labelled || label != 1;
@@ -220,10 +240,13 @@ std::string to_json(const Sections<D>& s) {
     o += k ? ",\n" : "\n";
     o += "    {\"origin\": " + json_vec<D>(sec.origin, where) + ", \"normal\": " + json_vec<D>(sec.normal, where) +
          ",\n     \"contours\": [";
-    const bool labelled = !sec.labels.empty();
+    const bool labelled = !sec.labels.empty(), with_normals = !sec.surface_normals.empty();
     if (labelled && sec.labels.size() != sec.contours.size())
       throw InputError("", where, std::to_string(sec.labels.size()) + " labels for " +
                                       std::to_string(sec.contours.size()) + " contours: one label per contour, or none");
+    if (with_normals && sec.surface_normals.size() != sec.contours.size())
+      throw InputError("", where, std::to_string(sec.surface_normals.size()) + " lists of surface normals for " +
+                                      std::to_string(sec.contours.size()) + " contours: one per contour, or none");
     for (std::size_t c = 0; c < sec.contours.size(); ++c) {
       const Points<D>& P = sec.contours[c];
       o += c ? ",\n       " : "\n       ";
@@ -233,11 +256,24 @@ std::string to_json(const Sections<D>& s) {
           throw InputError("", contour_where(k, c), "label " + std::to_string(sec.labels[c]) + " cannot be written: " +
                                                         (D == 2 ? "a 2D interval's label is at least 1" : "labels are at least 0"));
         o += "{\"label\": " + std::to_string(sec.labels[c]) + ", \"points\": ";
+      } else if (with_normals) {
+        o += "{\"points\": ";
       }
       o += "[";
       for (Eigen::Index i = 0; i < P.rows(); ++i)
         o += (i ? ", " : "") + json_vec<D>(P.row(i).transpose(), contour_where(k, c));
-      o += labelled ? "]}" : "]";
+      o += "]";
+      if (with_normals) {
+        const Points<D>& G = sec.surface_normals[c];
+        if (G.rows() != P.rows())
+          throw InputError("", contour_where(k, c), std::to_string(G.rows()) + " surface normals for " +
+                                                        std::to_string(P.rows()) + " points: one per point");
+        o += ",\n        \"normals\": [";
+        for (Eigen::Index i = 0; i < G.rows(); ++i)
+          o += (i ? ", " : "") + json_vec<D>(G.row(i).transpose(), contour_where(k, c));
+        o += "]";
+      }
+      if (labelled || with_normals) o += "}";
     }
     o += sec.contours.empty() ? "]}" : "\n     ]}";
   }

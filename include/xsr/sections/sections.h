@@ -26,6 +26,12 @@ struct Section {
   Vec<D> normal = Vec<D>::UnitX();     // unit normal
   std::vector<Points<D>> contours;
   std::vector<int> labels;             // per contour its label (>= 0), or empty: every contour 1
+  // Optional: per contour (#P by D, row i at point i) the shape's outward normal at each contour
+  // point, where the input knows it (a mesh's normals, a CAD model's); empty: none given.
+  // Gradient::surface takes these in place of its estimate (docs/method.md); they are unit after
+  // validate_sections, and follow the contours when a repair rewrites them
+  // (carry_surface_normals).
+  std::vector<Points<D>> surface_normals;
   int label(std::size_t contour) const { return labels.empty() ? 1 : labels[contour]; }
   Hyperplane<D> hyperplane() const { return Hyperplane<D>(normal.normalized(), origin); }
 };

@@ -10,6 +10,7 @@
 #include "xsr/partition/cell_boundaries.h"
 #include "xsr/sections/contour_crossings.h"
 #include "xsr/sections/repair_contours.h"
+#include "xsr/sections/surface_normals.h"
 
 namespace xsr {
 namespace {
@@ -49,6 +50,9 @@ void check_numbers(const Sections<D>& s, const std::string& file) {
       if (S.labels[c] < 0 || S.labels[c] > max_label)
         throw InputError(file, con(k, c), "label " + std::to_string(S.labels[c]) + " is out of range (0 to " +
                                               std::to_string(max_label) + ")");
+    if (!S.surface_normals.empty() && S.surface_normals.size() != S.contours.size())
+      throw InputError(file, sec(k), std::to_string(S.surface_normals.size()) + " lists of surface normals for " +
+                                         std::to_string(S.contours.size()) + " contours (one each, or none)");
     for (std::size_t c = 0; c < S.contours.size(); ++c) {
       const Points<D>& P = S.contours[c];
       for (Eigen::Index i = 0; i < P.rows(); ++i) {
@@ -57,6 +61,16 @@ void check_numbers(const Sections<D>& s, const std::string& file) {
         if (too_large(p)) throw InputError(file, con(k, c), "point " + std::to_string(i) + " " + limit);
         extent.extend(p);
         largest = std::max(largest, p.cwiseAbs().maxCoeff());
+      }
+      if (S.surface_normals.empty()) continue;
+      const Points<D>& G = S.surface_normals[c];
+      if (G.rows() != P.rows() || G.cols() != D)
+        throw InputError(file, con(k, c), std::to_string(G.rows()) + " surface normals for " + std::to_string(P.rows()) +
+                                              " points (one each)");
+      for (Eigen::Index i = 0; i < G.rows(); ++i) {
+        const Vec<D> n = G.row(i).transpose();
+        if (!finite<D>(n)) throw InputError(file, con(k, c), "the normal at point " + std::to_string(i) + " is not finite");
+        if (!(n.stableNorm() > 0)) throw InputError(file, con(k, c), "the normal at point " + std::to_string(i) + " is zero");
       }
     }
   }
@@ -228,7 +242,9 @@ void check_section(Section<3>& S, std::size_t k, const std::string& file, double
     groups[group_at[r]].push_back(c);
   }
 
+  const Section<3> before = S;
   const std::vector<ContourRepair> repairs = repair_contours(S, groups, tol, file, k);
+  carry_surface_normals(before, S);
   for (const ContourRepair& rep : repairs) {
     std::ostringstream m;
     if (!file.empty()) m << file << ": ";
@@ -389,6 +405,7 @@ void validate_sections(Sections<D>& s, const std::string& file, const Options& o
         throw InputError(file, "sections " + std::to_string(i) + " and " + std::to_string(j),
                          "both lie on the same " + std::string(D == 2 ? "line" : "plane") +
                              "; duplicate sections are not supported (merge them or remove one)");
+  check_surface_normals(s, file, tol, warn);
 }
 
 template <int D>

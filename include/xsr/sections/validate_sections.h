@@ -24,6 +24,8 @@ namespace xsr {
 // Labels: as many as contours (or none), each 0 to max_label; the repairs and the checks above
 // look at the contours of one label at a time (contours of different labels may touch or nest,
 // label_regions reads them); 2D intervals of different labels may share an end.
+// Surface normals (Section::surface_normals): one per contour point, finite and non-zero, then
+// check_surface_normals; a repair carries them to the new contours (carry_surface_normals).
 // Later messages count the contours of a repaired section as they are after the repair.
 // Lengths are compared with options.plane_tolerance × the diagonal of the domain (s.domain, else
 // default_domain(s)). Consecutive repeated points of a 3D contour are tolerated with a warning.

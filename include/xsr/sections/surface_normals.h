@@ -1,0 +1,45 @@
+// The shape's normals at the contour points, where the input gives them
+// (Section::surface_normals): what the checks require of them, how they follow the contours
+// when a repair rewrites these, and the gradient the field takes from them.
+#pragma once
+#include <string>
+#include <vector>
+#include "xsr/options.h"
+#include "xsr/sections/sections.h"
+
+namespace xsr {
+
+// Per contour of s (#P by D, row i at point i) the unit normal in the hyperplane at each point
+// that points into the section's region: 3D, the unit sum of the inward normals of the point's
+// two edges (inward_edge_normals; the contours without repeated points); 2D, along the line
+// into the interval.
+template <int D>
+std::vector<Points<D>> inward_point_normals(const Section<D>& s);
+
+// The gradient (pointing into the shape) that a contour point takes from the shape's outward
+// unit normal n there, a being its in-plane inward normal and N the hyperplane's unit normal:
+// -n in the plane of a and N (3D: its part along the contour dropped, since the surface holds
+// the contour), unit, and at least 0.2 along a, as Gradient::surface's estimate (the surface
+// never lies in the plane at its contour); a itself where less than 0.1 of n lies in that plane.
+template <int D>
+Vec<D> gradient_from_normal(const Vec<D>& n, const Vec<D>& a, const Vec<D>& N);
+
+// Sets after.surface_normals for after.contours, which bound the region before.contours did
+// (rewritten by a repair): at each point the normal of `before` at the nearest point of its
+// contours (3D: interpolated along that edge, then unit). Clears it when `before` has none.
+template <int D>
+void carry_surface_normals(const Section<D>& before, Section<D>& after);
+
+// The checks on given normals that need the contours' geometry, after validate_sections's own
+// (which checks that each contour has one normal per point, finite and non-zero, and calls this
+// last): every normal is made unit; InputError(file, "", problem) when most of the normals
+// point into their section's region (their part across the contour against the inward normal:
+// inward normals, or contours the other way round); one warning counts the normals that lean
+// into their region or lie along their contour, and names their sections (usable, suspicious: a mesh's
+// interpolated normals on a contour smaller than its triangles; gradient_from_normal says what
+// the gradient takes there). tol: repeated points closer than this count once
+// (validate_sections's tolerance).
+template <int D>
+void check_surface_normals(Sections<D>& s, const std::string& file, double tol, const WarningCallback& warn);
+
+}  // namespace xsr
