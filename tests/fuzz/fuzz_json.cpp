@@ -1,6 +1,8 @@
 // libFuzzer harness: the JSON sections reader (parse_sections_json), the properties of its
-// labels, a write/read round trip (labels included), then the checks every reconstruction runs
-// (merge_duplicate_sections, validate_sections). InputError is the one accepted way to refuse input; anything else is a finding.
+// labels and surface normals, a write/read round trip (labels and normals included), then the
+// checks every reconstruction runs (merge_duplicate_sections, validate_sections) and what they
+// promise of the normals. InputError is the one accepted way to refuse input; anything else is a finding.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -29,6 +31,8 @@ void check_round_trip(const xsr::Sections<D>& s) {
     XSR_FUZZ_CHECK(a.contours.size() == b.contours.size());
     for (std::size_t c = 0; c < a.contours.size(); ++c) XSR_FUZZ_CHECK(a.contours[c] == b.contours[c]);
     XSR_FUZZ_CHECK(a.labels == b.labels);   // the same labels, or none in both
+    XSR_FUZZ_CHECK(a.surface_normals.size() == b.surface_normals.size());
+    for (std::size_t c = 0; c < a.surface_normals.size(); ++c) XSR_FUZZ_CHECK(a.surface_normals[c] == b.surface_normals[c]);
   }
 }
 
@@ -49,15 +53,35 @@ void check_labels(const xsr::Sections<D>& s) {
     for (const auto& sec : s.sections) XSR_FUZZ_CHECK(sec.labels.size() == sec.contours.size());
 }
 
+// Surface normals: none, or one list per contour with a row per point (the reader's promise,
+// and validate_sections's after its repairs); after validate_sections each is unit.
+template <int D>
+void check_normals(const xsr::Sections<D>& s, bool unit) {
+  for (const auto& sec : s.sections) {
+    if (sec.surface_normals.empty()) continue;
+    XSR_FUZZ_CHECK(sec.surface_normals.size() == sec.contours.size());
+    for (std::size_t c = 0; c < sec.contours.size(); ++c) {
+      XSR_FUZZ_CHECK(sec.surface_normals[c].rows() == sec.contours[c].rows());
+      for (Eigen::Index i = 0; i < sec.surface_normals[c].rows(); ++i) {
+        XSR_FUZZ_CHECK(sec.surface_normals[c].row(i).allFinite());
+        if (unit) XSR_FUZZ_CHECK(std::abs(sec.surface_normals[c].row(i).norm() - 1.0) <= 1e-12);
+      }
+    }
+  }
+}
+
 template <int D>
 void check(xsr::Sections<D>& s) {
   check_labels(s);
+  check_normals(s, false);
   check_round_trip(s);
   try {
     xsr::merge_duplicate_sections(s, "fuzz.json", {}, xsr_fuzz::quiet);
     xsr::validate_sections(s, "fuzz.json", {}, xsr_fuzz::quiet);
   } catch (const xsr::InputError&) {
+    return;
   }
+  check_normals(s, true);
 }
 
 }  // namespace
