@@ -29,7 +29,7 @@ demo: build data
 # without it. Line tables only (-g1): sanitizer reports keep file and line, and the build takes
 # half the time of -g.
 SAN      = build-sanitize
-SAN_SET  = materials|regressions|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/mesh_io|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
+SAN_SET  = materials|regressions|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/mesh_io|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/surface_normals|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
 test: build data
 	@cd $(BUILD) && ctest --output-on-failure
 	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \

@@ -2,6 +2,7 @@
 // two spheres, three touching boxes; discs in 2D) -> reconstruct -> one closed shape per label.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -104,6 +105,26 @@ TEST_CASE("materials: a sphere in a shell share the sphere's surface") {
   CHECK(c.volume[1] / core == doctest::Approx(1.0).epsilon(0.15));
   // The core's whole surface is the shell's inner surface, triangle for triangle.
   CHECK(shared(R.materials[1], R.materials[0]) == std::size_t(R.materials[1].F.rows()));
+}
+
+// Surface normals belong to one surface; with several materials they are left out, and the
+// result says so: the same shapes as without them.
+TEST_CASE("materials: surface normals are not used with several labels, with a warning") {
+  std::vector<std::pair<Vec<3>, Vec<3>>> planes;
+  for (double z : {-0.5, 0.0, 0.5}) planes.push_back({Vec<3>(0, 0, z), Vec<3>::UnitZ()});
+  const Sections<3> S = labelled({{1, sphere_cuts(Vec<3>::Zero(), 1.0, planes)}, {2, sphere_cuts(Vec<3>::Zero(), 0.5, planes)}});
+  Sections<3> N = S;
+  for (Section<3>& sec : N.sections)
+    for (const Points<3>& C : sec.contours) sec.surface_normals.push_back(C.rowwise().normalized());
+  Options o;
+  o.resolution = 24;
+  o.gradient = Gradient::surface;
+  const Result<3> a = reconstruct<3>(S, o), b = reconstruct<3>(N, o);
+  CHECK(std::any_of(b.warnings.begin(), b.warnings.end(), [](const std::string& w) {
+    return w == "the sections' surface normals are not used with several materials (labels)";
+  }));
+  REQUIRE(a.materials.size() == b.materials.size());
+  for (std::size_t l = 0; l < a.materials.size(); ++l) CHECK(a.materials[l].V == b.materials[l].V);
 }
 
 TEST_CASE("materials: three touching boxes") {

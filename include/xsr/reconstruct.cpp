@@ -20,6 +20,7 @@
 #include "xsr/partition/cell_boundaries.h"
 #include "xsr/partition/partition_domain.h"
 #include "xsr/sections/label_regions.h"
+#include "xsr/sections/surface_normals.h"
 #include "xsr/sections/validate_sections.h"
 
 namespace xsr {
@@ -105,12 +106,16 @@ namespace {
 // Consecutive contour points closer than tol count once (validate_sections warns about them), and
 // so do their surface normals: the face meshes never see two coincident vertices.
 void drop_repeated_points(Sections<3>& S, double tol) {
-  for (auto& sec : S.sections)
+  for (std::size_t k = 0; k < S.sections.size(); ++k) {
+    Section<3>& sec = S.sections[k];
+    if (!surface_normals_fit(sec))
+      throw InputError("", "section " + std::to_string(k), "its surface normals do not match its contours (one per point, or none)");
     for (std::size_t c = 0; c < sec.contours.size(); ++c) {
       const std::vector<Eigen::Index> rows = distinct_point_rows<3>(sec.contours[c], tol);
       sec.contours[c] = sec.contours[c](rows, Eigen::all).eval();
       if (!sec.surface_normals.empty()) sec.surface_normals[c] = sec.surface_normals[c](rows, Eigen::all).eval();
     }
+  }
 }
 
 // What the field of every label is built on: the sections as the face meshes see them, the

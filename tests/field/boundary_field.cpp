@@ -396,6 +396,14 @@ TEST_CASE("surface gradient: normals given with the sections") {
   for (std::int64_t i = 0; i < a.grid.count(); ++i) CHECK(a.grid.value(i) == b.grid.value(i));
   CHECK(std::any_of(b.warnings.begin(), b.warnings.end(),
                     [](const std::string& w) { return w.find("only gradient 'surface' uses") != std::string::npos; }));
+  // sample_field does not validate, but never reads normals that do not fit their contours.
+  Sections<3> unfit = S;
+  unfit.sections[2].surface_normals[0].conservativeResize(10, 3);
+  for (const Gradient g : {Gradient::distance, Gradient::surface}) {
+    o.gradient = g;
+    CHECK_THROWS_WITH_AS(sample_field<3>(unfit, o), doctest::Contains("section 2: its surface normals do not match"),
+                         InputError);
+  }
 
   const Box<3> cube(Vec<3>::Constant(-1), Vec<3>::Constant(1)), egg(Vec<3>(-1, -0.7, -1.4), Vec<3>(1, 0.7, 1.4));
   for (const auto& [shape, planes, cut] :

@@ -300,7 +300,13 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
   bool learned = false;   // Gradient::surface: some section showed a slope
   if (options.field == Field::local || options.gradient == Gradient::surface) {
     own.resize(S.sections.size());
-    for (std::size_t k = 0; k < S.sections.size(); ++k) { own[k].add(S.sections[k], true); own[k].build(); }
+    for (std::size_t k = 0; k < S.sections.size(); ++k) {
+      if (!surface_normals_fit(S.sections[k]))
+        throw InputError("", "section " + std::to_string(k),
+                         "its surface normals do not match its contours (one per point, or none)");
+      own[k].add(S.sections[k], true);
+      own[k].build();
+    }
     if (options.gradient == Gradient::surface)   // every contour point's tilted normal, once
       for (std::size_t k = 0; k < own.size(); ++k) {
         outer[k] = outermost_side<D>(own, normals, int(k), P.tolerance_length());

@@ -9,6 +9,18 @@
 
 namespace xsr {
 
+// Whether s's surface normals are none, or one list per contour with a row per point: what
+// validate_sections checks, and the stages that read them (for sections that skipped it,
+// sample_field's) require, refusing otherwise with InputError("", "section K", ...).
+template <int D>
+bool surface_normals_fit(const Section<D>& s) {
+  if (s.surface_normals.empty()) return true;
+  if (s.surface_normals.size() != s.contours.size()) return false;
+  for (std::size_t c = 0; c < s.contours.size(); ++c)
+    if (s.surface_normals[c].rows() != s.contours[c].rows()) return false;
+  return true;
+}
+
 // Per contour of s (#P by D, row i at point i) the unit normal in the hyperplane at each point
 // that points into the section's region: 3D, the unit sum of the inward normals of the point's
 // two edges (inward_edge_normals; the contours without repeated points); 2D, along the line
