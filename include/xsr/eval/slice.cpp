@@ -98,11 +98,13 @@ Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Sectio
   const Mesh sm = to_surface_mesh(closed_mesh);
   // The normal at a contour point: the mesh's area-weighted vertex normals, interpolated over
   // the triangle nearest the point (it lies on an edge, where both triangles agree).
-  TriangleMesh normals{closed_mesh.V, closed_mesh.F, {}};
+  TriangleMesh normals;
   using FaceTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_face_graph_triangle_primitive<Mesh>>>;
   FaceTree faces;
   double outward = 1.0;   // -1 for a mesh whose triangles face inwards (negative volume)
   if (with_normals) {
+    normals.V = closed_mesh.V;
+    normals.F = closed_mesh.F;
     area_weighted_normals(normals);
     double volume = 0.0;
     for (Eigen::Index f = 0; f < closed_mesh.F.rows(); ++f)
