@@ -58,6 +58,9 @@ experiments: build data
 	cp $(BUILD)/experiments/gradients_3d.md docs/3d/gradients_3d.md
 	$(BUILD)/bin/normals_3d $(BUILD)/data/meshes $(BUILD)/experiments $(RES3)
 	cp $(BUILD)/experiments/normals_3d.md docs/3d/normals_3d.md
+	python3 tools/render_mesh.py $(BUILD)/data/meshes/bunny00.off $(BUILD)/experiments/bunny00_parallel10_normals_distance.off \
+	  $(BUILD)/experiments/bunny00_parallel10_normals_estimated.off $(BUILD)/experiments/bunny00_parallel10_normals.off \
+	  docs/3d/normals_bunny_parallel10.png --view z --size 360
 	python3 tools/render_mesh.py $(BUILD)/data/meshes/hand.off $(BUILD)/experiments/hand_parallel20_distance.off \
 	  $(BUILD)/experiments/hand_parallel20_surface.off $(BUILD)/experiments/hand_parallel20_surface_across.off \
 	  docs/3d/gradients_hand_parallel20.png --view x --size 360

@@ -7,7 +7,8 @@
 //
 //   normals_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]
 //
-// Writes OUT_DIR/<mesh>_<cut>_normals[_across].off and OUT_DIR/normals_3d.md.
+// Writes OUT_DIR/<mesh>_<cut>_normals{,_across,_distance,_estimated}.off (given normals with
+// hermite and across; without them, distance and surface) and OUT_DIR/normals_3d.md.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -70,10 +71,12 @@ int main(int argc, char** argv) {
       const std::string cut = "parallel" + std::to_string(k);
       const std::vector<Section<3>> planes = parallel_planes<3>(box, k);
       const Sections<3> plain = slice_mesh(original, planes), given = slice_mesh(original, planes, true);
-      const std::string stem = out + "/" + name + "_" + cut + "_normals";
+      const std::string stem = out + "/" + name + "_" + cut + "_normals";   // the meshes: stem + what
       const Metrics3 e[4] = {
-          reconstruct_and_measure(original, plain, Gradient::distance, Interpolation::hermite, resolution),
-          reconstruct_and_measure(original, plain, Gradient::surface, Interpolation::hermite, resolution),
+          reconstruct_and_measure(original, plain, Gradient::distance, Interpolation::hermite, resolution,
+                                  stem + "_distance.off"),
+          reconstruct_and_measure(original, plain, Gradient::surface, Interpolation::hermite, resolution,
+                                  stem + "_estimated.off"),
           reconstruct_and_measure(original, given, Gradient::surface, Interpolation::hermite, resolution, stem + ".off"),
           reconstruct_and_measure(original, given, Gradient::surface, Interpolation::across, resolution,
                                   stem + "_across.off")};
