@@ -23,8 +23,8 @@ bool surface_normals_fit(const Section<D>& s) {
 
 // Per contour of s (#P by D, row i at point i) the unit normal in the hyperplane at each point
 // that points into the section's region: 3D, the unit sum of the inward normals of the point's
-// two edges (inward_edge_normals; the contours without repeated points); 2D, along the line
-// into the interval.
+// two edges (inward_edge_normals; where they cancel, or one edge has no length, the next edge's);
+// 2D, along the line into the interval. The field's contour gradients are these.
 template <int D>
 std::vector<Points<D>> inward_point_normals(const Section<D>& s);
 
@@ -47,10 +47,10 @@ void carry_surface_normals(const Section<D>& before, Section<D>& after);
 // last): every normal is made unit; InputError(file, "", problem) when most of the normals
 // point into their section's region (their part across the contour against the inward normal:
 // inward normals, or contours the other way round); one warning counts the normals that lean
-// into their region or lie along their contour, and names their sections (usable, suspicious: a mesh's
-// interpolated normals on a contour smaller than its triangles; gradient_from_normal says what
-// the gradient takes there). tol: repeated points closer than this count once
-// (validate_sections's tolerance).
+// into their region or lie along their contour and names their sections (usable but
+// suspicious: a mesh's interpolated normals on a contour smaller than its triangles;
+// gradient_from_normal says what the gradient takes there). tol: repeated points closer than
+// this count once (validate_sections's tolerance).
 template <int D>
 void check_surface_normals(Sections<D>& s, const std::string& file, double tol, const WarningCallback& warn);
 
