@@ -149,9 +149,15 @@ TEST_CASE("slice --parallel --normals: sections with the mesh's normals, which -
   CHECK(r.status == 0);
   CHECK(r.err.find("surface normals") == std::string::npos);
   bad("slice " + sphere + " --parallel 5 --normals -o " + (scratch() / "n.csl").string(), {"n.csl", "no surface normals"});
-  bad("slice " + write("sqn.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --parallel 2 --normals -o " +
-          (scratch() / "s.json").string(),
-      {"--normals", "meshes (3D)"});
+  // 2D: the edges' normals at the interval ends.
+  const std::string lines = (scratch() / "square_normals.json").string();
+  REQUIRE(xsr("slice " + write("sqn.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --parallel 2 --normals -o " + lines)
+              .status == 0);
+  std::ifstream l(lines);
+  const std::string two((std::istreambuf_iterator<char>(l)), std::istreambuf_iterator<char>());
+  CHECK(two.find("\"normals\": [[") != std::string::npos);
+  CHECK(xsr("reconstruct " + lines + " -o " + (scratch() / "square_normals.wkt").string() + " --gradient surface --quiet")
+            .status == 0);
 }
 
 TEST_CASE("contours narrower than the grid spacing and an empty result are reported with a warning") {

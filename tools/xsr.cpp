@@ -164,7 +164,6 @@ int slice_command(const SliceArgs& a) {
                         : a.spread > 0 ? spread_planes<D>(box, a.spread, a.seed) : parallel_planes<D>(box, a.parallel);
   };
   if (extension(a.shape) == ".wkt") {
-    if (a.normals) throw InputError("", "--normals", "is for meshes (3D): 2D sections carry no normals from a .wkt shape");
     const MultiPolygon2 shape = read_wkt(a.shape);
     std::vector<Section<2>> lines;
     if (!a.planes.empty()) {
@@ -175,7 +174,7 @@ int slice_command(const SliceArgs& a) {
       const Box<2> box(Vec<2>(b.min_corner().x(), b.min_corner().y()), Vec<2>(b.max_corner().x(), b.max_corner().y()));
       lines = planes_in(box);
     }
-    write_sections<2>(a.output, slice_polygon(shape, lines));
+    write_sections<2>(a.output, slice_polygon(shape, lines, a.normals));
     return 0;
   }
   const TriangleMesh mesh = read_mesh(a.shape);
@@ -294,7 +293,7 @@ int main(int argc, char** argv) {
   sl->add_option("--parallel", s.parallel, "K parallel planes across the shape's longest axis, evenly spaced");
   sl->add_option("--seed", s.seed, "random seed")->capture_default_str();
   sl->add_option("--planes", s.planes, "planes file {\"planes\": [{\"origin\": .., \"normal\": ..}]}");
-  sl->add_flag("--normals", s.normals, "3D: write the mesh's outward normal at every contour point (.json only)");
+  sl->add_flag("--normals", s.normals, "write the shape's outward normal at every contour point (.json only)");
 
   std::string ref, recon, sections, eval_roi;
   auto* ev = app.add_subcommand("eval", "compare a reconstruction with the original (docs/metrics.md)");

@@ -204,6 +204,44 @@ TEST_CASE("slice_polygon: touching polygons give one merged interval") {
   CHECK(s.sections[0].contours[0].row(1).isApprox(Eigen::RowVector2d(2, 0.5)));
 }
 
+// with_normals: each interval end takes the crossed edge's normal, turned out of the interval:
+// the square with a hole cut along y = 2 has vertical edges there: -x at x = 0 and 3, +x at
+// x = 1 and 4, out of each interval (the hole's edges face into the hole). On touching squares the merged interval keeps its outer
+// ends' normals.
+TEST_CASE("slice_polygon: with normals, interval ends carry the outward normals of the edges crossed") {
+  const auto s = xsr::slice_polygon(square_with_hole(), {line({0, 2}, {0, -1})}, true);   // along +x
+  const auto& c = s.sections[0].contours;
+  const auto& g = s.sections[0].surface_normals;
+  REQUIRE(c.size() == 2);
+  REQUIRE(g.size() == 2);
+  CHECK(g[0].row(0).isApprox(Eigen::RowVector2d(-1, 0)));
+  CHECK(g[0].row(1).isApprox(Eigen::RowVector2d(1, 0)));
+  CHECK(g[1].row(0).isApprox(Eigen::RowVector2d(-1, 0)));
+  CHECK(g[1].row(1).isApprox(Eigen::RowVector2d(1, 0)));
+  // A circle's polygon: within the edges' turn of the radial direction.
+  const int n = 64;
+  xsr::MultiPolygon2 disc;
+  disc.resize(1);
+  for (int i = n; i >= 0; --i)
+    disc[0].outer().push_back({std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n)});
+  xsr::bg::correct(disc);
+  const auto d = xsr::slice_polygon(disc, {line({0, 0.3}, {0.2, 1}), line({0.1, -0.5}, {1, 1})}, true);
+  for (const auto& sec : d.sections) {
+    REQUIRE(sec.surface_normals.size() == 1);
+    for (int e = 0; e < 2; ++e)
+      CHECK(std::acos(std::clamp(sec.surface_normals[0].row(e).dot(sec.contours[0].row(e).normalized()), -1.0, 1.0)) <=
+            2 * M_PI / n);
+  }
+  xsr::MultiPolygon2 mp;
+  xsr::bg::read_wkt("MULTIPOLYGON(((0 0,1 0,1 1,0 1,0 0)),((1 0,2 0,2 1,1 1,1 0)))", mp);
+  xsr::bg::correct(mp);
+  const auto m = xsr::slice_polygon(mp, {line({0, 0.5}, {0, -1})}, true);
+  REQUIRE(m.sections[0].surface_normals.size() == 1);
+  CHECK(m.sections[0].surface_normals[0].row(0).isApprox(Eigen::RowVector2d(-1, 0)));
+  CHECK(m.sections[0].surface_normals[0].row(1).isApprox(Eigen::RowVector2d(1, 0)));
+  CHECK(xsr::slice_polygon(disc, {line({0, 0}, {0, 1})}).sections[0].surface_normals.empty());
+}
+
 TEST_CASE("slice_polygon: interval lengths match Boost.Geometry's line-polygon intersection") {
   const auto shape = xsr::flower_shape(5, 500);
   const auto lines = xsr::random_planes<2>(xsr::Box<2>(Eigen::Vector2d(-1.4, -1.4), Eigen::Vector2d(1.4, 1.4)), 20, 7);

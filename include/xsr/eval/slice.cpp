@@ -172,7 +172,7 @@ Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Sectio
   return out;
 }
 
-Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<2>>& lines) {
+Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<2>>& lines, bool with_normals) {
   Sections<2> out;
   bg::model::box<Point2> bb;
   bg::envelope(shape, bb);
@@ -183,7 +183,9 @@ Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<
     s.origin = lines[li].origin;
     s.normal = lines[li].normal.normalized();
     const Eigen::Vector2d t(-s.normal.y(), s.normal.x());
-    std::vector<double> ts;
+    // Where the line crosses the boundary (t along it), and the crossed edge's unit normal
+    // (either way round: the interval's side orients it).
+    std::vector<std::pair<double, Eigen::Vector2d>> ts;
     auto add_ring = [&](const Polygon2::ring_type& ring) {
       const std::size_t m = ring.size();
       for (std::size_t i = 0; i < m; ++i) {
@@ -193,28 +195,37 @@ Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<
         // the number of crossings of every ring even.
         if ((sa >= 0) == (sb >= 0)) continue;
         const Eigen::Vector2d x = a + (b - a) * (sa / (sa - sb));
-        ts.push_back(t.dot(x - s.origin));
+        ts.emplace_back(t.dot(x - s.origin), Eigen::Vector2d(b.y() - a.y(), a.x() - b.x()).normalized());
       }
     };
     for (const auto& poly : shape) {
       add_ring(poly.outer());
       for (const auto& h : poly.inners()) add_ring(h);
     }
-    std::sort(ts.begin(), ts.end());
+    std::sort(ts.begin(), ts.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
     // Even-odd over all rings of a valid multipolygon is the union of its polygons.
-    std::vector<std::pair<double, double>> iv;
+    struct Interval { double a, b; Eigen::Vector2d na, nb; };
+    std::vector<Interval> iv;
     for (std::size_t i = 0; i + 1 < ts.size(); i += 2) {
-      if (ts[i + 1] - ts[i] <= eps) continue;
-      if (!iv.empty() && ts[i] - iv.back().second <= eps)
-        iv.back().second = ts[i + 1];
-      else
-        iv.emplace_back(ts[i], ts[i + 1]);
+      if (ts[i + 1].first - ts[i].first <= eps) continue;
+      if (!iv.empty() && ts[i].first - iv.back().b <= eps) {
+        iv.back().b = ts[i + 1].first;
+        iv.back().nb = ts[i + 1].second;
+      } else {
+        iv.push_back({ts[i].first, ts[i + 1].first, ts[i].second, ts[i + 1].second});
+      }
     }
-    for (const auto& [a, b] : iv) {
+    for (const Interval& v : iv) {
       Points<2> P(2, 2);
-      P.row(0) = (s.origin + a * t).transpose();
-      P.row(1) = (s.origin + b * t).transpose();
+      P.row(0) = (s.origin + v.a * t).transpose();
+      P.row(1) = (s.origin + v.b * t).transpose();
       s.contours.push_back(P);
+      if (!with_normals) continue;
+      // Outward: away from the interval along the line, at the lower end against t.
+      Points<2> G(2, 2);
+      G.row(0) = (v.na.dot(t) < 0 ? v.na : Eigen::Vector2d(-v.na)).transpose();
+      G.row(1) = (v.nb.dot(t) > 0 ? v.nb : Eigen::Vector2d(-v.nb)).transpose();
+      s.surface_normals.push_back(G);
     }
     out.sections.push_back(std::move(s));
   }

@@ -32,8 +32,10 @@ Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Sectio
 // line, each a 2 by 2 contour (its two ends), sorted along the line's direction
 // t = (-normal.y, normal.x); intervals that touch are merged, empty ones dropped. A vertex of
 // the shape lying exactly on a line counts as lying on its positive side, so passing through a
-// corner gives a consistent answer.
-Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<2>>& lines);
+// corner gives a consistent answer. with_normals: each interval end also gets the shape's
+// outward normal there (Section::surface_normals: the crossed edge's).
+Sections<2> slice_polygon(const MultiPolygon2& shape, const std::vector<Section<2>>& lines,
+                          bool with_normals = false);
 
 // k hyperplanes through uniform random points of the box's middle 60 % (centre ± 0.3 · sizes)
 // with directions uniform on the unit sphere; deterministic for a seed (std::mt19937 and
