@@ -125,8 +125,9 @@ Sections (the input)
   Sections3(sections=[], domain=None, source=""), Sections2(...)   sections: a list of Section3
       (Section2); domain: None (the contours' box scaled by domain_scale) or (min, max), two
       arrays of shape (D,); source: the file name that error messages name.
-  Sections3.from_arrays(origins, normals, contours=None, domain=None)   the same from arrays:
-      origins and normals (K, D), contours a list of K lists of arrays.
+  Sections3.from_arrays(origins, normals, contours=None, domain=None, surface_normals=None)   the
+      same from arrays: origins and normals (K, D), contours a list of K lists of arrays,
+      surface_normals None or K lists of arrays shaped as the contours.
   Every attribute holds plain Python objects (float64 numpy arrays, lists), so they can be
   changed in place: s.sections.append(sec), sec.origin[2] = 0.5, sec.contours.append(P).
   Assigning converts and checks the value; all is checked again when the sections are used.

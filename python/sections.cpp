@@ -92,7 +92,8 @@ void bind_sections(py::module_& m) {
            "sections"_a = py::list(), "domain"_a = py::none(), "source"_a = "")
       .def_static(
           "from_arrays",
-          [](py::handle origins, py::handle normals, py::handle contours, py::handle domain) {
+          [](py::handle origins, py::handle normals, py::handle contours, py::handle domain,
+             py::handle surface_normals) {
             const py::array_t<double> O = numbers(origins, "origins", D), N = numbers(normals, "normals", D);
             if (N.shape(0) != O.shape(0))
               throw py::value_error("normals: " + std::to_string(N.shape(0)) + " normals for " +
@@ -104,6 +105,12 @@ void bind_sections(py::module_& m) {
             if (!contours.is_none() && py::ssize_t(lists.size()) != K)
               throw py::value_error("contours: " + std::to_string(lists.size()) + " lists of contours for " +
                                     std::to_string(K) + " sections");
+            std::vector<py::object> given;
+            if (!surface_normals.is_none())
+              for (py::handle c : surface_normals) given.push_back(py::reinterpret_borrow<py::object>(c));
+            if (!surface_normals.is_none() && py::ssize_t(given.size()) != K)
+              throw py::value_error("surface_normals: " + std::to_string(given.size()) + " lists of normals for " +
+                                    std::to_string(K) + " sections");
             PySections<D> s;
             for (py::ssize_t k = 0; k < K; ++k) {
               PySection<D> p;
@@ -111,6 +118,7 @@ void bind_sections(py::module_& m) {
               p.normal = numbers(N[py::int_(k)], "normals", -D);
               try {
                 if (!lists.empty()) p.set_contours(lists[std::size_t(k)]);
+                if (!given.empty()) p.set_normals(given[std::size_t(k)]);
               } catch (py::error_already_set& e) {
                 throw;
               } catch (const py::builtin_exception& e) {
@@ -125,8 +133,11 @@ void bind_sections(py::module_& m) {
             return s;
           },
           "origins"_a, "normals"_a, "contours"_a = py::none(), "domain"_a = py::none(),
+          "surface_normals"_a = py::none(),
           ("Sections from arrays: origins and normals of shape (K, " + d + "), contours a list of K lists of " +
-           "arrays (" + (D == 3 ? "n, 3" : "2, 2") + "), or None for K hyperplanes that miss the shape.")
+           "arrays (" + (D == 3 ? "n, 3" : "2, 2") + "), or None for K hyperplanes that miss the shape; " +
+           "surface_normals None, or K lists of arrays shaped as the contours: the shape's outward normals at " +
+           "their points (Section.normals).")
               .c_str())
       .def_property("sections", [](const PySections<D>& s) { return s.sections; }, &PySections<D>::set_sections,
                     ("the list of " + section + " (a Python list: append, remove, reorder it in place)").c_str())

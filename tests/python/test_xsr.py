@@ -316,6 +316,10 @@ class SectionsObjects(unittest.TestCase):
             self.assertEqual(back[1].normals, [])
             with self.assertRaisesRegex(ValueError, "holds no surface normals"):
                 xsr.write_sections(os.path.join(d, "normals.csl"), s)
+        a = xsr.Sections3.from_arrays([(0, 0, 0)], [(0, 0, 1)], [[sq(2)]], surface_normals=[[out(2)]])
+        np.testing.assert_array_equal(a[0].normals[0], out(2))
+        with self.assertRaisesRegex(ValueError, "surface_normals: 2 lists of normals for 1 sections"):
+            xsr.Sections3.from_arrays([(0, 0, 0)], [(0, 0, 1)], [[sq(2)]], surface_normals=[[out(2)], []])
         # The reconstruction takes them with gradient "surface"; the others say they leave them out.
         r = xsr.reconstruct(s, resolution=16, gradient="surface")
         self.assertGreater(len(r.F), 0)
