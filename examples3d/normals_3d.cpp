@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
           reconstruct_and_measure(original, given, Gradient::surface, Interpolation::hermite, resolution, stem + ".off"),
           reconstruct_and_measure(original, given, Gradient::surface, Interpolation::across, resolution,
                                   stem + "_across.off")};
-      auto change = [&](double before, double after) { return 100 * (after / before - 1); };
+      auto change = [](double before, double after) { return 100 * (after / before - 1); };
       char row[400];
       std::snprintf(row, sizeof row,
                     "| %s | %s | %.1f | %.1f (%+.0f %%) | %.1f (%+.0f %%) | %.1f (%+.0f %%) | %.4f | %+.0f %% | %+.0f %% "

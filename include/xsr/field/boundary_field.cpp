@@ -224,8 +224,7 @@ SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, int k, const s
     if (nu < 0) { nu = -nu; nv = -nv; }
   }
   if (outer != 0 && nv * outer < 0) { nu = 1.0; nv = 0.0; }   // an outermost section's surface closes beyond it
-  if (nu < 0.2) { nu = 0.2; nv = std::copysign(std::sqrt(1 - 0.04), nv); }
-  return {nu * a + nv * N, true};
+  return {tilted_gradient<D>(nu, nv, a, N), true};
 }
 
 }  // namespace

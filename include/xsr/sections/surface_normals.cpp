@@ -43,16 +43,10 @@ std::vector<Points<2>> inward_point_normals<2>(const Section<2>& s) {
 
 template <int D>
 Vec<D> gradient_from_normal(const Vec<D>& n, const Vec<D>& a, const Vec<D>& N) {
-  double u = -n.dot(a), v = -n.dot(N);
+  const double u = -n.dot(a), v = -n.dot(N);
   const double length = std::hypot(u, v);
   if (!(length >= 0.1) || !(a.squaredNorm() > 0)) return a;
-  u /= length;
-  v /= length;
-  if (u < 0.2) {
-    u = 0.2;
-    v = std::copysign(std::sqrt(1.0 - 0.04), v);
-  }
-  return u * a + v * N;
+  return tilted_gradient<D>(u / length, v / length, a, N);
 }
 
 template <int D>

@@ -2,6 +2,7 @@
 // (Section::surface_normals): what the checks require of them, how they follow the contours
 // when a repair rewrites these, and the gradient the field takes from them.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 #include "xsr/options.h"
@@ -28,11 +29,23 @@ bool surface_normals_fit(const Section<D>& s) {
 template <int D>
 std::vector<Points<D>> inward_point_normals(const Section<D>& s);
 
+// u a + v N for a unit (u, v), turned to at least 0.2 along a (the tilt's sign kept): the surface
+// never lies in the plane at its contour. The floor of Gradient::surface's estimate and of
+// gradient_from_normal alike.
+template <int D>
+Vec<D> tilted_gradient(double u, double v, const Vec<D>& a, const Vec<D>& N) {
+  if (u < 0.2) {
+    u = 0.2;
+    v = std::copysign(std::sqrt(1.0 - 0.04), v);
+  }
+  return u * a + v * N;
+}
+
 // The gradient (pointing into the shape) that a contour point takes from the shape's outward
 // unit normal n there, a being its in-plane inward normal and N the hyperplane's unit normal:
 // -n in the plane of a and N (3D: its part along the contour dropped, since the surface holds
-// the contour), unit, and at least 0.2 along a, as Gradient::surface's estimate (the surface
-// never lies in the plane at its contour); a itself where less than 0.1 of n lies in that plane.
+// the contour), unit, and at least 0.2 along a, as Gradient::surface's estimate
+// (tilted_gradient); a itself where less than 0.1 of n lies in that plane.
 template <int D>
 Vec<D> gradient_from_normal(const Vec<D>& n, const Vec<D>& a, const Vec<D>& N);
 
