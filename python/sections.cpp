@@ -99,18 +99,18 @@ void bind_sections(py::module_& m) {
               throw py::value_error("normals: " + std::to_string(N.shape(0)) + " normals for " +
                                     std::to_string(O.shape(0)) + " origins");
             const py::ssize_t K = O.shape(0);
-            std::vector<py::object> lists;
-            if (!contours.is_none())
-              for (py::handle c : contours) lists.push_back(py::reinterpret_borrow<py::object>(c));
-            if (!contours.is_none() && py::ssize_t(lists.size()) != K)
-              throw py::value_error("contours: " + std::to_string(lists.size()) + " lists of contours for " +
-                                    std::to_string(K) + " sections");
-            std::vector<py::object> given;
-            if (!surface_normals.is_none())
-              for (py::handle c : surface_normals) given.push_back(py::reinterpret_borrow<py::object>(c));
-            if (!surface_normals.is_none() && py::ssize_t(given.size()) != K)
-              throw py::value_error("surface_normals: " + std::to_string(given.size()) + " lists of normals for " +
-                                    std::to_string(K) + " sections");
+            // One list per section, or none when h is None.
+            const auto per_section = [K](py::handle h, const std::string& name, const std::string& what) {
+              std::vector<py::object> items;
+              if (h.is_none()) return items;
+              for (py::handle c : h) items.push_back(py::reinterpret_borrow<py::object>(c));
+              if (py::ssize_t(items.size()) != K)
+                throw py::value_error(name + ": " + std::to_string(items.size()) + " lists of " + what + " for " +
+                                      std::to_string(K) + " sections");
+              return items;
+            };
+            const std::vector<py::object> lists = per_section(contours, "contours", "contours"),
+                                          given = per_section(surface_normals, "surface_normals", "normals");
             PySections<D> s;
             for (py::ssize_t k = 0; k < K; ++k) {
               PySection<D> p;
