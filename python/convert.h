@@ -96,35 +96,29 @@ int label_of(py::handle h, const std::string& what) {
 
 template <int D>
 struct PySection {
+  // A list of arrays shaped (n, D), item k named `item` + k in errors: the contours and their normals.
+  static py::list arrays_per_contour(py::handle h, const std::string& field, const std::string& note,
+                                     const std::string& item) {
+    if (py::isinstance<py::str>(h) || !py::isinstance<py::iterable>(h))
+      throw py::type_error(field + ": expected a list of arrays of shape (n, " + std::to_string(D) + ")" + note +
+                           ", got " + type_name(h));
+    py::list l;
+    int c = 0;
+    for (py::handle i : h) l.append(numbers(i, item + std::to_string(c++), D));
+    return l;
+  }
+
   py::array_t<double> origin, normal;
   py::list contours;
 
   void set_origin(py::handle h) { origin = numbers(h, "origin", -D); }
   void set_normal(py::handle h) { normal = numbers(h, "normal", -D); }
-  void set_contours(py::handle h) {
-    if (py::isinstance<py::str>(h) || !py::isinstance<py::iterable>(h))
-      throw py::type_error("contours: expected a list of arrays of shape (n, " + std::to_string(D) + "), got " +
-                           type_name(h));
-    py::list l;
-    int c = 0;
-    for (py::handle item : h) l.append(numbers(item, "contour " + std::to_string(c++), D));
-    contours = l;
-  }
+  void set_contours(py::handle h) { contours = arrays_per_contour(h, "contours", "", "contour "); }
   // Per contour the shape's outward normal at each point (an array shaped as the contour), or
   // empty: none given.
   py::list normals;
   void set_normals(py::handle h) {
-    if (h.is_none()) {
-      normals = py::list();
-      return;
-    }
-    if (py::isinstance<py::str>(h) || !py::isinstance<py::iterable>(h))
-      throw py::type_error("normals: expected a list of arrays of shape (n, " + std::to_string(D) +
-                           ") (one per contour), got " + type_name(h));
-    py::list l;
-    int c = 0;
-    for (py::handle item : h) l.append(numbers(item, "normals of contour " + std::to_string(c++), D));
-    normals = l;
+    normals = h.is_none() ? py::list() : arrays_per_contour(h, "normals", " (one per contour)", "normals of contour ");
   }
   // Per contour its label (an int >= 0; >= 1 in 2D), or empty: every contour 1.
   py::list labels;
