@@ -27,16 +27,17 @@ demo: build data
 # stages where memory errors would hide, the fuzzers' findings and the command line) in a build
 # without OpenCL, which also shows that the library builds and refuses --backend opencl clearly
 # without it. Line tables only (-g1): sanitizer reports keep file and line, and the build takes
-# half the time of -g.
+# half the time of -g; -Og builds a quarter faster than -O1 and runs the subset a quarter slower.
+# Test files run two at a time (each is its own process and scratch folder).
 SAN      = build-sanitize
 SAN_SET  = materials|regressions|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/mesh_io|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/surface_normals|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
 test: build data
-	@cd $(BUILD) && ctest --output-on-failure
+	@cd $(BUILD) && ctest -j $(JOBS) --output-on-failure
 	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \
-	  -DXSR_BUILD_PYTHON=OFF -DXSR_BUILD_EXAMPLES=OFF -DXSR_TESTS_ONLY='^($(SAN_SET))$$' -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" > /dev/null
+	  -DXSR_BUILD_PYTHON=OFF -DXSR_BUILD_EXAMPLES=OFF -DXSR_TESTS_ONLY='^($(SAN_SET))$$' -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1" > /dev/null
 	@cmake --build $(SAN) -j $(JOBS) --target xsr_tests xsr_cli
 	@mkdir -p $(SAN)/data && rm -rf $(SAN)/data/meshes && ln -s $(CURDIR)/$(BUILD)/data/meshes $(SAN)/data/meshes
-	@cd $(SAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -R '^($(SAN_SET))$$'
+	@cd $(SAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest -j $(JOBS) --output-on-failure -R '^($(SAN_SET))$$'
 
 bench: build data
 	@cmake --build $(BUILD) -j $(JOBS) --target xsr_bench

@@ -5,8 +5,9 @@
 #include <cmath>
 
 // The passes over arrays are compiled twice on x86-64 with GCC, for AVX2 and for the
-// baseline, and the loader picks the one the processor runs (the build stays portable).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// baseline, and the loader picks the one the processor runs (the build stays portable;
+// XSR_NO_TARGET_CLONES: the baseline only).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(XSR_NO_TARGET_CLONES)
 #define XSR_VECTORISE __attribute__((target_clones("avx2", "default")))
 #else
 #define XSR_VECTORISE
