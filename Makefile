@@ -28,7 +28,7 @@ demo: build data
 # without OpenCL, which also shows that the library builds and refuses --backend opencl clearly
 # without it. Line tables only (-g1): sanitizer reports keep file and line, and the build takes
 # half the time of -g; -Og builds a quarter faster than -O1 and runs the subset a quarter slower.
-# Test files run two at a time (each is its own process and scratch folder).
+# Test files run JOBS at a time (each is its own process with its own scratch folder).
 SAN      = build-sanitize
 SAN_SET  = materials|regressions|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/mesh_io|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/surface_normals|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
 test: build data
