@@ -34,6 +34,11 @@ std::string write(const std::string& name, const std::string& text) {
   return p.string();
 }
 
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
 // env: variable assignments put before the command ("XSR_BACKEND=opencl").
 Run xsr(const std::string& args, const std::string& env = "") {
   const std::string err = (scratch() / "stderr.txt").string();
@@ -95,8 +100,7 @@ TEST_CASE("eval --sections reports the section error and the components no line 
     const std::string cmd = std::string(XSR_BINARY) + " eval " + ref + " " + reconstruction + " --sections " + in +
                             " > " + json + " 2> /dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
-    std::ifstream j(json);
-    return std::string((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+    return read_text(json);
   };
   const std::string alone = eval(out);
   CHECK(alone.find("\"section_error\": ") != std::string::npos);
@@ -115,8 +119,7 @@ TEST_CASE("eval --sections: a 3D reconstruction holds its contours (section erro
     const std::string file = (scratch() / "eval3.out").string();
     const std::string cmd = std::string(XSR_BINARY) + " eval " + sphere + " " + out + " --sections " + in + " > " + file + " 2> /dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
-    std::ifstream j(file);
-    json.assign(std::istreambuf_iterator<char>(j), std::istreambuf_iterator<char>());
+    json = read_text(file);
     const std::size_t at = json.find("\"section_error\": ");
     REQUIRE(at != std::string::npos);
     return std::stod(json.substr(at + 17));
@@ -135,8 +138,7 @@ TEST_CASE("slice --parallel --normals: sections with the mesh's normals, which -
   const std::string sphere = std::string(XSR_DATA_DIR) + "/meshes/sphere.off";
   const std::string in = (scratch() / "sphere_normals.json").string(), out = (scratch() / "sphere_normals.off").string();
   REQUIRE(xsr("slice " + sphere + " --parallel 5 --normals -o " + in).status == 0);
-  std::ifstream f(in);
-  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string text = read_text(in);
   std::size_t sections = 0, normals = 0;
   for (std::size_t at = 0; (at = text.find("\"origin\"", at)) != std::string::npos; ++at) ++sections;
   for (std::size_t at = 0; (at = text.find("\"normals\": [[", at)) != std::string::npos; ++at) ++normals;
@@ -153,9 +155,7 @@ TEST_CASE("slice --parallel --normals: sections with the mesh's normals, which -
   const std::string lines = (scratch() / "square_normals.json").string();
   REQUIRE(xsr("slice " + write("sqn.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --parallel 2 --normals -o " + lines)
               .status == 0);
-  std::ifstream l(lines);
-  const std::string two((std::istreambuf_iterator<char>(l)), std::istreambuf_iterator<char>());
-  CHECK(two.find("\"normals\": [[") != std::string::npos);
+  CHECK(read_text(lines).find("\"normals\": [[") != std::string::npos);
   CHECK(xsr("reconstruct " + lines + " -o " + (scratch() / "square_normals.wkt").string() + " --gradient surface --quiet")
             .status == 0);
 }
