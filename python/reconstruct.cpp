@@ -91,7 +91,7 @@ const OptionSpec kOptions[] = {
     {"remesh", "3D: target edge length of an isotropic remeshing that keeps the contours (world units), 0 = none",
      [](xsr::Options& o, py::handle h, const char* n) { o.remesh = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.remesh); }},
-    {"device", "OpenCL 'platform:device' (indices); '' = the first device",
+    {"device", "OpenCL 'platform:device' (indices); '' = the first device with double precision",
      [](xsr::Options& o, py::handle h, const char* n) { o.device = to_str(h, n); },
      [](const xsr::Options& o) -> py::object { return py::str(o.device); }},
     {"threads", "CPU threads, 0 = every core (at most 1024)",

@@ -234,6 +234,11 @@ TEST_CASE("2D bad input: exit 2 with file, section and problem") {
   bad("slice " + write("sq2.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --random 20000 -o " +
           (scratch() / "s.json").string(),
       {"--random", "at most 10000"});
+  std::string many = R"({"planes": [)";
+  for (int i = 0; i < 10001; ++i) many += std::string(i ? ", " : "") + R"({"origin": [0, 0.5], "normal": [0, 1]})";
+  bad("slice " + write("sq3.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --planes " + write("many.json", many + "]}") +
+          " -o " + (scratch() / "s.json").string(),
+      {"many.json", "10001 planes", "at most 10000"});
 }
 
 TEST_CASE("3D contours that cross themselves or each other are repaired with a warning naming them") {

@@ -5,8 +5,8 @@
 //   xsr info --devices
 // Exit status: 0 success, 2 bad usage or invalid input, 1 any other failure.
 // The reconstruct flags are bound straight onto xsr::Options, so their defaults are the
-// library's; this file is the only place that reads the environment (XSR_BACKEND,
-// XSR_OPENCL_DEVICE).
+// library's; of the library and this tool, this file is the only place that reads the
+// environment (XSR_BACKEND, XSR_OPENCL_DEVICE).
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
@@ -154,9 +154,14 @@ struct SliceArgs {
 int slice_command(const SliceArgs& a) {
   if (int(!a.planes.empty()) + int(a.random > 0) + int(a.spread > 0) + int(a.parallel > 0) != 1)
     throw InputError("", "slice", "give one of --random K, --spread K, --parallel K (K >= 1) or --planes PLANES.json");
+  const char* too_many = "at most 10000 planes (far more than a reconstruction can use)";
   if (a.random > 10000 || a.spread > 10000 || a.parallel > 10000)
-    throw InputError("", a.random ? "--random" : a.spread ? "--spread" : "--parallel",
-                     "at most 10000 planes (far more than a reconstruction can use)");
+    throw InputError("", a.random ? "--random" : a.spread ? "--spread" : "--parallel", too_many);
+  const auto planes_from_file = [&a, too_many](auto dimension) {
+    auto planes = read_planes<decltype(dimension)::value>(a.planes);
+    if (planes.size() > 10000) throw InputError(a.planes, "", std::to_string(planes.size()) + " planes: " + too_many);
+    return planes;
+  };
   // The planes through the shape's box, as the flag says.
   const auto planes_in = [&a](const auto& box) {
     constexpr int D = std::decay_t<decltype(box)>::AmbientDimAtCompileTime;
@@ -167,7 +172,7 @@ int slice_command(const SliceArgs& a) {
     const MultiPolygon2 shape = read_wkt(a.shape);
     std::vector<Section<2>> lines;
     if (!a.planes.empty()) {
-      lines = read_planes<2>(a.planes);
+      lines = planes_from_file(std::integral_constant<int, 2>());
     } else {
       bg::model::box<Point2> b;
       bg::envelope(shape, b);
@@ -180,7 +185,7 @@ int slice_command(const SliceArgs& a) {
   const TriangleMesh mesh = read_mesh(a.shape);
   std::vector<Section<3>> planes;
   if (!a.planes.empty()) {
-    planes = read_planes<3>(a.planes);
+    planes = planes_from_file(std::integral_constant<int, 3>());
   } else {
     Box<3> b;
     for (int i = 0; i < mesh.V.rows(); ++i) b.extend(mesh.V.row(i).transpose());
@@ -299,7 +304,7 @@ int main(int argc, char** argv) {
   auto* ev = app.add_subcommand("eval", "compare a reconstruction with the original (docs/metrics.md)");
   ev->add_option("reference", ref, "original shape (.wkt or mesh)")->required();
   ev->add_option("reconstruction", recon, "reconstruction (.wkt or mesh)")->required();
-  ev->add_option("--sections", sections, "the input sections: also report section_error");
+  ev->add_option("--sections", sections, "the input sections: also report section_error and unsupported_components");
   ev->add_option("--roi", eval_roi, "the ROI of --sections when it is a DICOM RT Structure Set (name or number)");
 
   bool devices = false;

@@ -28,11 +28,13 @@ enum class Backend { cpu, opencl };
 // Which grid samples are evaluated: those near the zero set and the contours (sparse; the
 // others keep only their side) or every one (dense, the reference). docs/performance.md.
 enum class Sampling { sparse, dense };
-// How the zero set becomes a curve (docs/method.md). conforming (2D): each cell on its own, from
-// a Delaunay triangulation of its boundary vertices and its grid samples, so the curve has a
-// vertex at every interval end and crosses no line elsewhere; grid: marching squares on the
-// grid alone (an interval shorter than a spacing can vanish). 3D extracts with marching cubes
-// either way for now.
+// How the zero set becomes a curve or a surface (docs/method.md). conforming: it holds every input
+// exactly. 2D: each cell on its own, from a Delaunay triangulation of its boundary vertices and
+// its grid samples, so the curve has a vertex at every interval end and crosses no line
+// elsewhere; 3D: the grid cubes that a plane touches are cut by their planes and meshed piece by
+// piece, so every contour is a chain of output edges and no plane is crossed elsewhere. grid:
+// marching squares / cubes on the grid alone (a contour or interval narrower than a spacing can
+// vanish).
 enum class Extraction { conforming, grid };
 
 // Called with each warning (usable but suspicious data) as it arises.
@@ -47,11 +49,11 @@ struct Options {
   Interpolation interpolation = Interpolation::hermite;
   Backend backend = Backend::cpu;
   Sampling sampling = Sampling::sparse;  // evaluate near the surface only, or every sample
-  Extraction extraction = Extraction::conforming;  // hold every interval end / contour exactly, or marching squares / cubes
+  Extraction extraction = Extraction::conforming;  // hold every interval end / contour exactly, or marching squares / cubes (one label only)
   bool keep_unsupported = false;         // conforming: keep components through no interval end / contour (else dropped, warned)
   double remesh = 0.0;                   // 3D: target edge length of an isotropic remeshing that keeps the contours; 0 = none
   double far_field_tolerance = 0.7;      // 3D: triangles smaller than this times their distance take a quadrature rule; 0 = exact
-  std::string device;                    // OpenCL "platform:device" (indices); "" = the first device
+  std::string device;                    // OpenCL "platform:device" (indices); "" = the first device with double precision
   int threads = 0;                       // CPU threads, 0 = every core (at most 1024)
   double spacing = 0.0;                  // face-mesh spacing in world units, 0 = automatic
   double domain_scale = 1.1;             // domain: the contours' box scaled by this (>= 1); a stack closes about halfway to its side

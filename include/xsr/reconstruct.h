@@ -35,7 +35,9 @@ template <int D> struct Extracted;
 template <> struct Extracted<3> {
   Eigen::MatrixXd V;   // #V by 3 vertex positions
   Eigen::MatrixXi F;   // #F by 3 triangles, counter-clockwise seen from outside
-  Eigen::MatrixXd N;   // #V by 3 unit outward vertex normals (central differences of the field)
+  Eigen::MatrixXd N;   // #V by 3 unit outward vertex normals: the field's central differences at
+                       // marching-cubes vertices, area-weighted triangle normals elsewhere (conforming
+                       // pieces on the planes, remeshing, several labels)
 };
 template <> struct Extracted<2> {
   Eigen::MatrixXd V;         // #V by 2 vertex positions
@@ -69,7 +71,8 @@ template <int D>
 Result<D> reconstruct(const Sections<D>& sections, const Options& options = {});
 
 // The field only (no merging, validation or extraction), for callers who checked the sections
-// themselves: the result's V, F, E stay empty.
+// themselves: the result's V, F, E stay empty. Labels are not read: the field is that of all the
+// contours as one label (even-odd), not the occupied region's that reconstruct stores.
 template <int D>
 Result<D> sample_field(const Sections<D>& sections, const Options& options = {});
 

@@ -5,7 +5,7 @@
 //   xsr::write_mesh("out.off", r.V, r.F);
 //
 // This header gives the one-call API: Sections, Options, reconstruct, Result, InputError and the
-// file readers and writers. Each stage of the method has its own header below it
+// readers and writers of sections and mesh files. Each stage of the method has its own header below it
 // (sections/, partition/, field/, interpolate/, extract/, io/, eval/) for those who want them.
 #pragma once
 #include "xsr/core/error.h"

@@ -305,7 +305,7 @@ bool cut_by_any(const Vertices& vertices, const Sections<D>& s, double tolerance
 }  // namespace
 
 int unsupported_components_2(const MultiPolygon2& reconstruction, const Sections<2>& s) {
-  const double tolerance = 1e-9 * default_domain(s).diagonal().norm();
+  const double tolerance = 1e-9 * (s.domain ? *s.domain : default_domain(s)).diagonal().norm();
   int count = 0;
   for (const Polygon2& polygon : reconstruction) {
     std::vector<Vec<2>> vertices;
@@ -316,7 +316,7 @@ int unsupported_components_2(const MultiPolygon2& reconstruction, const Sections
 }
 
 int unsupported_components_3(const TriangleMesh& reconstruction, const Sections<3>& s) {
-  const double tolerance = 1e-9 * default_domain(s).diagonal().norm();
+  const double tolerance = 1e-9 * (s.domain ? *s.domain : default_domain(s)).diagonal().norm();
   const int n = int(reconstruction.V.rows());
   std::vector<char> used(n, 0);
   for (int f = 0; f < reconstruction.F.rows(); ++f)

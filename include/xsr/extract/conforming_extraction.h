@@ -51,8 +51,10 @@ MultiPolygon2 conforming_extraction_2(const Partition<2>& P, const CellBoundarie
 // section's: the sign its contours give (even-odd) and the in-plane distance to them; off the
 // planes the grid's samples. S: the sections the field was built on (contours without repeated
 // points). keep_unsupported: keep components through no contour (else dropped, counted, warned).
-// Where two sections' contours do not meet their common line at the same points, no surface
-// can hold both: the whole surface is then marching cubes' (warned, stats->fell_back).
+// Where two sections' contours cross their common line at points apart (up to 2 spacings), the
+// later section's crossing moves onto the earlier one's (warned); where they still cannot be
+// joined, or the surface comes out open, the whole surface is marching cubes' (warned,
+// stats->fell_back).
 TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, bool keep_unsupported, const WarningCallback& warn,
                                      ConformingStats* stats = nullptr);
 

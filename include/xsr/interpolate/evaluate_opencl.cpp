@@ -103,7 +103,7 @@ struct DeviceProgram {
   bool cpu_device = false;   // a CPU device: small chunks of points, point-major weights in 2D
 };
 
-// The device options/env name, checked; InputError for every way of naming no usable device.
+// The device that options.device names, checked; InputError for every way of naming no usable device.
 DeviceProgram& device_program(const Options& options) {
   const std::string spec = options.device, where = "device";
   const std::vector<cl::Platform> P = platforms();

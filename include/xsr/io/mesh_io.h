@@ -1,5 +1,6 @@
-// Triangle mesh files through CGAL's mesh I/O: .off .obj .ply .stl, chosen by extension
-// (case-insensitive).
+// Triangle mesh files: .off .obj .ply .stl, chosen by extension (case-insensitive). OFF and PLY
+// are read by xsr's own readers (mesh_formats.h), OBJ and STL by CGAL's polygon-soup reader;
+// every format is written by CGAL.
 #pragma once
 #include <string>
 #include "xsr/core/error.h"
@@ -9,13 +10,13 @@
 namespace xsr {
 
 // Reads a polygon mesh file into a TriangleMesh (V #V by 3, F #F by 3, N #V by 3 vertex normals
-// when the file carries them, else empty). Polygons with more than three corners are
-// triangulated. Files that are not a clean polygon mesh (non-manifold, STL soups) are read as a
-// polygon soup, so the vertex/face lists are kept as written.
+// when the file carries them, else empty). Every file is read as a polygon soup, so the vertex
+// and face lists are kept as written whatever the topology (non-manifold meshes, STL soups);
+// polygons with more than three corners are triangulated.
 // Throws InputError when the file is missing or unreadable, has an unknown extension, holds no
-// triangle, has a face of fewer than three vertices, a non-finite coordinate or a face index out
-// of range, or announces more than it holds (check_mesh_counts: OFF and PLY counts; binary OFF is
-// refused).
+// triangle, has a face of fewer than three vertices, a polygon with two corners at one point or
+// one that cannot be triangulated, a non-finite coordinate or one beyond 1e15, a face index out
+// of range, or (OFF, PLY) announces more than it holds; binary OFF is refused.
 TriangleMesh read_mesh(const std::string& path);
 
 // Writes m by the extension of path (.off .obj .ply .stl; ASCII, 17 digits so a round trip is

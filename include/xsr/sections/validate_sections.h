@@ -12,11 +12,12 @@ namespace xsr {
 // Throws InputError(file, where, problem) for the first problem found; where is "section K",
 // "section K, contour C" or "sections J and K" (indices from 0, in the order of s.sections):
 //  - no sections at all; a zero or non-finite normal, a non-finite origin or coordinate;
-//    a given domain that is empty or not finite;
+//    a given domain that is empty or not finite, or a contour point outside it;
 //  - D = 2: a contour that is not exactly 2 points, an interval end off its line, an interval of
 //    zero length, two intervals of one line that overlap or touch;
 //  - D = 3: a contour point off its plane, a contour with fewer than 3 distinct points;
-//  - two sections on the same hyperplane (either normal sign), for now always an error.
+//  - two sections on the same hyperplane (either normal sign): merge_duplicate_sections, which
+//    reconstruct runs first, merges those that repeat the same contours; any left is refused.
 // D = 3: contours that cross or touch themselves or each other are not refused but resolved, in
 // s, to the even-odd region they bound (repair_contours: simple contours that do not meet),
 // with a warning for each contour (or group of contours that meet) giving the area changed;
