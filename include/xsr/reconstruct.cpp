@@ -313,8 +313,8 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
   } else {
     ConformingStats cs;
     const TriangleMesh m = o.extraction == Extraction::conforming
-                               ? conforming_extraction_3(s.st.S, R.grid, o.keep_unsupported, later, &cs)
-                               : marching_cubes(R.grid);
+                               ? conforming_extraction_3(s.st.S, R.grid, o.keep_unsupported, later, &cs, o.threads)
+                               : marching_cubes(R.grid, 0.0, o.threads);
     if (cs.fell_back) warn_small_contours<D>(s.st.S, R.grid.spacing, later);   // marching cubes may lose them
     const TriangleMesh* out = &m;
     TriangleMesh remeshed;

@@ -189,6 +189,31 @@ TEST_CASE("conforming_extraction_3: a sphere through oblique planes holds every 
   CHECK(test::plane_contact(test::mesh_of(g), S, 1e-9 * g.domain.diagonal().norm()).missing_points > 0);
 }
 
+TEST_CASE("conforming_extraction_3: the surface does not depend on the thread count (one part or three)") {
+  std::vector<Section<3>> planes;
+  for (const auto& h : test::random_hyperplanes<3>(5, 3, 0.4)) planes.push_back(test::plane_through(-h.offset() * h.normal(), h.normal()));
+  const Sections<3> S = sphere_slices(planes);
+  ConformingStats stats;
+  Result<3> one;
+  for (int threads : {1, 3}) {
+    CAPTURE(threads);
+    Options o;
+    o.resolution = 128;
+    o.threads = threads;
+    o.warning = [](const std::string&) {};
+    Result<3> r = sample_field<3>(S, o);
+    const TriangleMesh m = conforming_extraction_3(S, r.grid, false, o.warning, &stats, threads);
+    if (threads == 1) {
+      one.V = m.V;
+      one.F = m.F;
+      continue;
+    }
+    REQUIRE(stats.cut_cubes >= 4096);   // so that 3 threads make 3 parts
+    CHECK(m.V == one.V);
+    CHECK(m.F == one.F);
+  }
+}
+
 TEST_CASE("conforming_extraction_3: three and four planes through one grid cube, and planes through grid points") {
   SUBCASE("planes meeting inside one cube") {
     const Vec<3> c(0.13, -0.07, 0.05);

@@ -381,6 +381,12 @@ TEST_CASE("marching_cubes: a grid split into z-slabs is welded across the seams;
   const TriangleMesh a = marching_cubes(g), b = marching_cubes(g);
   CHECK(a.V == b.V);
   CHECK(a.F == b.F);
+  for (int threads : {1, 3}) {   // as many slabs as threads asked for: the same mesh
+    CAPTURE(threads);
+    const TriangleMesh c = marching_cubes(g, 0.0, threads);
+    CHECK(c.V == a.V);
+    CHECK(c.F == a.F);
+  }
   const Topology t = topology(a);
   CHECK(t.closed);
   CHECK(t.vertex_manifold);

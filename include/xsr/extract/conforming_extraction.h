@@ -54,8 +54,9 @@ MultiPolygon2 conforming_extraction_2(const Partition<2>& P, const CellBoundarie
 // Where two sections' contours cross their common line at points apart (up to 2 spacings), the
 // later section's crossing moves onto the earlier one's (warned); where they still cannot be
 // joined, or the surface comes out open, the whole surface is marching cubes' (warned,
-// stats->fell_back).
+// stats->fell_back). threads: as Options::threads (0 = every core); the cut cubes are meshed in
+// at most 8 parts.
 TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, bool keep_unsupported, const WarningCallback& warn,
-                                     ConformingStats* stats = nullptr);
+                                     ConformingStats* stats = nullptr, int threads = 0);
 
 }  // namespace xsr

@@ -1100,7 +1100,7 @@ bool closed_oriented(const TriangleMesh& m) {
 }  // namespace
 
 TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, bool keep_unsupported, const WarningCallback& warn,
-                                     ConformingStats* stats) {
+                                     ConformingStats* stats, int threads) {
   ConformingStats local;
   ConformingStats& st = stats ? *stats : local;
   CubePatch patch;
@@ -1115,7 +1115,7 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
     // The cubes in z order, in as many runs as there are cores; their patches joined by name.
     const std::vector<Id> cubes = Extractor(g, planes).cubes_to_mesh();
     st.cut_cubes = std::int64_t(cubes.size());
-    const std::size_t parts = cubes.size() < 4096 ? 1 : std::min<std::size_t>(8, std::max(1u, std::thread::hardware_concurrency()));
+    const std::size_t parts = cubes.size() < 4096 ? 1 : std::min<std::size_t>(8, std::size_t(thread_count(threads)));
     std::vector<Extractor> E;
     for (std::size_t t = 0; t < parts; ++t) E.emplace_back(g, planes);
     std::vector<std::exception_ptr> errors(parts);
@@ -1162,9 +1162,9 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
   } catch (const Unfit& e) {
     st.fell_back = true;
     if (warn) warn(std::string("the surface cannot hold the contours exactly (") + e.what() + "); it was extracted by marching cubes instead");
-    return marching_cubes(g);
+    return marching_cubes(g, 0.0, threads);
   }
-  TriangleMesh m = marching_cubes(g, 0.0, patch);
+  TriangleMesh m = marching_cubes(g, 0.0, patch, threads);
   // Per mesh vertex: on a contour (patch vertices come last).
   const Eigen::Index first_patch = m.V.rows() - Eigen::Index(patch.vertices.size());
   std::vector<char> on_contour(std::size_t(m.V.rows()), 0);
@@ -1179,7 +1179,7 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
   if (!closed_oriented(m)) {
     st.fell_back = true;
     if (warn) warn("the surface that holds the contours exactly came out open; it was extracted by marching cubes instead");
-    return marching_cubes(g);
+    return marching_cubes(g, 0.0, threads);
   }
   // Components through no contour: the data do not support them.
   const std::vector<int> component = vertex_components(m);

@@ -12,6 +12,7 @@
 #include "xsr/core/error.h"
 #include "xsr/core/vertex_normals.h"
 #include "xsr/extract/marching_squares.h"
+#include "xsr/options.h"
 
 namespace xsr {
 namespace {
@@ -310,9 +311,9 @@ Vec<3> mc_edge_point(const Grid<3>& g, std::int64_t key, double iso, double* t_o
   return p;
 }
 
-TriangleMesh marching_cubes(const Grid<3>& g, double iso) { return marching_cubes(g, iso, CubePatch{}); }
+TriangleMesh marching_cubes(const Grid<3>& g, double iso, int threads) { return marching_cubes(g, iso, CubePatch{}, threads); }
 
-TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch) {
+TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch, int requested_threads) {
   for (int a = 0; a < 3; ++a)
     if (g.size[a] < 1) throw InputError("", "grid", "size along axis " + std::to_string(a) + " is " + std::to_string(g.size[a]));
   if (!g.valid()) throw InputError("", "grid", "its block tables do not match its size (call clear or store_all)");
@@ -323,8 +324,7 @@ TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch
   // same for any thread count.
   const int layers = fd.n[2] + 1;
   const std::int64_t cubes = std::int64_t(fd.n[0] + 1) * (fd.n[1] + 1) * layers;
-  int threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min({threads, layers, cubes < 32768 ? 1 : 64});
+  const int threads = std::min({thread_count(requested_threads), layers, cubes < 32768 ? 1 : 64});
   std::vector<Slab> slabs(threads);
   std::vector<std::exception_ptr> errors(threads);
   auto run = [&](int t) {

@@ -24,9 +24,9 @@ namespace xsr {
 // beyond the last samples; the normals of those cap vertices point away from the grid along
 // the capped axis. Polygons of five or more crossings (and four-gons whose both diagonals
 // lie on a cube face) are fanned around an extra vertex at their vertex mean. Runs on up to
-// std::thread::hardware_concurrency() threads over z-slabs; the result does not depend on the
-// thread count. Throws InputError when g's block tables do not match its size.
-TriangleMesh marching_cubes(const Grid<3>& g, double iso = 0.0);
+// threads threads (0 = every core, as Options::threads) over z-slabs; the result does not depend
+// on the thread count. Throws InputError when g's block tables do not match its size.
+TriangleMesh marching_cubes(const Grid<3>& g, double iso = 0.0, int threads = 0);
 
 // What the plane-conforming extraction (conforming_extraction_3) meshes itself: the cubes it
 // takes over (left out here) and its triangles. A triangle refers to a crossing on a grid edge
@@ -50,6 +50,6 @@ void mc_edge_of_key(const Grid<3>& g, std::int64_t key, int lower[3], int& axis)
 Vec<3> mc_edge_point(const Grid<3>& g, std::int64_t key, double iso = 0.0, double* t = nullptr);
 constexpr std::int64_t patch_key(std::int64_t vertex) { return (std::int64_t(1) << 60) + vertex; }
 // Marching cubes over every cube not in patch.cubes, joined with the patch's triangles.
-TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch);
+TriangleMesh marching_cubes(const Grid<3>& g, double iso, const CubePatch& patch, int threads = 0);
 
 }  // namespace xsr
