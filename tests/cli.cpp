@@ -5,6 +5,8 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace fs = std::filesystem;
 
@@ -32,6 +35,25 @@ std::string write(const std::string& name, const std::string& text) {
   const fs::path p = scratch() / name;
   std::ofstream(p) << text;
   return p.string();
+}
+
+// The smallest and largest x of an OFF file's vertices (as xsr writes it: OFF or NOFF, the
+// counts, then one vertex per line).
+std::pair<double, double> x_range(const std::string& path) {
+  std::ifstream in(path);
+  std::string head;
+  std::size_t vertices = 0, faces = 0, edges = 0;
+  in >> head >> vertices >> faces >> edges;
+  REQUIRE(head.find("OFF") != std::string::npos);
+  REQUIRE(vertices > 0);
+  double lo = 1e300, hi = -1e300, x = 0;
+  std::string rest;
+  for (std::size_t i = 0; i < vertices && in >> x && std::getline(in, rest); ++i) {
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  REQUIRE(in.good());
+  return {lo, hi};
 }
 
 std::string read_text(const std::string& path) {
@@ -81,13 +103,22 @@ std::string sections_3d(const std::string& second) {
 
 }  // namespace
 
-TEST_CASE("2D: valid input reconstructs; a line that misses the shape is used") {
+TEST_CASE("2D: valid input reconstructs; beside a line that misses the shape, the curve still holds every interval") {
   const std::string in = write("good2.json", good_2d);
   const std::string out = (scratch() / "good2.wkt").string();
   CHECK(xsr("reconstruct " + in + " -o " + out + " --resolution 32 --quiet").status == 0);
   CHECK(fs::file_size(out) > 20);
   const std::string miss = write("miss2.json", sections_2d(R"({"origin": [0, 3], "normal": [0, 1], "contours": []})"));
+  fs::remove(out);
   CHECK(xsr("reconstruct " + miss + " -o " + out + " --resolution 32 --quiet").status == 0);
+  REQUIRE(fs::exists(out));
+  // section_error: every line's intervals are the curve's (none on the empty line).
+  const std::string metrics = (scratch() / "miss2_eval.txt").string();
+  REQUIRE(std::system((std::string(XSR_BINARY) + " eval " + out + " " + out + " --sections " + miss + " > " + metrics).c_str()) == 0);
+  const std::string e = read_text(metrics);
+  const std::size_t at = e.find("\"section_error\": ");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::stod(e.substr(at + 17)) < 1e-9);
 }
 
 TEST_CASE("eval --sections reports the section error and the components no line cuts") {
@@ -248,10 +279,12 @@ TEST_CASE("3D contours that cross themselves or each other are repaired with a w
   CHECK(r.status == 0);
   CHECK(r.err.find("bowtie.json: section 1, contour 0 crosses or touches itself") != std::string::npos);
   CHECK(r.err.find("the area changed by") != std::string::npos);
+  fs::remove(out);
   r = xsr(rec(write("cross.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [)" + square(0.5, 0.5) +
                                                 ", [[0,0,0.5],[1,0,0.5],[1,0.2,0.5],[0,0.2,0.5]]]}"))));
   CHECK(r.status == 0);
   CHECK(r.err.find("cross.json: section 1, contours 0 and 1 cross or touch") != std::string::npos);
+  REQUIRE(fs::exists(out));
   CHECK(fs::file_size(out) > 100);
 }
 
@@ -316,8 +349,16 @@ TEST_CASE("several labels: one file per label beside the output; a bad label exi
   INFO(r.err);
   CHECK(r.status == 0);
   CHECK(fs::exists(out));
-  CHECK(fs::exists(scratch() / "two_label1.off"));
-  CHECK(fs::exists(scratch() / "two_label2.off"));
+  // Each label's file holds its own square's solid: x in [0, 1] and [1, 2] (within a spacing).
+  const auto [lo1, hi1] = x_range((scratch() / "two_label1.off").string());
+  const auto [lo2, hi2] = x_range((scratch() / "two_label2.off").string());
+  const auto [lo, hi] = x_range(out.string());
+  CHECK(std::abs(lo1 - 0.0) < 0.1);
+  CHECK(std::abs(hi1 - 1.0) < 0.1);
+  CHECK(std::abs(lo2 - 1.0) < 0.1);
+  CHECK(std::abs(hi2 - 2.0) < 0.1);
+  CHECK(lo == doctest::Approx(lo1));   // the whole: both together
+  CHECK(hi == doctest::Approx(hi2));
   CHECK(r.err.find("two_label2.off (label 2)") != std::string::npos);
   bad("reconstruct " + write("neg.json", R"({"dimension": 3, "sections": [{"origin": [0, 0, 0], "normal": [0, 0, 1],
       "contours": [{"points": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "label": -1}]}]})") + " -o " + out.string(),

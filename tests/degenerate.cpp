@@ -317,8 +317,8 @@ TEST_CASE("degenerate 2D: an interval end lying exactly on another line") {
 // ---------------------------------------------------------------------------------------------
 // Exact crossings on the common line with only two planes (a third plane would meet their
 // polygons' chords a hair apart, which is itself a disagreement), and the same data with one
-// contour scaled by 5 %: the second reconstructs too, and says where and by how much the
-// contours disagree.
+// contour scaled by 5 %: the second reconstructs too, and says at how many places and by how
+// much the contours disagree.
 TEST_CASE("degenerate 3D: contours of two planes that disagree along their common line") {
   for (double scale : {1.0, 1.05}) {
     CAPTURE(scale);

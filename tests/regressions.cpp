@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 #include <vector>
+#include "mesh_checks.h"
 #include "xsr/core/error.h"
 #include "xsr/reconstruct.h"
 #include "xsr/io/sections_io.h"
@@ -31,15 +32,26 @@ std::string outcome(const std::function<void()>& f) {
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
-// The outcome of reconstructing a 3D JSON input at resolution 10 on one thread, warnings dropped.
-std::string reconstruct_3(const std::string& text, const std::string& name) {
+// The outcome of reconstructing a 3D JSON input (at resolution 10 unless told) on one thread,
+// warnings dropped; the result in *out.
+std::string reconstruct_3(const std::string& text, const std::string& name, Result<3>* out = nullptr, int resolution = 10) {
   AnySections a = parse_sections_json(text, name);
   REQUIRE(a.dimension == 3);
   Options o;
-  o.resolution = 10;
+  o.resolution = resolution;
   o.threads = 1;
   o.warning = [](const std::string&) {};
-  return outcome([&] { reconstruct<3>(a.s3, o); });
+  Result<3> r;
+  const std::string what = outcome([&] { r = reconstruct<3>(a.s3, o); });
+  if (out) *out = std::move(r);
+  return what;
+}
+
+// What "reconstructs" means here: no exception, and a closed, oriented, manifold surface.
+void check_reconstructed(const std::string& what, const Result<3>& r) {
+  CHECK(what == "");
+  CHECK(r.F.rows() > 0);
+  CHECK(test::closed_oriented_manifold(test::mesh_of(r)));
 }
 
 }  // namespace
@@ -91,8 +103,9 @@ TEST_CASE("fuzz reconstruct: a contour with a repeated consecutive point reconst
   Options o;
   o.resolution = 10;
   o.threads = 1;
-  const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
-  CHECK(r == "");   // accepted input must reconstruct
+  Result<3> res;
+  const std::string r = outcome([&] { res = reconstruct<3>(a.s3, o); });
+  check_reconstructed(r, res);   // accepted input must reconstruct
 }
 
 // Contours that, split where other sections cross them, make crossing edges on a face: CGAL's
@@ -141,8 +154,9 @@ TEST_CASE("fuzz reconstruct: contours along the domain's boundary reconstruct") 
   Options o;
   o.resolution = 12;
   o.threads = 1;
-  const std::string r = outcome([&] { reconstruct<3>(a.s3, o); });
-  CHECK(r == "");
+  Result<3> res;
+  const std::string r = outcome([&] { res = reconstruct<3>(a.s3, o); });
+  check_reconstructed(r, res);
 }
 
 // A user domain without volume, or one that does not hold the contours, is refused by
@@ -178,7 +192,10 @@ TEST_CASE("fuzz reconstruct: a repaired contour beside crossing contours of othe
       R"({"origin": [0, 0.5, 0], "normal": [0, 1, 0], "contours": [)"
       R"({"points": [[0, 0.5, 0], [0, 0.5, 1], [1.5, 0.5, 1], [1.5, 0.5, 0]], "label": 2},)"
       R"({"points": [[1.2, 0.5, 0.1], [1.2, 0.5, 0.9], [2, 0.5, 0.9], [2, 0.5, 1.1]], "label": 1}]}]})";
-  CHECK(reconstruct_3(text, "labels.json") == "");
+  Result<3> res;
+  // (at resolution 10 the labels are thinner than a spacing and vanish, with a warning)
+  const std::string r = reconstruct_3(text, "labels.json", &res, 40);
+  check_reconstructed(r, res);
 }
 
 // fuzz_reconstruct crash-40c0c461: an empty section whose plane lies far outside the domain.

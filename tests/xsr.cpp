@@ -103,14 +103,22 @@ TEST_CASE("xsr.h: a curve from lines has V, E with the interior on the left and 
 TEST_CASE("xsr.h: warnings reach the callback as they arise and the result lists them all") {
   xsr::Sections<2> S = disc_sections(2);
   S.sections.push_back(S.sections[0]);   // given twice: merged, with a warning
-  std::vector<std::string> seen;
+  std::vector<std::string> seen, events;   // events: warnings and progress, in the order they came
   xsr::Options o;
   o.resolution = 32;
-  o.warning = [&](const std::string& m) { seen.push_back(m); };
+  o.warning = [&](const std::string& m) {
+    seen.push_back(m);
+    events.push_back("warning");
+  };
+  o.progress = [&](const std::string& stage, double) { events.push_back(stage); };
   const xsr::Result<2> r = xsr::reconstruct(S, o);
   REQUIRE(!r.warnings.empty());
   CHECK(seen == r.warnings);
   CHECK(r.warnings[0].find("merged") != std::string::npos);
+  // As they arise: the merge's warning comes before the sampling reports its progress.
+  REQUIRE(!events.empty());
+  CHECK(events.front() == "warning");
+  CHECK(events.back() != "warning");
   // without a callback nothing is lost either
   o.warning = nullptr;
   CHECK(xsr::reconstruct(S, o).warnings == r.warnings);

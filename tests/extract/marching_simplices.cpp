@@ -16,8 +16,7 @@ using namespace xsr::test;
 namespace {
 
 // L labels (0 included) with random fields on an n^D grid; a sample's label is the largest
-// field's. `sparse`: each field keeps its values only where it is within `band` of the
-// largest, elsewhere only its side (as sparse sampling leaves it), which must not matter.
+// field's.
 template <int D>
 LabelGrid<D> random_labels(int n, int L, unsigned seed, double smooth) {
   std::mt19937 rng(seed);
@@ -67,6 +66,7 @@ std::map<std::array<double, 9>, int> by_position(const TriangleMesh& m, bool rev
 }  // namespace
 
 TEST_CASE("marching_tetrahedra: random labels give closed meshes that share their interfaces") {
+  int empty = 0;
   for (unsigned seed = 1; seed <= 6; ++seed)
     for (int L : {2, 3, 5}) {
       CAPTURE(seed);
@@ -83,7 +83,10 @@ TEST_CASE("marching_tetrahedra: random labels give closed meshes that share thei
         sum += mesh_volume(m);
         triangles += std::size_t(m.F.rows());
       }
-      if (triangles == 0) continue;
+      if (triangles == 0) {   // label 0 (the outside) wins everywhere: nothing to check
+        ++empty;
+        continue;
+      }
       CHECK(closed_oriented_manifold(all));
       // The labels fill their union exactly: no overlap, no gap.
       CHECK(sum == doctest::Approx(mesh_volume(all)).epsilon(1e-9));
@@ -101,8 +104,9 @@ TEST_CASE("marching_tetrahedra: random labels give closed meshes that share thei
           unmatched += found == 1 ? 0 : 1;
         }
       CHECK(unmatched == 0);
-      CHECK(triangles > 0);
     }
+  MESSAGE(empty << " of 18 random grids are all outside");
+  CHECK(empty <= 3);   // the checks above ran on most of them
 }
 
 TEST_CASE("marching_tetrahedra: four labels at the corners of one cube") {

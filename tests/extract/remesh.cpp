@@ -43,6 +43,16 @@ TEST_CASE("remesh: the contours are kept, the slivers go") {
 }
 
 TEST_CASE("remesh: refused for curves and for several materials") {
+  // The error names the option and says why.
+  auto refused = [](auto&& run, const std::string& why) {
+    try {
+      run();
+      FAIL("not refused");
+    } catch (const InputError& e) {
+      CHECK(e.where == "remesh");
+      CHECK_MESSAGE(e.problem.find(why) != std::string::npos, e.problem);
+    }
+  };
   Options o;
   o.remesh = 0.1;
   Sections<2> lines;
@@ -52,11 +62,11 @@ TEST_CASE("remesh: refused for curves and for several materials") {
   P << -1, 0, 1, 0;
   l.contours.push_back(P);
   lines.sections.push_back(l);
-  CHECK_THROWS_AS(reconstruct<2>(lines, o), InputError);
+  refused([&] { reconstruct<2>(lines, o); }, "is for surfaces");
   Sections<3> labelled = slice_mesh(test::icosphere(3), {test::plane_through({0, 0, 0}, {0, 0, 1}), test::plane_through({0, 0, 0}, {1, 0, 0})});
   labelled.sections[0].labels.assign(labelled.sections[0].contours.size(), 2);
   labelled.sections[1].labels.assign(labelled.sections[1].contours.size(), 2);
-  CHECK_THROWS_AS(reconstruct<3>(labelled, o), InputError);
+  refused([&] { reconstruct<3>(labelled, o); }, "several materials");
   o.remesh = -1;
-  CHECK_THROWS_AS(check_options(o), InputError);
+  refused([&] { check_options(o); }, "finite edge length");
 }

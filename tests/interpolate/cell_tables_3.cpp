@@ -119,4 +119,24 @@ TEST_CASE("cell_tables_3: a cube's corners, edges and faces give their boundary 
   for (int m = 0; m < 8; ++m)
     CHECK(hermite_mvc_3(c, t, c.V.row(m).transpose(), Interpolation::hermite, 1e-12, 0.7, s) ==
           doctest::Approx(c.f[m]).epsilon(1e-12));
+  // Affine data (f = a·v + b, g = a), which the boundary's own interpolant holds exactly: on
+  // every edge and face point the value is the affine function's.
+  const Vec<3> a(0.3, -0.7, 0.45);
+  const double b = 0.2;
+  for (int i = 0; i < 8; ++i) {
+    c.f[i] = a.dot(c.V.row(i).transpose()) + b;
+    c.G.row(i) = a.transpose();
+  }
+  const CellTables3 affine = cell_tables_3(c);
+  int on_boundary = 0;
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j)
+      for (int k = 0; k <= 4; ++k) {
+        if (i % 4 && j % 4 && k % 4) continue;   // inside the cube
+        ++on_boundary;
+        const Vec<3> x(i / 4.0, j / 4.0, k / 4.0);
+        CAPTURE(x.transpose());
+        CHECK(hermite_mvc_3(c, affine, x, Interpolation::hermite, 1e-12, 0.7, s) == doctest::Approx(a.dot(x) + b).epsilon(1e-12));
+      }
+  CHECK(on_boundary == 125 - 27);
 }

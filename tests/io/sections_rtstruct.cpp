@@ -14,6 +14,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "dcmtk/config/osconfig.h"
@@ -28,6 +29,7 @@
 #include "test_meshes.h"
 #include "xsr/core/error.h"
 #include "xsr/eval/slice.h"
+#include "xsr/io/mesh_io.h"
 #include "xsr/io/sections_io.h"
 #include "xsr/reconstruct.h"
 
@@ -605,16 +607,31 @@ TEST_CASE("rtstruct: the command line's --roi") {
   f.rois.push_back(roi_of(1, "Body", cut(big, mixed_planes(big, 3, 2, 1))));
   f.rois.push_back(roi_of(12, "Lesion", cut(small, mixed_planes(small, 2, 2, 2))));
   const std::string in = write_rt("cli.dcm", f), out = (scratch() / "cli.off").string();
-  // Without --roi, every ROI (as labels).
+  const fs::path body = scratch() / "cli_label1.off", lesion = scratch() / "cli_label12.off";
+  // The largest distance of the output's vertices from the origin: 1 for the body, 0.4 for the lesion.
+  auto reach = [&](const std::string& mesh) { return read_mesh(mesh).V.rowwise().norm().maxCoeff(); };
+  // Without --roi, every ROI as a label (its ROI Number): one file per label beside the whole.
   Run r = xsr_cli("reconstruct " + in + " -o " + out + " --resolution 16 --quiet");
   INFO(r.err);
   CHECK(r.status == 0);
   CHECK(!has(r.err, "holds 2 ROIs"));
-  r = xsr_cli("reconstruct " + in + " -o " + out + " --resolution 16 --quiet --roi Lesion");
-  CHECK(r.status == 0);
-  CHECK(fs::exists(out));
-  r = xsr_cli("reconstruct " + in + " -o " + out + " --resolution 16 --quiet --roi 1");
-  CHECK(r.status == 0);
+  REQUIRE(fs::exists(body));
+  REQUIRE(fs::exists(lesion));
+  CHECK(reach(body.string()) > 0.8);
+  CHECK(reach(lesion.string()) < 0.6);
+  // --roi by name, then by number: that ROI alone, no label files.
+  for (const auto& [roi, near, far] : {std::tuple<const char*, double, double>{"Lesion", 0.0, 0.6}, {"1", 0.8, 1.3}}) {
+    CAPTURE(roi);
+    for (const fs::path& p : {fs::path(out), body, lesion}) fs::remove(p);
+    r = xsr_cli("reconstruct " + in + " -o " + out + " --resolution 16 --quiet --roi " + roi);
+    CHECK(r.status == 0);
+    REQUIRE(fs::exists(out));
+    CHECK(!fs::exists(body));
+    CHECK(!fs::exists(lesion));
+    const double d = reach(out);
+    CHECK(d > near);
+    CHECK(d < far);
+  }
   r = xsr_cli("reconstruct " + in + " -o " + out + " --resolution 16 --quiet --roi 5");
   CHECK(r.status == 2);
   CHECK(has(r.err, "no ROI named or numbered '5'"));
@@ -640,12 +657,12 @@ TEST_CASE("rtstruct: the command line's --roi") {
   CHECK(has(r.err, "open.dcm: ROI 'Wire' (number 3), contour 0: not closed"));
 }
 
-// The seeds of the fuzzer (tests/fuzz/corpus/rtstruct): written when XSR_RTSTRUCT_SEEDS names a
-// folder (XSR_RTSTRUCT_SEEDS=tests/fuzz/corpus/rtstruct build/bin/xsr_tests -tc='*seeds*'); each
-// is under the fuzzer's 4096 bytes.
-TEST_CASE("rtstruct: fuzz seeds") {
+// The seeds of the fuzzer (tests/fuzz/corpus/rtstruct), a tool rather than a test, so skipped
+// unless asked for: XSR_RTSTRUCT_SEEDS=tests/fuzz/corpus/rtstruct build/bin/xsr_tests
+// -tc='*seeds*' --no-skip. Each is under the fuzzer's 4096 bytes.
+TEST_CASE("rtstruct: fuzz seeds" * doctest::skip()) {
   const char* dir = std::getenv("XSR_RTSTRUCT_SEEDS");
-  if (!dir) return;
+  REQUIRE_MESSAGE(dir, "XSR_RTSTRUCT_SEEDS names the folder to write the seeds into");
   const fs::path out(dir);
   fs::create_directories(out);
   auto save = [&](const std::string& name, const RtFile& f) {

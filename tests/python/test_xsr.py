@@ -10,6 +10,7 @@ import os
 import sys
 import tempfile
 import threading
+import time
 import unittest
 import warnings
 
@@ -226,13 +227,18 @@ class OpenCL(unittest.TestCase):
         cpu = xsr.reconstruct(s, resolution=20, backend="cpu")
         try:
             gpu = xsr.reconstruct(s, resolution=20, backend="opencl")
-        except (xsr.InputError, RuntimeError) as e:
-            if "opencl" in str(e).lower() or "device" in str(e).lower():
+        except xsr.InputError as e:
+            # only a build without the backend skips; a build with it needs a device (PoCL)
+            if "has no OpenCL" in str(e):
                 self.skipTest(str(e))
             raise
         self.assertIn("opencl", gpu.timings["device"])
         self.assertEqual(gpu.field.shape, cpu.field.shape)
-        np.testing.assert_allclose(gpu.field, cpu.field, atol=1e-4 * cpu.spacing + 1e-5)
+        # the same samples evaluated, their values within the C++ suite's 1e-9 (1 + max |F|)
+        np.testing.assert_array_equal(np.isfinite(gpu.field), np.isfinite(cpu.field))
+        finite = np.isfinite(cpu.field)
+        tolerance = 1e-9 * (1 + np.abs(cpu.field[finite]).max())
+        np.testing.assert_allclose(gpu.field, cpu.field, rtol=0, atol=tolerance)
 
 
 class SectionsObjects(unittest.TestCase):
@@ -536,17 +542,22 @@ class Callbacks(unittest.TestCase):
 
         def tick():
             while not stop.is_set():
-                ticks.append(1)
+                ticks.append(time.perf_counter())
                 stop.wait(0.001)
 
         t = threading.Thread(target=tick)
         t.start()
         try:
+            start = time.perf_counter()
             xsr.reconstruct(sphere_sections(), resolution=40, threads=1)
+            end = time.perf_counter()
         finally:
             stop.set()
             t.join()
-        self.assertGreater(len(ticks), 1)
+        # ticks while the call ran, not before or after it (a held GIL would allow one at each
+        # end, where the call hands it over)
+        during = [x for x in ticks if start < x < end]
+        self.assertGreater(len(during), 2, (len(ticks), end - start))
 
     def test_reader_warnings(self):
         with tempfile.TemporaryDirectory() as d:

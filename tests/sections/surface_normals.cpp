@@ -108,15 +108,26 @@ TEST_CASE("validate_sections: surface normals are made unit, carried through a r
   other.origin = Vec<3>(0, 0, 1);
   give(other, 0.2);
   S.sections.push_back(other);
+  const Section<3> given = S.sections[0];
   std::vector<std::string> warnings;
   validate_sections<3>(S, "t.json", {}, [&](const std::string& w) { warnings.push_back(w); });
   const Section<3>& s = S.sections[0];
   REQUIRE(s.contours.size() == 3);
   REQUIRE(s.surface_normals.size() == 3);
+  int kept = 0;   // repaired points where a given point was: its normal, made unit
   for (std::size_t c = 0; c < 3; ++c) {
     REQUIRE(s.surface_normals[c].rows() == s.contours[c].rows());
-    for (Eigen::Index i = 0; i < s.contours[c].rows(); ++i) CHECK(s.surface_normals[c].row(i).norm() == doctest::Approx(1.0));
+    for (Eigen::Index i = 0; i < s.contours[c].rows(); ++i) {
+      CHECK(s.surface_normals[c].row(i).norm() == doctest::Approx(1.0));
+      for (std::size_t d = 0; d < given.contours.size(); ++d)
+        for (Eigen::Index j = 0; j < given.contours[d].rows(); ++j)
+          if ((given.contours[d].row(j) - s.contours[c].row(i)).norm() < 1e-12) {
+            ++kept;
+            CHECK((s.surface_normals[c].row(i) - given.surface_normals[d].row(j).normalized()).norm() < 1e-12);
+          }
+    }
   }
+  CHECK(kept == 8);   // the bow tie's 4 corners and the square's 4
 
   // One normal per point, finite and non-zero.
   Sections<3> bad = S;
