@@ -13,8 +13,8 @@
 //   materials_3d MESH_DIR OUT_DIR [RESOLUTION [MESH]]
 //
 // MESH (default bunny00) is read from MESH_DIR/MESH.off; without it that case is skipped.
-// Writes OUT_DIR/materials_<case>_<cut>_<label>.off (and _all.off, the occupied region) and
-// OUT_DIR/materials_3d.md.
+// Writes OUT_DIR/materials_<N>_<cut>_<label>.off (N the case's number from 1, in the order of
+// the table; _all.off the occupied region) and OUT_DIR/materials_3d.md.
 #include <algorithm>
 #include <array>
 #include <chrono>

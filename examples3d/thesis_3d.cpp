@@ -1,10 +1,13 @@
 // The thesis's 3D experiments (Section 6.2, Tables 6.7-6.8) and more shapes of Debian's
 // libcgal-demo: each closed mesh is cut by planes spread over it (slice.h spread_planes, fixed
 // seeds), reconstructed with
-// sdf+hermite, sdf+linear, chi and local, and compared with the original (docs/metrics.md).
+// sdf+hermite, sdf+linear, chi, local and sdf+hermite-g0 (gradient 0 off the contours), and
+// compared with the original (docs/metrics.md).
 //
 //   thesis_3d MESH_DIR OUT_DIR [RESOLUTION [MESH ...]]
 //
+// MESH: some of femur, hand, bunny00, elephant, knot1, eight (each with its own plane count);
+// other names are left out.
 // Writes OUT_DIR/<mesh>_sections.json, OUT_DIR/<mesh>_<method>.off and OUT_DIR/results_3d.md.
 #include <algorithm>
 #include <cstdio>

@@ -120,7 +120,8 @@ Sections (the input)
       point has the label of the innermost contour around it; a contour of label 0 or of the
       label around it is a hole, inside which the label around its parent returns.
       normals: per contour the shape's outward normal at each point (an array shaped as the
-      contour), or []: none given; gradient="surface" uses them in place of its estimate.
+      contour), or []: none given; gradient="surface" uses them in place of its estimate (one label
+      only: with several they are not used, and a warning says so).
       A section without contours is a hyperplane that misses the shape.
   Sections3(sections=[], domain=None, source=""), Sections2(...)   sections: a list of Section3
       (Section2); domain: None (the contours' box scaled by domain_scale) or (min, max), two
@@ -158,7 +159,7 @@ Results
         in 2D (the grid stores x fastest): field[k, j, i] is the sample at
         origin + spacing * (i, j, k); origin (D,) and spacing (float) are attributes of the
         result; domain (min, max); timings (dict: seconds per stage and the evaluator's
-        statistics, the keys of the command line's --timings); warnings (list of str).
+        statistics, the keys of the command line's --timings but 'backend'); warnings (list of str).
 
 Errors
   Invalid input or options raise xsr.InputError, a subclass of ValueError, with the library's

@@ -79,7 +79,7 @@ const OptionSpec kOptions[] = {
      [](xsr::Options& o, py::handle h, const char* n) { o.sampling = xsr::parse_sampling(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.sampling)); }},
     {"extraction", "'conforming' (the output holds every interval / contour exactly and crosses no line / plane elsewhere) or 'grid' "
-                   "(marching squares / cubes)",
+                   "(marching squares / cubes); one label only: several labels are always extracted from the grid",
      [](xsr::Options& o, py::handle h, const char* n) { o.extraction = xsr::parse_extraction(to_str(h, n)); },
      [](const xsr::Options& o) -> py::object { return py::str(xsr::to_string(o.extraction)); }},
     {"keep_unsupported", "conforming: keep the components through no interval end / contour (else dropped with a warning)",
@@ -88,7 +88,7 @@ const OptionSpec kOptions[] = {
     {"far_field_tolerance", "3D: triangles smaller than this times their distance take a quadrature rule; 0 = exact",
      [](xsr::Options& o, py::handle h, const char* n) { o.far_field_tolerance = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.far_field_tolerance); }},
-    {"remesh", "3D: target edge length of an isotropic remeshing that keeps the contours (world units), 0 = none",
+    {"remesh", "3D, one label: target edge length of an isotropic remeshing that keeps the contours (world units), 0 = none",
      [](xsr::Options& o, py::handle h, const char* n) { o.remesh = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.remesh); }},
     {"device", "OpenCL 'platform:device' (indices); '' = the first device with double precision",

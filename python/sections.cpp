@@ -66,7 +66,7 @@ void bind_sections(py::module_& m) {
       .def_property("normals", [](const PySection<D>& s) { return s.normals; }, &PySection<D>::set_normals,
                     "per contour the shape's outward normal at each of its points, float64 arrays shaped as the "
                     "contours, or [] (None assigns []): none given. Only gradient 'surface' uses them, in place of "
-                    "its estimate")
+                    "its estimate, and not with several labels (a warning says so)")
       .def_property_readonly_static("dimension", [](py::handle) { return D; })
       .def("__repr__", [section](const PySection<D>& s) {
         std::string labels;

@@ -19,7 +19,8 @@
 // dense's value (where dense ran).
 // Dense and exact sparse runs whose pair count exceeds --dense-pairs (default 2.5e9) are not
 // run: a dense time is then estimated from its count of pairs and the dense throughput
-// measured on the same input at the highest resolution run, and marked "est.".
+// measured on the same input at the last resolution where dense ran (so give --resolutions
+// ascending), and marked "est.".
 // The OpenCL program is built before the first row (once per process, not a cost per grid).
 // Inputs (Debian's libcgal-demo meshes, make data): femur.off cut by 7 random planes,
 // elephant.off by 20 random planes, hand.off by 60 planes spread along its length, femur.off by

@@ -3,7 +3,7 @@
 the docs' figures.
 
 usage: render_mesh.py MESH.off [MESH.off ...] OUT.svg|OUT.png [--view x|y|z|iso|-x|-y|...]
-                      [--size PX] [--labels "a|b|..."] [--contours SECTIONS.json]
+                      [--size PX] [--labels "a|b|..." (SVG)] [--contours SECTIONS.json (PNG)]
 
 OUT.svg: one polygon per front-facing triangle (painter's algorithm; large for big meshes).
 OUT.png: a z-buffer raster, the meshes as panels of one image sharing one scale (zlib, no other
@@ -74,7 +74,9 @@ def main():
             k = args.index(opt); val = args[k + 1]; del args[k:k + 2]
             if opt == "--view": view = val
             elif opt == "--size": size = int(val)
-            elif opt == "--contours": contours = [c for sec in json.load(open(val))["sections"] for c in sec.get("contours", [])]
+            elif opt == "--contours":   # a contour: its points, or an object holding them
+                contours = [c["points"] if isinstance(c, dict) else c
+                            for sec in json.load(open(val))["sections"] for c in sec.get("contours", [])]
             else: labels = val.split("|")
     *meshes, out = args
     u, v, d = frame(view)

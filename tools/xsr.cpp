@@ -261,11 +261,11 @@ int main(int argc, char** argv) {
            "sparse (evaluate near the surface only) or dense (every sample, the reference)");
   add_enum(rec, "--extraction", o.extraction, &parse_extraction,
            "conforming (the output holds every interval / contour exactly and crosses no line / plane elsewhere) or grid "
-           "(marching squares / cubes)");
+           "(marching squares / cubes); one label only: several labels are always extracted from the grid");
   rec->add_flag("--keep-unsupported", o.keep_unsupported,
                 "conforming: keep the components through no interval end / contour (default: dropped with a warning)");
   rec->add_option("--remesh", o.remesh,
-                  "3D: remesh to this edge length (world units; CGAL isotropic remeshing, the contours kept; 0: none)")
+                  "3D, one label: remesh to this edge length (world units; CGAL isotropic remeshing, the contours kept; 0: none)")
       ->capture_default_str();
   rec->add_option("--far-field-tolerance", o.far_field_tolerance,
                   "3D: triangles smaller than this times their distance are summed by the far-field rule (0: exact)")
