@@ -1,7 +1,7 @@
 // libFuzzer harness: the DICOM RT Structure Set reader (parse_rtstruct_rois, then parse_rtstruct
-// for no ROI, every ROI as a label, and for each of the first four ROIs it lists, by number), the properties of
-// what it returns (labels included), and the input checks (merge_duplicate_sections,
-// validate_sections). Seeds: tests/fuzz/corpus/rtstruct, written by
+// for no ROI, every ROI as a label, and for each of the first four ROIs it lists, by number),
+// the properties of what it returns (labels included), and the input checks
+// (merge_duplicate_sections, validate_sections). Seeds: tests/fuzz/corpus/rtstruct, written by
 // tests/io/sections_rtstruct.cpp ("rtstruct: fuzz seeds").
 #include <algorithm>
 #include <cmath>
