@@ -11,8 +11,8 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 # The library needs Eigen, CGAL, Boost, nlohmann-json, Clipper (polyclipping), DCMTK (its
-# dcmdata module, for DICOM RT Structure Sets) and zlib (deflated DICOM); everything else is
-# optional.
+# dcmdata module, for DICOM RT Structure Sets), zlib (deflated DICOM) and threads; everything
+# else is optional.
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(Boost REQUIRED)

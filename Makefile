@@ -1,4 +1,5 @@
-# Two commands: `make demo` and `make test`. Both install what is missing, then build.
+# The two main commands: `make demo` and `make test`. Both install what is missing, then build.
+# Also: bench, experiments, fuzz, clean.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 # ccache (installed with the other packages) makes rebuilds after a change cheap; CCACHE_DISABLE=1

@@ -5,7 +5,8 @@
 #
 # Two roles in one file:
 #  - included from CMakeLists.txt (after target xsr exists): adds the rule that regenerates the
-#    header whenever mvc_element.h or a .cl file changes (add_custom_command with DEPENDS);
+#    header whenever mvc_element.h, mvc_element4.h, a .cl file or this script changes
+#    (add_custom_command with DEPENDS);
 #  - run as a script (cmake -DXSR_EMBED_OUTPUT=out.h -DXSR_EMBED_INPUTS="a|b" -P this file):
 #    writes the header. The rule above runs it that way.
 

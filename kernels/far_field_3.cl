@@ -1,11 +1,12 @@
 /* The midpoint-rule triangles of one 3D cell at a chunk of points, as passes over the cell's
  * elements: the OpenCL twin of the CPU's tier, edge and gather passes (cell_tables_3.cpp), with
  * the same formulas in the same order, so both backends give these weights bit for bit. The
- * nearer triangles follow in xsr_hermite_mvc_3 (hermite_mvc.cl), which adds their weights to
- * what these passes leave in `lambda`.
+ * nearer triangles follow in xsr_near_3 (hermite_mvc.cl), which adds their weights to what
+ * these passes leave in `lambda`.
  *
- * Each pass runs on an NDRange (Pp / 4, rows), rows the count of its elements: a work item
- * takes four neighbouring points of one element (triangle, edge or vertex) as double4
+ * T (#F + 1 rows, the pad row included), Q (#E) and gather (#V) run on an NDRange
+ * (Pp / 4, rows); Q_extra and lift run on Pp / 4 and loop over their pairs and vertices. A work
+ * item takes four neighbouring points of one element (triangle, edge or vertex) as double4
  * arithmetic, which is SIMD on CPU devices (PoCL does not vectorise these loops across work
  * items by itself) and neighbouring words for neighbouring work items on GPUs.
  *

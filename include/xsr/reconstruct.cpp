@@ -237,8 +237,8 @@ void reconstruct_labels(const Sections<D>& input, const Options& o, Result<D>& R
   R.timings.total = seconds_since(t_start);
 }
 
-// The field sampled on the grid, with what it was built on (the conforming extraction meshes
-// every cell from its face meshes and their data).
+// The field sampled on the grid, with what it was built on (in 2D the conforming extraction
+// meshes every cell from its face meshes and their data).
 template <int D>
 struct Sampled {
   Stage<D> st;

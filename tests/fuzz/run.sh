@@ -12,7 +12,8 @@
 # FUZZ_KEEP_GOING=1 to keep fuzzing after a crash (libFuzzer's fork mode, one worker) so that a
 # known open finding does not end a harness's run early.
 # Compiles take /tmp/xsr-build.lock when flock is there, so one compile runs at a time on a
-# shared machine. Exit status: 0 when every harness ran clean, 1 when one found something.
+# shared machine. Exit status: 0 when every harness ran clean, 1 when one found something, 2
+# for a usage error (an unknown harness, no library sources).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"

@@ -1112,7 +1112,8 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
     for (const auto& sec : met.sections) hyperplanes.push_back(sec.hyperplane());
     std::vector<PlaneData> planes;
     for (std::size_t p = 0; p < met.sections.size(); ++p) planes.push_back(plane_data(met, hyperplanes, p, g));
-    // The cubes in z order, in as many runs as threads (at most 8); their patches joined by name.
+    // The cubes in z order, in as many runs as threads (at most 8; one below 4096 cubes); their
+    // patches joined by name.
     const std::vector<Id> cubes = Extractor(g, planes).cubes_to_mesh();
     st.cut_cubes = std::int64_t(cubes.size());
     const std::size_t parts = cubes.size() < 4096 ? 1 : std::min<std::size_t>(8, std::size_t(thread_count(threads)));

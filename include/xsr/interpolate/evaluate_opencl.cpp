@@ -1,5 +1,5 @@
 // The OpenCL evaluator: kernels/*.cl built by the OpenCL driver (PoCL on any machine), the
-// per-element mathematics shared with the CPU through mvc_element.h.
+// per-element mathematics shared with the CPU through mvc_element.h and mvc_element4.h.
 #include "xsr/interpolate/evaluate_grid.h"
 
 #define CL_HPP_ENABLE_EXCEPTIONS

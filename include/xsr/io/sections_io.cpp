@@ -1,6 +1,5 @@
-// Sections files: the format by extension (sections_json.cpp, sections_csl.cpp,
-// sections_rtstruct.cpp), and the text
-// file helpers of io/text_io.h.
+// Sections files: the format by extension, or a DICOM preamble (sections_json.cpp,
+// sections_csl.cpp, sections_rtstruct.cpp), and the text file helpers of io/text_io.h.
 #include "xsr/io/sections_io.h"
 
 #include <cctype>

@@ -39,7 +39,7 @@ namespace {
 
 using detail::num;
 
-// Contours on one plane: within this fraction of the diagonal of the ROI's points (the error
+// Contours on one plane: within this fraction of the diagonal of the points of the ROIs read (the error
 // threshold for a contour's own flatness, and the grouping tolerance).
 constexpr double kPlanarTolerance = 1e-4;
 // Projection onto the section's plane warns above this fraction of the diagonal (as .csl).
