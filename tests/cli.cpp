@@ -16,6 +16,8 @@
 #include <string>
 #include <utility>
 
+#include "scratch_dir.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -23,12 +25,8 @@ namespace {
 struct Run { int status; std::string err; };
 
 fs::path scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("xsr_cli_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const xsr::test::ScratchDir dir("xsr_cli");
+  return dir.path();
 }
 
 std::string write(const std::string& name, const std::string& text) {
@@ -62,7 +60,7 @@ std::string read_text(const std::string& path) {
 }
 
 // env: variable assignments put before the command ("XSR_BACKEND=opencl").
-Run xsr(const std::string& args, const std::string& env = "") {
+Run run_cli(const std::string& args, const std::string& env = "") {
   const std::string err = (scratch() / "stderr.txt").string();
   const std::string cmd = env + " " + std::string(XSR_BINARY) + " " + args + " > /dev/null 2> " + err;
   const int raw = std::system(cmd.c_str());
@@ -74,7 +72,7 @@ Run xsr(const std::string& args, const std::string& env = "") {
 
 // Exit status 2 and a message holding each of the given pieces.
 void bad(const std::string& args, std::initializer_list<std::string> pieces, const std::string& env = "") {
-  const Run r = xsr(args, env);
+  const Run r = run_cli(args, env);
   INFO(env, " xsr ", args, "\nstderr: ", r.err);
   CHECK(r.status == 2);
   for (const auto& p : pieces) CHECK(r.err.find(p) != std::string::npos);
@@ -106,11 +104,11 @@ std::string sections_3d(const std::string& second) {
 TEST_CASE("2D: valid input reconstructs; beside a line that misses the shape, the curve still holds every interval") {
   const std::string in = write("good2.json", good_2d);
   const std::string out = (scratch() / "good2.wkt").string();
-  CHECK(xsr("reconstruct " + in + " -o " + out + " --resolution 32 --quiet").status == 0);
+  CHECK(run_cli("reconstruct " + in + " -o " + out + " --resolution 32 --quiet").status == 0);
   CHECK(fs::file_size(out) > 20);
   const std::string miss = write("miss2.json", sections_2d(R"({"origin": [0, 3], "normal": [0, 1], "contours": []})"));
   fs::remove(out);
-  CHECK(xsr("reconstruct " + miss + " -o " + out + " --resolution 32 --quiet").status == 0);
+  CHECK(run_cli("reconstruct " + miss + " -o " + out + " --resolution 32 --quiet").status == 0);
   REQUIRE(fs::exists(out));
   // section_error: every line's intervals are the curve's (none on the empty line).
   const std::string metrics = (scratch() / "miss2_eval.txt").string();
@@ -124,7 +122,7 @@ TEST_CASE("2D: valid input reconstructs; beside a line that misses the shape, th
 TEST_CASE("eval --sections reports the section error and the components no line cuts") {
   const std::string in = write("eval2.json", good_2d);
   const std::string out = (scratch() / "eval2.wkt").string();
-  REQUIRE(xsr("reconstruct " + in + " -o " + out + " --resolution 32 --quiet").status == 0);
+  REQUIRE(run_cli("reconstruct " + in + " -o " + out + " --resolution 32 --quiet").status == 0);
   const std::string ref = write("diamond.wkt", "POLYGON((1 0, 0 1, -1 0, 0 -1, 1 0))");
   auto eval = [&](const std::string& reconstruction) {
     const std::string json = (scratch() / "eval2.out").string();
@@ -144,7 +142,7 @@ TEST_CASE("eval --sections reports the section error and the components no line 
 TEST_CASE("eval --sections: a 3D reconstruction holds its contours (section error at rounding)") {
   const std::string sphere = std::string(XSR_DATA_DIR) + "/meshes/sphere.off";
   const std::string in = (scratch() / "sphere4.json").string(), out = (scratch() / "sphere4.off").string();
-  REQUIRE(xsr("slice " + sphere + " --random 4 --seed 3 -o " + in).status == 0);
+  REQUIRE(run_cli("slice " + sphere + " --random 4 --seed 3 -o " + in).status == 0);
   // The section error and the unsupported count of `out`, from eval's JSON.
   auto eval = [&](std::string& json) {
     const std::string file = (scratch() / "eval3.out").string();
@@ -156,38 +154,38 @@ TEST_CASE("eval --sections: a 3D reconstruction holds its contours (section erro
     return std::stod(json.substr(at + 17));
   };
   std::string json;
-  REQUIRE(xsr("reconstruct " + in + " -o " + out + " --resolution 10 --quiet").status == 0);
+  REQUIRE(run_cli("reconstruct " + in + " -o " + out + " --resolution 10 --quiet").status == 0);
   const double conforming = eval(json);
   CHECK(conforming >= 0.0);
   CHECK(conforming < 1e-12);
   CHECK(json.find("\"unsupported_components\": 0") != std::string::npos);
-  REQUIRE(xsr("reconstruct " + in + " -o " + out + " --resolution 10 --quiet --extraction grid").status == 0);
+  REQUIRE(run_cli("reconstruct " + in + " -o " + out + " --resolution 10 --quiet --extraction grid").status == 0);
   CHECK(eval(json) > 1e-3);
 }
 
 TEST_CASE("slice --parallel --normals: sections with the mesh's normals, which --gradient surface takes") {
   const std::string sphere = std::string(XSR_DATA_DIR) + "/meshes/sphere.off";
   const std::string in = (scratch() / "sphere_normals.json").string(), out = (scratch() / "sphere_normals.off").string();
-  REQUIRE(xsr("slice " + sphere + " --parallel 5 --normals -o " + in).status == 0);
+  REQUIRE(run_cli("slice " + sphere + " --parallel 5 --normals -o " + in).status == 0);
   const std::string text = read_text(in);
   std::size_t sections = 0, normals = 0;
   for (std::size_t at = 0; (at = text.find("\"origin\"", at)) != std::string::npos; ++at) ++sections;
   for (std::size_t at = 0; (at = text.find("\"normals\": [[", at)) != std::string::npos; ++at) ++normals;
   CHECK(sections == 5);
   CHECK(normals == 5);   // each plane cuts the sphere in one contour, each with its normals
-  Run r = xsr("reconstruct " + in + " -o " + out + " --resolution 24 --quiet");
+  Run r = run_cli("reconstruct " + in + " -o " + out + " --resolution 24 --quiet");
   CHECK(r.status == 0);
   CHECK(r.err.find("only gradient 'surface' uses") != std::string::npos);
-  r = xsr("reconstruct " + in + " -o " + out + " --resolution 24 --quiet --gradient surface");
+  r = run_cli("reconstruct " + in + " -o " + out + " --resolution 24 --quiet --gradient surface");
   CHECK(r.status == 0);
   CHECK(r.err.find("surface normals") == std::string::npos);
   bad("slice " + sphere + " --parallel 5 --normals -o " + (scratch() / "n.csl").string(), {"n.csl", "no surface normals"});
   // 2D: the edges' normals at the interval ends.
   const std::string lines = (scratch() / "square_normals.json").string();
-  REQUIRE(xsr("slice " + write("sqn.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --parallel 2 --normals -o " + lines)
+  REQUIRE(run_cli("slice " + write("sqn.wkt", "POLYGON((0 0, 1 0, 1 1, 0 1, 0 0))") + " --parallel 2 --normals -o " + lines)
               .status == 0);
   CHECK(read_text(lines).find("\"normals\": [[") != std::string::npos);
-  CHECK(xsr("reconstruct " + lines + " -o " + (scratch() / "square_normals.wkt").string() + " --gradient surface --quiet")
+  CHECK(run_cli("reconstruct " + lines + " -o " + (scratch() / "square_normals.wkt").string() + " --gradient surface --quiet")
             .status == 0);
 }
 
@@ -197,17 +195,17 @@ TEST_CASE("contours narrower than the grid spacing and an empty result are repor
   const std::string small =
       write("small.json", sections_2d(R"({"origin": [0, 0.5], "normal": [0, 1], "contours": [[[0, 0.5], [0.01, 0.5]]]})"));
   // (2D extraction holds every interval end, so the warning belongs to --extraction grid)
-  Run r = xsr("reconstruct " + small + " -o " + out + " --resolution 32 --quiet --extraction grid");
+  Run r = run_cli("reconstruct " + small + " -o " + out + " --resolution 32 --quiet --extraction grid");
   CHECK(r.status == 0);
   CHECK(r.err.find("1 contour(s) (the first: section 1, contour 0) are narrower than the grid spacing") != std::string::npos);
   CHECK(r.err.find("empty") == std::string::npos);
-  r = xsr("reconstruct " + small + " -o " + out + " --resolution 32 --quiet");
+  r = run_cli("reconstruct " + small + " -o " + out + " --resolution 32 --quiet");
   CHECK(r.status == 0);
   CHECK(r.err.find("narrower") == std::string::npos);
   // a domain 1000 times the shape at 16 samples: nothing is left, and the user is told
   const std::string huge = write("hugedomain.json", std::string(good_2d).insert(std::string(good_2d).size() - 1,
                                                                                 R"(, "domain": {"min": [-1000, -1000], "max": [1000, 1000]})"));
-  r = xsr("reconstruct " + huge + " -o " + out + " --resolution 16 --quiet --extraction grid");
+  r = run_cli("reconstruct " + huge + " -o " + out + " --resolution 16 --quiet --extraction grid");
   CHECK(r.status == 0);
   CHECK(r.err.find("the reconstruction is empty") != std::string::npos);
   CHECK(r.err.find("raise the resolution") != std::string::npos);
@@ -215,7 +213,7 @@ TEST_CASE("contours narrower than the grid spacing and an empty result are repor
 
 TEST_CASE("a section given twice with the same contours is merged with a warning") {
   const std::string in = write("twice.json", sections_2d(R"({"origin": [5, 0], "normal": [0, -2], "contours": [[[1, 0], [-1, 0]]]})"));
-  const Run r = xsr("reconstruct " + in + " -o " + (scratch() / "twice.wkt").string() + " --resolution 32 --quiet");
+  const Run r = run_cli("reconstruct " + in + " -o " + (scratch() / "twice.wkt").string() + " --resolution 32 --quiet");
   CHECK(r.status == 0);
   CHECK(r.err.find("sections 0 and 1") != std::string::npos);
   CHECK(r.err.find("merged") != std::string::npos);
@@ -275,12 +273,12 @@ TEST_CASE("2D bad input: exit 2 with file, section and problem") {
 TEST_CASE("3D contours that cross themselves or each other are repaired with a warning naming them") {
   const std::string out = (scratch() / "repaired.off").string();
   auto rec = [&](const std::string& file) { return "reconstruct " + file + " -o " + out + " --quiet --resolution 16"; };
-  Run r = xsr(rec(write("bowtie.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,1,0.5],[1,0,0.5],[0,1,0.5]]]})"))));
+  Run r = run_cli(rec(write("bowtie.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [[[0,0,0.5],[1,1,0.5],[1,0,0.5],[0,1,0.5]]]})"))));
   CHECK(r.status == 0);
   CHECK(r.err.find("bowtie.json: section 1, contour 0 crosses or touches itself") != std::string::npos);
   CHECK(r.err.find("the area changed by") != std::string::npos);
   fs::remove(out);
-  r = xsr(rec(write("cross.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [)" + square(0.5, 0.5) +
+  r = run_cli(rec(write("cross.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": [)" + square(0.5, 0.5) +
                                                 ", [[0,0,0.5],[1,0,0.5],[1,0.2,0.5],[0,0.2,0.5]]]}"))));
   CHECK(r.status == 0);
   CHECK(r.err.find("cross.json: section 1, contours 0 and 1 cross or touch") != std::string::npos);
@@ -321,12 +319,12 @@ TEST_CASE("the backend and the OpenCL device come from flags or the environment;
   const std::string good = write("env.json", good_2d), out = (scratch() / "env.wkt").string();
   const std::string rec = "reconstruct " + good + " -o " + out + " --resolution 16 --quiet";
 #ifdef XSR_WITH_OPENCL
-  CHECK(xsr(rec + " --backend opencl").status == 0);
+  CHECK(run_cli(rec + " --backend opencl").status == 0);
   bad(rec + " --backend opencl --device 99:0", {"--device", "no OpenCL device 99:0"});
   bad(rec + " --backend opencl", {"--device", "platform:device"}, "XSR_OPENCL_DEVICE=zero");
   // the environment picks the backend when no flag does: a bad device then matters
   bad(rec, {"--device", "42:0"}, "XSR_BACKEND=opencl XSR_OPENCL_DEVICE=42:0");
-  CHECK(xsr(rec, "XSR_OPENCL_DEVICE=42:0").status == 0);   // cpu: the device is not used
+  CHECK(run_cli(rec, "XSR_OPENCL_DEVICE=42:0").status == 0);   // cpu: the device is not used
 #else
   // without OpenCL the backend is a clear refusal, not a crash or a silent CPU run
   bad(rec + " --backend opencl", {"--backend", "no OpenCL"});
@@ -345,7 +343,7 @@ TEST_CASE("several labels: one file per label beside the output; a bad label exi
   }
   const std::string in = write("two.json", R"({"dimension": 3, "sections": [)" + planes + "]}");
   const fs::path out = scratch() / "two.off";
-  const Run r = xsr("reconstruct " + in + " -o " + out.string() + " --resolution 24");
+  const Run r = run_cli("reconstruct " + in + " -o " + out.string() + " --resolution 24");
   INFO(r.err);
   CHECK(r.status == 0);
   CHECK(fs::exists(out));

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "mesh_checks.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -46,9 +47,8 @@ xsr::Sections<2> disc_sections(int k) {
 }
 
 std::string scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("xsr_api_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return (d / name).string();
+  static const xsr::test::ScratchDir dir("xsr_api");
+  return (dir.path() / name).string();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include "fuzz_common.h"
@@ -17,6 +18,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const char* const extensions[] = {"off", "obj", "ply", "stl"};
   const std::string path = "/tmp/xsr_fuzz_mesh_" + std::to_string(getpid()) + "." + extensions[data[0] % 4];
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data + 1), std::streamsize(size - 1));
+  struct Removed {   // the input file goes with the input, whatever path the run takes out
+    const std::string& path;
+    ~Removed() { std::remove(path.c_str()); }
+  } removed{path};
   xsr::TriangleMesh m;
   try {
     m = xsr::read_mesh(path);

@@ -25,6 +25,7 @@
 #include "dcmtk/oflog/oflog.h"
 
 #include "mesh_checks.h"
+#include "scratch_dir.h"
 #include "sections_checks.h"
 #include "test_meshes.h"
 #include "xsr/core/error.h"
@@ -84,12 +85,8 @@ RtContour closed(const Points<3>& P, int digits = 0) {
 }
 
 fs::path scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("xsr_tests_rtstruct_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const test::ScratchDir dir("xsr_tests_rtstruct");
+  return dir.path();
 }
 
 void put(DcmItem* item, const DcmTagKey& tag, const std::string& value) {
