@@ -59,6 +59,22 @@ std::string read_text(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
+// The JSON that `xsr eval REFERENCE RECONSTRUCTION --sections SECTIONS` prints (it must exit 0).
+std::string eval_json(const std::string& reference, const std::string& reconstruction, const std::string& sections) {
+  const std::string file = (scratch() / "eval.out").string();
+  const std::string cmd = std::string(XSR_BINARY) + " eval " + reference + " " + reconstruction + " --sections " +
+                          sections + " > " + file + " 2> /dev/null";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return read_text(file);
+}
+
+// The section_error in eval's JSON.
+double section_error_in(const std::string& json) {
+  const std::size_t at = json.find("\"section_error\": ");
+  REQUIRE(at != std::string::npos);
+  return std::stod(json.substr(at + 17));
+}
+
 // env: variable assignments put before the command ("XSR_BACKEND=opencl").
 Run run_cli(const std::string& args, const std::string& env = "") {
   const std::string err = (scratch() / "stderr.txt").string();
@@ -111,12 +127,7 @@ TEST_CASE("2D: valid input reconstructs; beside a line that misses the shape, th
   CHECK(run_cli("reconstruct " + miss + " -o " + out + " --resolution 32 --quiet").status == 0);
   REQUIRE(fs::exists(out));
   // section_error: every line's intervals are the curve's (none on the empty line).
-  const std::string metrics = (scratch() / "miss2_eval.txt").string();
-  REQUIRE(std::system((std::string(XSR_BINARY) + " eval " + out + " " + out + " --sections " + miss + " > " + metrics).c_str()) == 0);
-  const std::string e = read_text(metrics);
-  const std::size_t at = e.find("\"section_error\": ");
-  REQUIRE(at != std::string::npos);
-  CHECK(std::stod(e.substr(at + 17)) < 1e-9);
+  CHECK(section_error_in(eval_json(out, out, miss)) < 1e-9);
 }
 
 TEST_CASE("eval --sections reports the section error and the components no line cuts") {
@@ -124,43 +135,26 @@ TEST_CASE("eval --sections reports the section error and the components no line 
   const std::string out = (scratch() / "eval2.wkt").string();
   REQUIRE(run_cli("reconstruct " + in + " -o " + out + " --resolution 32 --quiet").status == 0);
   const std::string ref = write("diamond.wkt", "POLYGON((1 0, 0 1, -1 0, 0 -1, 1 0))");
-  auto eval = [&](const std::string& reconstruction) {
-    const std::string json = (scratch() / "eval2.out").string();
-    const std::string cmd = std::string(XSR_BINARY) + " eval " + ref + " " + reconstruction + " --sections " + in +
-                            " > " + json + " 2> /dev/null";
-    REQUIRE(std::system(cmd.c_str()) == 0);
-    return read_text(json);
-  };
-  const std::string alone = eval(out);
+  const std::string alone = eval_json(ref, out, in);
   CHECK(alone.find("\"section_error\": ") != std::string::npos);
   CHECK(alone.find("\"unsupported_components\": 0") != std::string::npos);
   // a shape with a square beside it that neither line cuts
   const std::string two = write("two.wkt", "MULTIPOLYGON(((3 3, 4 3, 4 4, 3 4, 3 3)),((1 0, 0 1, -1 0, 0 -1, 1 0)))");
-  CHECK(eval(two).find("\"unsupported_components\": 1") != std::string::npos);
+  CHECK(eval_json(ref, two, in).find("\"unsupported_components\": 1") != std::string::npos);
 }
 
 TEST_CASE("eval --sections: a 3D reconstruction holds its contours (section error at rounding)") {
   const std::string sphere = std::string(XSR_DATA_DIR) + "/meshes/sphere.off";
   const std::string in = (scratch() / "sphere4.json").string(), out = (scratch() / "sphere4.off").string();
   REQUIRE(run_cli("slice " + sphere + " --random 4 --seed 3 -o " + in).status == 0);
-  // The section error and the unsupported count of `out`, from eval's JSON.
-  auto eval = [&](std::string& json) {
-    const std::string file = (scratch() / "eval3.out").string();
-    const std::string cmd = std::string(XSR_BINARY) + " eval " + sphere + " " + out + " --sections " + in + " > " + file + " 2> /dev/null";
-    REQUIRE(std::system(cmd.c_str()) == 0);
-    json = read_text(file);
-    const std::size_t at = json.find("\"section_error\": ");
-    REQUIRE(at != std::string::npos);
-    return std::stod(json.substr(at + 17));
-  };
-  std::string json;
   REQUIRE(run_cli("reconstruct " + in + " -o " + out + " --resolution 10 --quiet").status == 0);
-  const double conforming = eval(json);
+  const std::string json = eval_json(sphere, out, in);
+  const double conforming = section_error_in(json);
   CHECK(conforming >= 0.0);
   CHECK(conforming < 1e-12);
   CHECK(json.find("\"unsupported_components\": 0") != std::string::npos);
   REQUIRE(run_cli("reconstruct " + in + " -o " + out + " --resolution 10 --quiet --extraction grid").status == 0);
-  CHECK(eval(json) > 1e-3);
+  CHECK(section_error_in(eval_json(sphere, out, in)) > 1e-3);
 }
 
 TEST_CASE("slice --parallel --normals: sections with the mesh's normals, which --gradient surface takes") {

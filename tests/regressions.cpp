@@ -100,11 +100,8 @@ TEST_CASE("fuzz reconstruct: a contour with a repeated consecutive point reconst
   std::vector<std::string> warnings;
   validate_sections(a.s3, "repeat.json", {}, [&](const std::string& m) { warnings.push_back(m); });
   CHECK(warnings.size() == 1);   // accepted, with a warning
-  Options o;
-  o.resolution = 10;
-  o.threads = 1;
   Result<3> res;
-  const std::string r = outcome([&] { res = reconstruct<3>(a.s3, o); });
+  const std::string r = reconstruct_3(text, "repeat.json", &res);
   check_reconstructed(r, res);   // accepted input must reconstruct
 }
 
@@ -148,14 +145,8 @@ TEST_CASE("fuzz reconstruct: contours along the domain's boundary reconstruct") 
  {"origin": [2, 2, 0], "normal": [0, 1, 0], "contours": [[[0, 2, -1], [4, 2, -1], [4, 2, 1], [0, 2, 1]]]},
  {"origin": [2, 2, 0.5], "normal": [1, 1, 0.3], "contours": []}],
  "domain": {"min": [-0, -1, -2], "max": [5, 5, 2]}})";
-  AnySections a = parse_sections_json(text, "side.json");
-  REQUIRE(a.dimension == 3);
-  validate_sections(a.s3, "side.json", {}, [](const std::string&) {});
-  Options o;
-  o.resolution = 12;
-  o.threads = 1;
   Result<3> res;
-  const std::string r = outcome([&] { res = reconstruct<3>(a.s3, o); });
+  const std::string r = reconstruct_3(text, "side.json", &res, 12);
   check_reconstructed(r, res);
 }
 

@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -144,6 +145,20 @@ int reconstruct_command(const ReconstructArgs& a, Options o) {
   return s.dimension == 2 ? run_reconstruct<2>(s.s2, a, o) : run_reconstruct<3>(s.s3, a, o);
 }
 
+// The most planes slice makes or reads, far more than a reconstruction can use.
+constexpr int max_slice_planes = 10000;
+const std::string too_many_planes =
+    "at most " + std::to_string(max_slice_planes) + " planes (far more than a reconstruction can use)";
+
+// The planes of a planes file, at most max_slice_planes of them.
+template <int D>
+std::vector<Section<D>> planes_file(const std::string& path) {
+  std::vector<Section<D>> planes = read_planes<D>(path);
+  if (planes.size() > std::size_t(max_slice_planes))
+    throw InputError(path, "", std::to_string(planes.size()) + " planes: " + too_many_planes);
+  return planes;
+}
+
 struct SliceArgs {
   std::string shape, output, planes;
   int random = 0, spread = 0, parallel = 0;
@@ -154,14 +169,8 @@ struct SliceArgs {
 int slice_command(const SliceArgs& a) {
   if (int(!a.planes.empty()) + int(a.random > 0) + int(a.spread > 0) + int(a.parallel > 0) != 1)
     throw InputError("", "slice", "give one of --random K, --spread K, --parallel K (K >= 1) or --planes PLANES.json");
-  const char* too_many = "at most 10000 planes (far more than a reconstruction can use)";
-  if (a.random > 10000 || a.spread > 10000 || a.parallel > 10000)
-    throw InputError("", a.random ? "--random" : a.spread ? "--spread" : "--parallel", too_many);
-  const auto planes_from_file = [&a, too_many](auto dimension) {
-    auto planes = read_planes<decltype(dimension)::value>(a.planes);
-    if (planes.size() > 10000) throw InputError(a.planes, "", std::to_string(planes.size()) + " planes: " + too_many);
-    return planes;
-  };
+  if (std::max({a.random, a.spread, a.parallel}) > max_slice_planes)
+    throw InputError("", a.random ? "--random" : a.spread ? "--spread" : "--parallel", too_many_planes);
   // The planes through the shape's box, as the flag says.
   const auto planes_in = [&a](const auto& box) {
     constexpr int D = std::decay_t<decltype(box)>::AmbientDimAtCompileTime;
@@ -172,7 +181,7 @@ int slice_command(const SliceArgs& a) {
     const MultiPolygon2 shape = read_wkt(a.shape);
     std::vector<Section<2>> lines;
     if (!a.planes.empty()) {
-      lines = planes_from_file(std::integral_constant<int, 2>());
+      lines = planes_file<2>(a.planes);
     } else {
       bg::model::box<Point2> b;
       bg::envelope(shape, b);
@@ -185,7 +194,7 @@ int slice_command(const SliceArgs& a) {
   const TriangleMesh mesh = read_mesh(a.shape);
   std::vector<Section<3>> planes;
   if (!a.planes.empty()) {
-    planes = planes_from_file(std::integral_constant<int, 3>());
+    planes = planes_file<3>(a.planes);
   } else {
     Box<3> b;
     for (int i = 0; i < mesh.V.rows(); ++i) b.extend(mesh.V.row(i).transpose());
