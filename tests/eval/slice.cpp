@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "mesh_checks.h"
+#include "scratch_dir.h"
 #include "test_meshes.h"
 
 #include <algorithm>
@@ -49,7 +50,8 @@ xsr::MultiPolygon2 square_with_hole() {
 }
 
 std::string temp_file(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("xsr_test_slice_" + name);
+  static const xsr::test::ScratchDir dir("xsr_test_slice");
+  const auto p = dir.path() / name;
   std::ofstream(p) << text;
   return p.string();
 }

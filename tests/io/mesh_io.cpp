@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include "scratch_dir.h"
 #include "test_meshes.h"
 
 #include <array>
@@ -19,9 +20,8 @@ namespace {
 using xsr::test::icosphere;
 
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "xsr_test_mesh_io";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  static const xsr::test::ScratchDir dir("xsr_test_mesh_io");
+  return (dir.path() / name).string();
 }
 
 std::string write_text(const std::string& name, const std::string& text) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 #include <vector>
+#include "scratch_dir.h"
 #include "sections_checks.h"
 #include "xsr/core/error.h"
 #include "xsr/io/sections_io.h"
@@ -45,9 +46,8 @@ bool same_ring(const Points<3>& A, const Points<3>& B, double tol) {
 }
 
 std::string temp_path(const std::string& file) {
-  const auto dir = std::filesystem::temp_directory_path() / "xsr_tests_sections_io";
-  std::filesystem::create_directories(dir);
-  return (dir / file).string();
+  static const test::ScratchDir dir("xsr_tests_sections_io");
+  return (dir.path() / file).string();
 }
 
 Sections<3> sample_3d() {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include "scratch_dir.h"
 #include "xsr/core/error.h"
 #include "xsr/io/shape_wkt.h"
 
@@ -40,7 +41,8 @@ TEST_CASE("shape_wkt: orientation and closure are corrected before validation") 
 
 TEST_CASE("shape_wkt: write then read gives the same coordinates") {
   MultiPolygon2 m = parse_wkt("POLYGON((0.1 0.2,4.000000000000001 0,3.3333333333333335 4,0 4.7,0.1 0.2))", "q.wkt");
-  const auto path = (std::filesystem::temp_directory_path() / "xsr_tests_shape_wkt.wkt").string();
+  const xsr::test::ScratchDir dir("xsr_tests_shape_wkt");
+  const auto path = (dir.path() / "q.wkt").string();
   write_wkt(path, m);
   const MultiPolygon2 r = read_wkt(path);
   REQUIRE(r.size() == 1);

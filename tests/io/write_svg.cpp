@@ -5,6 +5,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include "scratch_dir.h"
 #include "xsr/io/shape_wkt.h"
 #include "xsr/io/write_svg.h"
 
@@ -76,7 +77,8 @@ TEST_CASE("write_svg: y points up and lines are clipped to the domain") {
 
 TEST_CASE("write_svg: writes the same document to a file") {
   const Box<2> dom(Vec<2>(0, 0), Vec<2>(1, 1));
-  const auto path = (std::filesystem::temp_directory_path() / "xsr_tests_write_svg.svg").string();
+  const xsr::test::ScratchDir dir("xsr_tests_write_svg");
+  const auto path = (dir.path() / "figure.svg").string();
   write_svg(path, MultiPolygon2(), two_lines(), dom);
   std::ifstream in(path);
   std::stringstream ss;
