@@ -1,6 +1,6 @@
-// A folder of the test process's own in the temporary directory (<prefix>_<pid>), made on first
-// use and removed with everything in it when the process exits, so that test runs leave nothing
-// behind.
+// A folder of the test process's own in the temporary directory (<prefix>_<pid>), made when the
+// ScratchDir is and removed with everything in it when it goes (a function-local static one: when
+// the process exits), so that test runs neither share files nor leave any behind.
 #pragma once
 #include <unistd.h>
 
