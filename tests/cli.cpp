@@ -5,7 +5,6 @@
 
 #include <sys/wait.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include <utility>
 
 #include "scratch_dir.h"
+#include "xsr/io/mesh_io.h"
 
 namespace fs = std::filesystem;
 
@@ -35,23 +35,11 @@ std::string write(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-// The smallest and largest x of an OFF file's vertices (as xsr writes it: OFF or NOFF, the
-// counts, then one vertex per line).
+// The smallest and largest x of a mesh file's vertices.
 std::pair<double, double> x_range(const std::string& path) {
-  std::ifstream in(path);
-  std::string head;
-  std::size_t vertices = 0, faces = 0, edges = 0;
-  in >> head >> vertices >> faces >> edges;
-  REQUIRE(head.find("OFF") != std::string::npos);
-  REQUIRE(vertices > 0);
-  double lo = 1e300, hi = -1e300, x = 0;
-  std::string rest;
-  for (std::size_t i = 0; i < vertices && in >> x && std::getline(in, rest); ++i) {
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
-  }
-  REQUIRE(in.good());
-  return {lo, hi};
+  const xsr::TriangleMesh m = xsr::read_mesh(path);
+  REQUIRE(m.V.rows() > 0);
+  return {m.V.col(0).minCoeff(), m.V.col(0).maxCoeff()};
 }
 
 std::string read_text(const std::string& path) {

@@ -194,7 +194,7 @@ TEST_CASE("conforming_extraction_3: the surface does not depend on the thread co
   for (const auto& h : test::random_hyperplanes<3>(5, 3, 0.4)) planes.push_back(test::plane_through(-h.offset() * h.normal(), h.normal()));
   const Sections<3> S = sphere_slices(planes);
   ConformingStats stats;
-  Result<3> one;
+  TriangleMesh one;
   for (int threads : {1, 3}) {
     CAPTURE(threads);
     Options o;
@@ -204,8 +204,7 @@ TEST_CASE("conforming_extraction_3: the surface does not depend on the thread co
     Result<3> r = sample_field<3>(S, o);
     const TriangleMesh m = conforming_extraction_3(S, r.grid, false, o.warning, &stats, threads);
     if (threads == 1) {
-      one.V = m.V;
-      one.F = m.F;
+      one = m;
       continue;
     }
     REQUIRE(stats.cut_cubes >= 4096);   // so that 3 threads make 3 parts
