@@ -93,11 +93,22 @@ Sections<2> good_2d() {
 }  // namespace
 
 TEST_CASE("validate_sections: valid inputs pass, including sections with no contours") {
-  CHECK(problem(good_3d()) == "");
-  CHECK(problem(good_2d()) == "");
+  std::vector<std::string> warnings;
+  const auto keep = [&](const std::string& w) { warnings.push_back(w); };
+  CHECK(problem(good_3d(), {}, keep) == "");
+  CHECK(problem(good_2d(), {}, keep) == "");
+  CHECK(warnings.empty());   // an empty section beside others is ordinary input
+  // Every hyperplane missing the shape is valid too, but the result can only be empty: warned.
   Sections<3> only_empty;
   only_empty.sections.push_back(plane_z(1));
-  CHECK(problem(only_empty) == "");
+  only_empty.sections.push_back(plane_z(2));
+  CHECK(problem(only_empty, {}, keep) == "");
+  Sections<2> only_empty_2;
+  only_empty_2.sections.push_back(line_y(3));
+  CHECK(problem(only_empty_2, {}, keep) == "");
+  REQUIRE(warnings.size() == 2);
+  CHECK(has(warnings[0], "input.json: no section has a contour: the shape misses every plane"));
+  CHECK(has(warnings[1], "misses every line, so the reconstruction is empty"));
   // Near-parallel distinct planes and a point off its plane well inside the tolerance.
   Sections<3> s = good_3d();
   s.sections.push_back(plane_z(0.01));

@@ -406,6 +406,10 @@ void validate_sections(Sections<D>& s, const std::string& file, const Options& o
                          "both lie on the same " + std::string(D == 2 ? "line" : "plane") +
                              "; duplicate sections are not supported (merge them or remove one)");
   check_surface_normals(s, file, tol, warn);
+  // Valid (every hyperplane misses the shape), but almost always a wrong file or filter.
+  if (std::all_of(s.sections.begin(), s.sections.end(), [](const Section<D>& sec) { return sec.contours.empty(); }))
+    warn((file.empty() ? std::string() : file + ": ") + "no section has a contour: the shape misses every " +
+         (D == 2 ? "line" : "plane") + ", so the reconstruction is empty");
 }
 
 template <int D>
