@@ -228,3 +228,49 @@ TEST_CASE("a stack closes about halfway between its outermost plane and the doma
       }
   }
 }
+
+// One section alone says nothing of the shape's thickness across it, and its contours' box is
+// flat when the section lies along an axis. The domain keeps a tenth of the contours' longest
+// side across it (docs/options.md, domain_scale), so the grid has layers on both sides and the
+// output closes around the contour, about halfway to the domain's sides, with a warning that the
+// domain decided it and no other. The same for a section tilted by 1e-3 rad, whose box is nearly
+// as flat.
+TEST_CASE("a single section gives a closed thin shape around its contour") {
+  Options o;
+  o.resolution = 48;
+  for (double tilt : {0.0, 1e-3}) {
+    CAPTURE(tilt);
+    const Vec<3> n3(0, std::sin(tilt), std::cos(tilt));
+    Sections<3> S3;
+    S3.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>::Zero(), n3));
+    const Result<3> R3 = reconstruct<3>(S3, o);
+    REQUIRE(R3.warnings.size() == 1);   // that the domain decides the thickness
+    CHECK(R3.warnings[0].find("one section alone") != std::string::npos);
+    CHECK(R3.domain.sizes()[2] >= 0.1 * 2.0 - 1e-12);   // the contour spans 2 across x and y
+    const TriangleMesh m = test::mesh_of(R3);
+    CHECK(test::closed_oriented_manifold(m));
+    CHECK(test::euler_characteristic(m) == 2);
+    CHECK(section_error_3(m, S3) <= R3.grid.spacing);
+    const double below = -m.V.col(2).minCoeff(), above = m.V.col(2).maxCoeff();
+    CHECK(below > 0.02);   // the domain reaches 0.1 beyond the plane on each side
+    CHECK(above > 0.02);
+    CHECK(below < 0.1);
+    CHECK(above < 0.1);
+
+    const Vec<2> n2(std::sin(tilt), std::cos(tilt));
+    Sections<2> S2;
+    S2.sections.push_back(test::disc_section(Vec<2>::Zero(), 1.0, Vec<2>::Zero(), n2));
+    const Result<2> R2 = reconstruct<2>(S2, o);
+    REQUIRE(R2.warnings.size() == 1);
+    CHECK(R2.warnings[0].find("one section alone") != std::string::npos);
+    REQUIRE(R2.polygons.size() == 1);
+    CHECK(bg::is_valid(R2.polygons));
+    CHECK(section_error_2(R2.polygons, S2) <= R2.grid.spacing);
+    Box<2> b;
+    for (const auto& p : R2.polygons[0].outer()) b.extend(Vec<2>(p.x(), p.y()));
+    CHECK(-b.min()[1] > 0.02);
+    CHECK(b.max()[1] > 0.02);
+    CHECK(-b.min()[1] < 0.1);
+    CHECK(b.max()[1] < 0.1);
+  }
+}

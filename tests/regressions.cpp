@@ -99,7 +99,8 @@ TEST_CASE("fuzz reconstruct: a contour with a repeated consecutive point reconst
   REQUIRE(a.dimension == 3);
   std::vector<std::string> warnings;
   validate_sections(a.s3, "repeat.json", {}, [&](const std::string& m) { warnings.push_back(m); });
-  CHECK(warnings.size() == 1);   // accepted, with a warning
+  REQUIRE(warnings.size() == 2);   // accepted, with a warning (and that one section alone has contours)
+  CHECK(has(warnings[0], "repeat consecutive points"));
   Result<3> res;
   const std::string r = reconstruct_3(text, "repeat.json", &res);
   check_reconstructed(r, res);   // accepted input must reconstruct

@@ -252,6 +252,39 @@ TEST_CASE("sparse sampling in 2D: discs cut by lines") {
   CHECK(sparse.E == dense.E);
 }
 
+// A lone section in a domain a tenth as thick as it is wide: inside the contour the field falls
+// from the plane's in-plane distance (up to 1) to minus the distance on the domain's sides, 0.1
+// away, twenty times faster than the data's slope, so the slope bound settles blocks on the wrong
+// side. The check beside the settled samples finds them from the contour's band and floods through.
+// At resolution 64 two settled blocks of either side meet where the surface passes between them.
+TEST_CASE("sparse sampling: a lone section in a thin domain, where the field outruns the slope bound") {
+  Sections<3> S3;
+  S3.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>::Zero(), Vec<3>(0, 0, 1)));
+  S3.domain = Box<3>(Vec<3>(-1.1, -1.1, -0.1), Vec<3>(1.1, 1.1, 0.1));
+  for (int resolution : {48, 64}) {
+    CAPTURE(resolution);
+    check_sparse_3(S3, resolution);
+  }
+
+  Sections<2> S2;
+  S2.sections.push_back(test::disc_section(Vec<2>::Zero(), 1.0, Vec<2>::Zero(), Vec<2>(0, 1)));
+  S2.domain = Box<2>(Vec<2>(-1.1, -0.05), Vec<2>(1.1, 0.05));
+  Options o;
+  o.resolution = 200;
+  o.extraction = Extraction::grid;   // the curves from the samples alone
+  o.sampling = Sampling::dense;
+  const Result<2> dense = reconstruct<2>(S2, o);
+  o.sampling = Sampling::sparse;
+  const Result<2> sparse = reconstruct<2>(S2, o);
+  const Comparison c = compare_fields<2>(dense.grid, sparse.grid);
+  CHECK(c.different == 0);
+  CHECK(c.wrong_side == 0);
+  CHECK(c.unvalued_crossings == 0);
+  REQUIRE(dense.V.rows() > 0);
+  REQUIRE(sparse.V.rows() == dense.V.rows());
+  CHECK((sparse.V - dense.V).cwiseAbs().maxCoeff() == 0.0);
+}
+
 TEST_CASE("sparse sampling: the memory limit is enforced") {
   Sections<3> S;
   for (const auto& h : test::random_hyperplanes<3>(3, 2))

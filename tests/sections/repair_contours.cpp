@@ -155,7 +155,8 @@ TEST_CASE("repair_contours: a bow tie becomes two triangles, each of area 1") {
   S.sections = {P.section({P.lift({{0, 0}, {2, 2}, {2, 0}, {0, 2}})})};
   std::vector<std::string> w;
   validate_sections(S, "bowtie.json", {}, [&](const std::string& m) { w.push_back(m); });
-  REQUIRE(w.size() == 1);
+  REQUIRE(w.size() == 2);   // and that one section alone has contours
+  CHECK(has(w[1], "one section alone"));
   CHECK(has(w[0], "bowtie.json: section 0, contour 0 crosses or touches itself (edges from points 0 and 2)"));
   CHECK(has(w[0], "2 simple contour(s) (now contours 0 to 1); area 2, the area changed by "));
   const std::regex frac("a fraction ([0-9.eE+-]+)\\)");

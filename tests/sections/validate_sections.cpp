@@ -109,6 +109,18 @@ TEST_CASE("validate_sections: valid inputs pass, including sections with no cont
   REQUIRE(warnings.size() == 2);
   CHECK(has(warnings[0], "input.json: no section has a contour: the shape misses every plane"));
   CHECK(has(warnings[1], "misses every line, so the reconstruction is empty"));
+  // One section alone with contours: how thick the shape is comes from the domain (warned),
+  // unless the sections give one.
+  warnings.clear();
+  Sections<3> lone;
+  lone.sections.push_back(plane_z(0, {square(0, 0, 1, 0)}));
+  lone.sections.push_back(plane_z(5));
+  CHECK(problem(lone, {}, keep) == "");
+  REQUIRE(warnings.size() == 1);
+  CHECK(has(warnings[0], "input.json: one section alone has contours: nothing says how far the shape reaches across its plane"));
+  lone.domain = Box<3>(Vec<3>(-2, -2, -1), Vec<3>(2, 2, 6));
+  CHECK(problem(lone, {}, keep) == "");
+  CHECK(warnings.size() == 1);
   // Near-parallel distinct planes and a point off its plane well inside the tolerance.
   Sections<3> s = good_3d();
   s.sections.push_back(plane_z(0.01));

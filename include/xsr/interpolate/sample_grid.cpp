@@ -200,6 +200,20 @@ struct Sampler {
       throw InputError("", "resolution", m.str());
     }
     g.store(b);
+    // The blocks' corners in it (its first sample, and the last of an axis that ends in it) were
+    // evaluated first, into `coarse`: they go in with it, however late it is stored.
+    const Index<D> lo = block_first(b);
+    for (int c = 0; c < (1 << D); ++c) {
+      Index<D> q = lo;
+      bool in_block = true;
+      for (int a = 0; a < D && in_block; ++a)
+        if ((c >> a) & 1) {
+          q[a] = g.size[a] - 1;
+          in_block = q[a] > lo[a] && q[a] < lo[a] + 8;
+        }
+      const std::int64_t k = in_block ? coarse_index(q) : -1;
+      if (k >= 0) g.set(q, coarse[std::size_t(k)]);
+    }
   }
   // The unit cube at lo, refined: each corner whose side a corner q of the cube's parent (side
   // 2, all of whose corners agree in sign) implies -- |F(q)| > L |p - q|, the bound that settles
@@ -389,12 +403,7 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
     cubes.swap(next);
   }
 
-  // The blocks' corners that lie in stored blocks go there; samples of stored blocks that no
-  // cube evaluated take the sign of the settled cube they lie in.
-  for (std::size_t k = 0; k < run.coarse.size(); ++k) {
-    Index<D> p;
-    if (run.coarse_point(std::int64_t(k), p) && g.slot[std::size_t(g.block_of(p))] >= 0) g.set(p, run.coarse[k]);
-  }
+  // Samples of stored blocks that no cube evaluated take the sign of the settled cube they lie in.
   for (const Settled& s : settled) {
     Index<D> lo = s.lo, hi;
     for (int a = 0; a < D; ++a) hi[a] = std::min(lo[a] + s.side, g.size[a] - 1);
@@ -418,6 +427,51 @@ void sample_grid(const Partition<D>& P, const std::vector<CellBoundary<D>>& cell
     return other;
   };
   std::vector<std::int64_t> check = std::move(implied);
+  // A settled cube's side rests on the slope bound L, which the field can exceed where a thin
+  // cell's faces carry values far apart (a lone section's plane, inside its contour, a tenth of
+  // the contours' size from the domain's side). Settled on the wrong side, such a cube borders
+  // samples of the other side where the surface leaves it, evaluated or settled themselves: the
+  // settled samples of every grid edge whose ends differ in side are checked as well, and the
+  // check floods through a cube as far as its side turns out wrong. settled_ends(b, f) calls f(q)
+  // for the settled end q of each such edge that starts at a sample of block b (an unstored block
+  // holds one side: only its edges out of its upper faces can change it).
+  auto settled_ends = [&](std::int64_t b, auto f) {
+    auto edge = [&](const Index<D>& p, const Index<D>& r) {
+      const double v = g.value(p), w = g.value(r);
+      if (std::isnan(v) || std::isnan(w) || (v >= 0.0) == (w >= 0.0)) return;
+      if (std::isinf(v)) f(p);
+      if (std::isinf(w)) f(r);
+    };
+    const Index<D> lo = run.block_first(b);
+    Index<D> hi;
+    for (int a = 0; a < D; ++a) hi[a] = std::min(lo[a] + 7, g.size[a] - 1);
+    const bool stored = g.slot[std::size_t(b)] >= 0;
+    for (int a = 0; a < D; ++a) {
+      if (!stored) {
+        if (hi[a] + 1 >= g.size[a]) continue;
+        Index<D> next = lo;
+        next[a] = hi[a] + 1;
+        const std::int64_t nbr = g.block_of(next);
+        if (g.slot[std::size_t(nbr)] < 0 && g.sign[std::size_t(nbr)] == g.sign[std::size_t(b)]) continue;
+      }
+      Index<D> from = lo;
+      if (!stored) from[a] = hi[a];
+      for_each_in_box<D>(from, hi, [&](const Index<D>& p) {
+        if (p[a] + 1 >= g.size[a]) return;
+        Index<D> r = p;
+        ++r[a];
+        edge(p, r);
+      });
+    }
+  };
+  {
+    std::vector<char> found(std::size_t(g.block_count()), 0);   // almost always none: scan in parallel first
+    parallel_for(g.block_count(), thread_count(o.threads), [&](std::int64_t b) {
+      settled_ends(b, [&](const Index<D>&) { found[std::size_t(b)] = 1; });
+    });
+    for (std::int64_t b = 0; b < g.block_count(); ++b)
+      if (found[std::size_t(b)]) settled_ends(b, [&](const Index<D>& q) { check.push_back(g.index(q)); });
+  }
   while (!check.empty()) {
     std::vector<std::int64_t> need;
     std::vector<std::int8_t> was;

@@ -31,6 +31,9 @@
 // the sign changes has values at both ends, so marching squares/cubes sees every crossing that
 // dense sampling gives. Beside a sign change (a parent whose corners disagree) nothing is
 // implied: tried there, the bound was wrong for about 3 % of the samples (docs/performance.md).
+// The bound can fail in a thin cell whose faces carry values far apart (a lone section in a thin
+// domain), settling a cube on the wrong side: so the same check also starts from the settled end
+// of every grid edge whose ends differ in side, and floods through such a cube from the surface.
 #pragma once
 #include <vector>
 #include "xsr/core/grid.h"

@@ -406,10 +406,16 @@ void validate_sections(Sections<D>& s, const std::string& file, const Options& o
                          "both lie on the same " + std::string(D == 2 ? "line" : "plane") +
                              "; duplicate sections are not supported (merge them or remove one)");
   check_surface_normals(s, file, tol, warn);
-  // Valid (every hyperplane misses the shape), but almost always a wrong file or filter.
-  if (std::all_of(s.sections.begin(), s.sections.end(), [](const Section<D>& sec) { return sec.contours.empty(); }))
-    warn((file.empty() ? std::string() : file + ": ") + "no section has a contour: the shape misses every " +
-         (D == 2 ? "line" : "plane") + ", so the reconstruction is empty");
+  // Valid, but almost always a wrong file or filter: every hyperplane misses the shape, or one
+  // alone meets it and nothing but the domain says how far the shape reaches across it.
+  const std::string where = file.empty() ? std::string() : file + ": ";
+  const char* hyperplane = D == 2 ? "line" : "plane";
+  const auto holding = std::count_if(s.sections.begin(), s.sections.end(), [](const Section<D>& sec) { return !sec.contours.empty(); });
+  if (holding == 0)
+    warn(where + "no section has a contour: the shape misses every " + hyperplane + ", so the reconstruction is empty");
+  else if (holding == 1 && !s.domain)
+    warn(where + "one section alone has contours: nothing says how far the shape reaches across its " + hyperplane +
+         " but the default domain (give the sections a domain to set it)");
 }
 
 template <int D>
