@@ -13,10 +13,13 @@
 namespace {
 
 // What a file read back from to_json must hold: the same points bit for bit (the writer
-// promises that), the same normals up to renormalisation.
+// promises that), the same normals up to renormalisation, and no key the reader does not know.
 template <int D>
 void check_round_trip(const xsr::Sections<D>& s) {
-  const xsr::AnySections back = xsr::parse_sections_json(xsr::to_json(s), "round trip");
+  int warnings = 0;
+  const xsr::AnySections back =
+      xsr::parse_sections_json(xsr::to_json(s), "round trip", [&](const std::string&) { ++warnings; });
+  XSR_FUZZ_CHECK(warnings == 0);
   XSR_FUZZ_CHECK(back.dimension == D);
   const xsr::Sections<D>& r = [&]() -> const xsr::Sections<D>& {
     if constexpr (D == 2) return back.s2; else return back.s3;
@@ -89,11 +92,13 @@ void check(xsr::Sections<D>& s) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   xsr::AnySections a;
+  int warnings = 0;
   try {
-    a = xsr::parse_sections_json(text, "fuzz.json");
+    a = xsr::parse_sections_json(text, "fuzz.json", [&](const std::string&) { ++warnings; });
   } catch (const xsr::InputError&) {
     return 0;
   }
+  XSR_FUZZ_CHECK(warnings <= 1);   // the keys the format does not know, all in one
   XSR_FUZZ_CHECK(a.dimension == 2 || a.dimension == 3);
   if (a.dimension == 2) check(a.s2);
   else check(a.s3);

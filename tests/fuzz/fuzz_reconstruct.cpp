@@ -66,7 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   xsr::AnySections a;
   try {
-    a = xsr::parse_sections_json(text, "fuzz.json");
+    a = xsr::parse_sections_json(text, "fuzz.json", xsr_fuzz::quiet);
   } catch (const xsr::InputError&) {
     return 0;
   }

@@ -73,7 +73,9 @@ const std::string kGood3 = "{\"origin\": [0, 0, 0], \"normal\": [0, 0, 1], \"con
 
 TEST_CASE("sections_io: a 3D JSON round trip gives bit-identical sections") {
   const Sections<3> s = sample_3d();
-  const AnySections r = parse_sections_json(to_json(s), "mem.json");
+  std::vector<std::string> warnings;
+  const AnySections r = parse_sections_json(to_json(s), "mem.json", [&](const std::string& w) { warnings.push_back(w); });
+  CHECK(warnings.empty());   // the writer uses the format's keys only
   REQUIRE(r.dimension == 3);
   REQUIRE(r.s3.sections.size() == s.sections.size());
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
@@ -86,6 +88,35 @@ TEST_CASE("sections_io: a 3D JSON round trip gives bit-identical sections") {
   REQUIRE(r.s3.domain.has_value());
   CHECK(r.s3.domain->min() == s.domain->min());
   CHECK(r.s3.domain->max() == s.domain->max());
+}
+
+// A misspelt optional key would be lost without a word: keys the format does not know, at every
+// level, are counted in one warning that names the first three and where they are; the file
+// still reads, without them.
+TEST_CASE("sections_io: JSON keys the format does not know are ignored with one warning") {
+  const std::string text =
+      R"({"dimension": 3, "domian": {"min": [0, 0, 0], "max": [1, 1, 1]}, "sections": [)"
+      R"({"origin": [0, 0, 0], "normal": [0, 0, 1], "note": "axial",)"
+      R"( "contours": [{"points": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "lable": 2}]}],)"
+      R"( "domain": {"min": [-1, -1, -1], "max": [2, 2, 2], "margin": 1}, "units": "mm"})";
+  std::vector<std::string> warnings;
+  const AnySections r = parse_sections_json(text, "typo.json", [&](const std::string& w) { warnings.push_back(w); });
+  REQUIRE(warnings.size() == 1);
+  CHECK(warnings[0].find("typo.json: 5 keys that the format does not know, ignored: ") == 0);
+  // nlohmann keeps an object's keys sorted: "domian" and "units" at the top level come first
+  CHECK(warnings[0].find("\"domian\" (top level), \"units\" (top level), \"note\" (section 0) and 2 more") !=
+        std::string::npos);
+  REQUIRE(r.dimension == 3);
+  CHECK(r.s3.sections[0].labels.empty());   // "lable" is no label: label 1
+  REQUIRE(r.s3.domain.has_value());
+  CHECK(r.s3.domain->min() == Vec<3>(-1, -1, -1));
+  // One unknown key, inside a contour object: named with its contour.
+  warnings.clear();
+  parse_sections_json(R"({"dimension": 2, "sections": [{"origin": [0, 0], "normal": [0, 1],)"
+                      R"( "contours": [{"points": [[0, 0], [1, 0]], "labels": 2}]}]})",
+                      "one.json", [&](const std::string& w) { warnings.push_back(w); });
+  REQUIRE(warnings.size() == 1);
+  CHECK(warnings[0] == "one.json: 1 key that the format does not know, ignored: \"labels\" (section 0, contour 0)");
 }
 
 TEST_CASE("sections_io: a 2D JSON file round trips through the file system") {

@@ -79,7 +79,7 @@ AnySections read_any_sections(const std::string& path, const WarningCallback& wa
   const std::string text = read_text(path);
   AnySections out;
   if (ext == ".json") {
-    out = parse_sections_json(text, path);
+    out = parse_sections_json(text, path, warn);
   } else if (dicom) {
     out.dimension = 3;
     out.s3 = parse_rtstruct(text, path, roi, warn);

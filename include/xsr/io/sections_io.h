@@ -95,11 +95,13 @@ template <int D>
 void write_sections(const std::string& path, const Sections<D>& s);
 
 // String versions (tests, fuzzers). `name` stands for the file name in error messages.
-AnySections parse_sections_json(const std::string& text, const std::string& name);
+AnySections parse_sections_json(const std::string& text, const std::string& name,
+                                const WarningCallback& warn = print_warning);
 // JSON: a contour is an array of points (label 1) or an object {"points": [...], "label": K,
 // "normals": [...]}, K an integer >= 0 (>= 1 in 2D), 1 when absent; "normals" (optional, on every
 // contour of a section or on none) the shape's outward normal at each point, non-zero, read as
-// written (Section::surface_normals; validate_sections makes them unit).
+// written (Section::surface_normals; validate_sections makes them unit). Keys the format does
+// not know are ignored, with one warning that counts them and names the first three.
 // CSL vertices are projected onto their plane (as OReX does; a warning says when that moves a
 // vertex by more than 1e-6 of the data's diagonal). A section's origin is the point of its
 // plane closest to the centroid of its vertices (to 0 when it has none). Labels (materials):

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -67,6 +68,26 @@ json parse_json_text(std::string text, const std::string& name) {
   }
 }
 
+// Keys the format does not know: kept aside to be named in one warning, since a misspelt
+// optional key ("lable", "domian") would otherwise be dropped without a word.
+struct UnknownKeys {
+  std::size_t count = 0;
+  std::string first;   // the first few, with where they are
+  void check(const json& obj, std::initializer_list<const char*> known, const std::string& where) {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (const char* k : known) ok = ok || it.key() == k;
+      if (ok) continue;
+      if (++count <= 3) first += (count > 1 ? ", " : "") + json(it.key()).dump() + " (" + (where.empty() ? "top level" : where) + ")";
+    }
+  }
+  void report(const std::string& name, const WarningCallback& warn) const {
+    if (!count || !warn) return;
+    warn((name.empty() ? std::string() : name + ": ") + std::to_string(count) + (count == 1 ? " key" : " keys") +
+         " that the format does not know, ignored: " + first + (count > 3 ? " and " + std::to_string(count - 3) + " more" : ""));
+  }
+};
+
 const json& field(const json& obj, const char* key, const std::string& name, const std::string& where) {
   const auto it = obj.find(key);
   if (it == obj.end()) throw InputError(name, where, std::string("missing field \"") + key + "\"");
@@ -123,7 +144,7 @@ int contour_label(const json& obj, const std::string& name, const std::string& w
 }
 
 template <int D>
-Sections<D> sections_from_json(const json& root, const std::string& name) {
+Sections<D> sections_from_json(const json& root, const std::string& name, UnknownKeys& unknown) {
   Sections<D> out;
   const json& secs = field(root, "sections", name, "");
   if (!secs.is_array()) throw InputError(name, "", std::string("\"sections\" must be an array, not ") + secs.type_name());
@@ -133,6 +154,7 @@ Sections<D> sections_from_json(const json& root, const std::string& name) {
     const std::string where = section_where(k);
     const json& js = secs[k];
     if (!js.is_object()) throw InputError(name, where, std::string("a section must be an object, not ") + js.type_name());
+    unknown.check(js, {"origin", "normal", "contours"}, where);
     Section<D> sec;
     sec.origin = vector<D>(field(js, "origin", name, where), name, where, "origin");
     const Vec<D> n = vector<D>(field(js, "normal", name, where), name, where, "normal");
@@ -148,6 +170,7 @@ Sections<D> sections_from_json(const json& root, const std::string& name) {
       const json* jn = nullptr;
       int label = 1;
       if (jp->is_object()) {
+        unknown.check(*jp, {"points", "label", "normals"}, cw);
         label = contour_label<D>(*jp, name, cw);
         const auto normals = jp->find("normals");
         if (normals != jp->end()) jn = &*normals;
@@ -193,6 +216,7 @@ Sections<D> sections_from_json(const json& root, const std::string& name) {
   const auto dom = root.find("domain");
   if (dom != root.end()) {
     if (!dom->is_object()) throw InputError(name, "domain", std::string("must be an object, not ") + dom->type_name());
+    unknown.check(*dom, {"min", "max"}, "domain");
     const Vec<D> lo = vector<D>(field(*dom, "min", name, "domain"), name, "domain", "min");
     const Vec<D> hi = vector<D>(field(*dom, "max", name, "domain"), name, "domain", "max");
     for (int a = 0; a < D; ++a)
@@ -218,7 +242,7 @@ std::string json_vec(const Vec<D>& v, const std::string& where) {
 
 }  // namespace
 
-AnySections parse_sections_json(const std::string& text, const std::string& name) {
+AnySections parse_sections_json(const std::string& text, const std::string& name, const WarningCallback& warn) {
   const json root = parse_json_text(text, name);
   if (!root.is_object()) throw InputError(name, "", std::string("the top level must be a JSON object, not ") + root.type_name());
   const json& jd = field(root, "dimension", name, "");
@@ -226,8 +250,11 @@ AnySections parse_sections_json(const std::string& text, const std::string& name
     throw InputError(name, "", "\"dimension\" must be 2 or 3, not " + jd.dump());
   AnySections out;
   out.dimension = jd.get<int>();
-  if (out.dimension == 2) out.s2 = sections_from_json<2>(root, name);
-  else out.s3 = sections_from_json<3>(root, name);
+  UnknownKeys unknown;
+  unknown.check(root, {"dimension", "sections", "domain"}, "");
+  if (out.dimension == 2) out.s2 = sections_from_json<2>(root, name, unknown);
+  else out.s3 = sections_from_json<3>(root, name, unknown);
+  unknown.report(name, warn);   // only for a file that reads: an error says enough
   return out;
 }
 
