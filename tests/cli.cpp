@@ -291,6 +291,16 @@ TEST_CASE("3D bad input: exit 2 with file, section and problem") {
       {"count.csl", "section 0"});
   bad(rec(write("labels.csl", "CSLC\n1 3\n1 3 1 0 0 1 0\n0 0 0\n1 0 0\n0 1 0\n3 -1 0 1 2\n")),
       {"labels.csl", "section 0 (plane 1), contour 0", "label -1 is negative"});
+  // an output folder that does not exist: refused before the work, naming the flag
+  const std::string good3 = write("good3.json", sections_3d(R"({"origin": [0,0,0.5], "normal": [0,0,1], "contours": []})"));
+  const std::string missing = (scratch() / "missing").string();
+  bad("reconstruct " + good3 + " -o " + missing + "/o.off --quiet --resolution 16",
+      {missing + "/o.off: --output: its folder " + missing + " does not exist"});
+  bad("reconstruct " + good3 + " -o " + out + " --save-field " + missing + "/f.nrrd --quiet --resolution 16",
+      {missing + "/f.nrrd: --save-field: its folder " + missing + " does not exist"});
+  bad("slice " + write("tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n") +
+          " --parallel 2 -o " + missing + "/s.json",
+      {missing + "/s.json: --output: its folder " + missing + " does not exist"});
   const std::string flat = write("flat.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0.3 0.3 0\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
   bad("eval " + flat + " " + flat, {"flat.off: reference", "zero volume"});
   bad("eval " + write("far.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e300 0\n3 0 1 2\n") + " " + flat,

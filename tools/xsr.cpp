@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <type_traits>
@@ -62,6 +63,14 @@ InputError with_flags(const InputError& e) {
 using detail::extension;   // lower case, with its dot
 bool is_mesh(const std::string& e) { return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl"; }
 
+// An output's folder must exist before the work starts, not when its result is written.
+void check_output_folder(const std::string& path, const char* flag) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
+    throw InputError(path, flag, "its folder " + folder.string() + " does not exist");
+}
+
 struct ReconstructArgs {
   std::string input, output, save_field, reference, roi;
   bool quiet = false, timings = false;
@@ -81,6 +90,8 @@ int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Option
     throw InputError(a.output, "", "a 2D reconstruction is written as .wkt or .svg, not '" + ext + "'");
   if (D == 3 && !is_mesh(ext))
     throw InputError(a.output, "", "a 3D reconstruction is written as .off, .obj, .ply or .stl, not '" + ext + "'");
+  check_output_folder(a.output, "--output");
+  if (!a.save_field.empty()) check_output_folder(a.save_field, "--save-field");
   MultiPolygon2 reference;
   if (!a.reference.empty()) {
     if (D != 2) throw InputError(a.reference, "", "--reference is for 2D figures");
@@ -171,6 +182,7 @@ int slice_command(const SliceArgs& a) {
     throw InputError("", "slice", "give one of --random K, --spread K, --parallel K (K >= 1) or --planes PLANES.json");
   if (std::max({a.random, a.spread, a.parallel}) > max_slice_planes)
     throw InputError("", a.random ? "--random" : a.spread ? "--spread" : "--parallel", too_many_planes);
+  check_output_folder(a.output, "--output");
   // The planes through the shape's box, as the flag says.
   const auto planes_in = [&a](const auto& box) {
     constexpr int D = std::decay_t<decltype(box)>::AmbientDimAtCompileTime;

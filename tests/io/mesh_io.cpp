@@ -83,6 +83,17 @@ TEST_CASE("mesh_io: write then read gives the same mesh in every format") {
   }
 }
 
+// CGAL's writers only print "Could not create file." on stderr: write_mesh says which file and why.
+TEST_CASE("mesh_io: a mesh that cannot be written names the file and the reason") {
+  const std::string path = temp_path("missing_folder") + "/m.off";
+  try {
+    xsr::write_mesh(path, icosphere(1, 1.0));
+    FAIL("expected an error");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()) == path + ": cannot write the mesh (No such file or directory)");
+  }
+}
+
 TEST_CASE("mesh_io: .obj carries the normals as vn lines") {
   xsr::TriangleMesh m = icosphere(0);
   m.N = m.V.rowwise().normalized();

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 
@@ -203,6 +205,10 @@ void write_mesh(const std::string& path, const TriangleMesh& m, const WarningCal
       if (m.F(f, k) < 0 || m.F(f, k) >= m.V.rows())
         throw InputError(path, "face " + std::to_string(f), "vertex index out of range");
   const bool with_normals = m.N.rows() == m.V.rows() && m.V.rows() > 0;
+  {  // CGAL's writers only print "Could not create file." when they cannot: say why instead
+    std::ofstream probe(path, std::ios::app);
+    if (!probe) throw std::runtime_error(path + ": cannot write the mesh (" + std::strerror(errno) + ")");
+  }
 
   Mesh sm;
   std::vector<VI> vs;
