@@ -128,6 +128,29 @@ double check_sparse_3(const Sections<3>& S, int resolution, Interpolation how = 
   return double(sparse.timings.evaluate.points) / double(dense.grid.count());
 }
 
+// 2D: dense against sparse sampling, extracted from the samples alone (Extraction::grid): every
+// property of compare_fields, and the same curves (the same samples at every crossing); returns
+// the share of samples sparse sampling summed.
+double check_sparse_2(const Sections<2>& S, int resolution) {
+  Options o;
+  o.resolution = resolution;
+  o.extraction = Extraction::grid;
+  o.sampling = Sampling::dense;
+  const Result<2> dense = reconstruct<2>(S, o);
+  o.sampling = Sampling::sparse;
+  const Result<2> sparse = reconstruct<2>(S, o);
+  const Comparison c = compare_fields<2>(dense.grid, sparse.grid);
+  MESSAGE("summed " << sparse.timings.evaluate.points << " of " << dense.grid.count() << " samples");
+  CHECK(c.different == 0);
+  CHECK(c.wrong_side == 0);
+  CHECK(c.unvalued_crossings == 0);
+  REQUIRE(dense.V.rows() > 0);
+  REQUIRE(sparse.V.rows() == dense.V.rows());
+  CHECK((sparse.V - dense.V).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(sparse.E == dense.E);
+  return double(sparse.timings.evaluate.points) / double(dense.grid.count());
+}
+
 }  // namespace
 
 TEST_CASE("sparse sampling: a sphere cut by oblique planes") {
@@ -232,24 +255,7 @@ TEST_CASE("sparse sampling in 2D: discs cut by lines") {
     Section<2> s = test::disc_section(Vec<2>(0.2, 0), 0.8, -h.offset() * h.normal(), h.normal());
     S.sections.push_back(s);
   }
-  Options o;
-  o.resolution = 200;
-  o.extraction = Extraction::grid;   // the curves from the samples alone
-  o.sampling = Sampling::dense;
-  const Result<2> dense = reconstruct<2>(S, o);
-  o.sampling = Sampling::sparse;
-  const Result<2> sparse = reconstruct<2>(S, o);
-  const Comparison c = compare_fields<2>(dense.grid, sparse.grid);
-  MESSAGE("summed " << sparse.timings.evaluate.points << " of " << dense.grid.count() << " samples");
-  CHECK(c.different == 0);
-  CHECK(c.wrong_side == 0);
-  CHECK(c.unvalued_crossings == 0);
-  CHECK(sparse.timings.evaluate.points < dense.grid.count() / 2);
-  // The same samples at every crossing: the same curves.
-  REQUIRE(dense.V.rows() > 0);
-  REQUIRE(sparse.V.rows() == dense.V.rows());
-  CHECK((sparse.V - dense.V).cwiseAbs().maxCoeff() == 0.0);
-  CHECK(sparse.E == dense.E);
+  CHECK(check_sparse_2(S, 200) < 0.5);
 }
 
 // A lone section in a domain a tenth as thick as it is wide: inside the contour the field falls
@@ -269,20 +275,7 @@ TEST_CASE("sparse sampling: a lone section in a thin domain, where the field out
   Sections<2> S2;
   S2.sections.push_back(test::disc_section(Vec<2>::Zero(), 1.0, Vec<2>::Zero(), Vec<2>(0, 1)));
   S2.domain = Box<2>(Vec<2>(-1.1, -0.05), Vec<2>(1.1, 0.05));
-  Options o;
-  o.resolution = 200;
-  o.extraction = Extraction::grid;   // the curves from the samples alone
-  o.sampling = Sampling::dense;
-  const Result<2> dense = reconstruct<2>(S2, o);
-  o.sampling = Sampling::sparse;
-  const Result<2> sparse = reconstruct<2>(S2, o);
-  const Comparison c = compare_fields<2>(dense.grid, sparse.grid);
-  CHECK(c.different == 0);
-  CHECK(c.wrong_side == 0);
-  CHECK(c.unvalued_crossings == 0);
-  REQUIRE(dense.V.rows() > 0);
-  REQUIRE(sparse.V.rows() == dense.V.rows());
-  CHECK((sparse.V - dense.V).cwiseAbs().maxCoeff() == 0.0);
+  check_sparse_2(S2, 200);
 }
 
 TEST_CASE("sparse sampling: the memory limit is enforced") {
