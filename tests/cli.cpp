@@ -298,9 +298,15 @@ TEST_CASE("3D bad input: exit 2 with file, section and problem") {
       {missing + "/o.off: --output: its folder " + missing + " does not exist"});
   bad("reconstruct " + good3 + " -o " + out + " --save-field " + missing + "/f.nrrd --quiet --resolution 16",
       {missing + "/f.nrrd: --save-field: its folder " + missing + " does not exist"});
-  bad("slice " + write("tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n") +
-          " --parallel 2 -o " + missing + "/s.json",
+  const std::string tet = write("tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  bad("slice " + tet + " --parallel 2 -o " + missing + "/s.json",
       {missing + "/s.json: --output: its folder " + missing + " does not exist"});
+  // a problem of a shape read from a file names that file: the slicer's, and each of eval's two
+  const std::string open = write("open.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const std::string flipped = write("flipped.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  bad("slice " + open + " --parallel 3 -o " + (scratch() / "s.json").string(), {"open.off: section 0", "open polyline"});
+  bad("eval " + tet + " " + flipped, {"flipped.off: reconstruction face 1", "inconsistently oriented"});
+  bad("eval " + flipped + " " + tet, {"flipped.off: reference face 1", "inconsistently oriented"});
   const std::string flat = write("flat.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0.3 0.3 0\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
   bad("eval " + flat + " " + flat, {"flat.off: reference", "zero volume"});
   bad("eval " + write("far.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e300 0\n3 0 1 2\n") + " " + flat,

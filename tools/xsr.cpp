@@ -63,6 +63,19 @@ InputError with_flags(const InputError& e) {
 using detail::extension;   // lower case, with its dot
 bool is_mesh(const std::string& e) { return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl"; }
 
+// The library's errors about shapes in memory name no file (the slicer's "section 3: the cut gives
+// an open polyline", the metrics' "reference: zero volume"): file_of(where) names the file the
+// shape came from.
+template <class F, class File>
+auto naming_file(F f, File file_of) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    if (!e.file.empty()) throw;
+    throw InputError(file_of(e.where), e.where, e.problem);
+  }
+}
+
 // An output's folder must exist before the work starts, not when its result is written.
 void check_output_folder(const std::string& path, const char* flag) {
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
@@ -200,7 +213,8 @@ int slice_command(const SliceArgs& a) {
       const Box<2> box(Vec<2>(b.min_corner().x(), b.min_corner().y()), Vec<2>(b.max_corner().x(), b.max_corner().y()));
       lines = planes_in(box);
     }
-    write_sections<2>(a.output, slice_polygon(shape, lines, a.normals));
+    write_sections<2>(a.output, naming_file([&] { return slice_polygon(shape, lines, a.normals); },
+                                            [&](const std::string&) { return a.shape; }));
     return 0;
   }
   const TriangleMesh mesh = read_mesh(a.shape);
@@ -212,7 +226,8 @@ int slice_command(const SliceArgs& a) {
     for (int i = 0; i < mesh.V.rows(); ++i) b.extend(mesh.V.row(i).transpose());
     planes = planes_in(b);
   }
-  write_sections<3>(a.output, slice_mesh(mesh, planes, a.normals));
+  write_sections<3>(a.output, naming_file([&] { return slice_mesh(mesh, planes, a.normals); },
+                                          [&](const std::string&) { return a.shape; }));
   return 0;
 }
 
@@ -224,41 +239,39 @@ std::string number(double x) {
   return o.str();
 }
 
-// The metrics name the reference's problem ("reference: zero volume"); prefix its path.
-template <class F>
-auto named(const std::string& ref, F metrics) {
-  try {
-    return metrics();
-  } catch (const InputError& e) {
-    throw InputError(ref + ": " + e.what());
-  }
-}
-
 int eval_command(const std::string& ref, const std::string& rec, const std::string& sections, const std::string& roi) {
   if (!roi.empty() && sections.empty()) throw InputError("", "--roi", "picks the ROI of --sections: give --sections too");
+  // The metrics say which shape a problem is in ("reference: ...", "reconstruction face 3: ...").
+  const auto file_of = [&](const std::string& where) { return where.rfind("reconstruction", 0) == 0 ? rec : ref; };
+  std::ostringstream out;   // printed once everything is measured: no half a line on an error
   if (extension(ref) == ".wkt") {
     const MultiPolygon2 A = read_wkt(ref), R = read_wkt(rec);
-    const Metrics2 m = named(ref, [&] { return metrics_2(A, R); });
-    std::cout << "{\"sym_diff\": " << number(m.sym_diff) << ", \"hausdorff\": " << number(m.hausdorff);
+    const Metrics2 m = naming_file([&] { return metrics_2(A, R); }, file_of);
+    out << "{\"sym_diff\": " << number(m.sym_diff) << ", \"hausdorff\": " << number(m.hausdorff);
     if (!sections.empty()) {
       const Sections<2> S = read_sections<2>(sections, print_warning, roi);
-      std::cout << ", \"section_error\": " << number(section_error_2(R, S))
-                << ", \"unsupported_components\": " << unsupported_components_2(R, S);
+      naming_file([&] {
+        out << ", \"section_error\": " << number(section_error_2(R, S))
+            << ", \"unsupported_components\": " << unsupported_components_2(R, S);
+        return 0;
+      }, file_of);
     }
-    std::cout << "}\n";
-    return 0;
+  } else {
+    const TriangleMesh A = read_mesh(ref), R = read_mesh(rec);
+    const Metrics3 m = naming_file([&] { return metrics_3(A, R); }, file_of);
+    out << "{\"volume_ratio\": " << number(m.volume_ratio) << ", \"area_ratio\": " << number(m.area_ratio)
+        << ", \"hausdorff\": " << number(m.hausdorff) << ", \"normal_angle\": " << number(m.normal_angle)
+        << ", \"normal_consistency\": " << number(m.normal_consistency) << ", \"slivers\": " << count_slivers(R);
+    if (!sections.empty()) {
+      const Sections<3> S = read_sections<3>(sections, print_warning, roi);
+      naming_file([&] {
+        out << ", \"section_error\": " << number(section_error_3(R, S))
+            << ", \"unsupported_components\": " << unsupported_components_3(R, S);
+        return 0;
+      }, file_of);
+    }
   }
-  const TriangleMesh A = read_mesh(ref), R = read_mesh(rec);
-  const Metrics3 m = named(ref, [&] { return metrics_3(A, R); });
-  std::cout << "{\"volume_ratio\": " << number(m.volume_ratio) << ", \"area_ratio\": " << number(m.area_ratio)
-            << ", \"hausdorff\": " << number(m.hausdorff) << ", \"normal_angle\": " << number(m.normal_angle)
-            << ", \"normal_consistency\": " << number(m.normal_consistency) << ", \"slivers\": " << count_slivers(R);
-  if (!sections.empty()) {
-    const Sections<3> S = read_sections<3>(sections, print_warning, roi);
-    std::cout << ", \"section_error\": " << number(section_error_3(R, S))
-              << ", \"unsupported_components\": " << unsupported_components_3(R, S);
-  }
-  std::cout << "}\n";
+  std::cout << out.str() << "}\n";
   return 0;
 }
 
