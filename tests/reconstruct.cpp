@@ -230,8 +230,8 @@ TEST_CASE("a stack closes about halfway between its outermost plane and the doma
 }
 
 // One section alone says nothing of the shape's thickness across it, and its contours' box is
-// flat when the section lies along an axis. The domain keeps a tenth of the contours' longest
-// side across it (docs/options.md, domain_scale), so the grid has layers on both sides and the
+// flat when the section lies along an axis. The domain keeps max(domain_scale - 1, 0.1) of the
+// contours' longest side across it (docs/options.md), so the grid has layers on both sides and the
 // output closes around the contour, about halfway to the domain's sides, with a warning that the
 // domain decided it and no other. The same for a section tilted by 1e-3 rad, whose box is nearly
 // as flat.
@@ -272,5 +272,20 @@ TEST_CASE("a single section gives a closed thin shape around its contour") {
     CHECK(b.max()[1] > 0.02);
     CHECK(-b.min()[1] < 0.1);
     CHECK(b.max()[1] < 0.1);
+  }
+  // domain_scale sets the thickness as it sets how far a stack reaches: the domain then reaches
+  // 0.4 beyond the plane on each side (2 * (1.4 - 1) / 2), the lens about halfway.
+  o.domain_scale = 1.4;
+  Sections<3> S3;
+  S3.sections.push_back(test::sphere_section(Vec<3>::Zero(), 1.0, Vec<3>::Zero(), Vec<3>(0, 0, 1)));
+  const Result<3> R3 = reconstruct<3>(S3, o);
+  CHECK(R3.domain.sizes()[2] == doctest::Approx(0.8));
+  const TriangleMesh m = test::mesh_of(R3);
+  CHECK(test::closed_oriented_manifold(m));
+  CHECK(section_error_3(m, S3) <= R3.grid.spacing);
+  for (double beyond : {-m.V.col(2).minCoeff(), m.V.col(2).maxCoeff()}) {
+    CAPTURE(beyond);
+    CHECK(beyond > 0.4 * 0.4);
+    CHECK(beyond < 0.6 * 0.4);
   }
 }

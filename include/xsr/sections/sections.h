@@ -43,8 +43,8 @@ struct Sections {
   std::string source;                  // the file read ("" if built in memory): errors name it
 };
 
-// Axis box around every contour point, scaled by `scale` about its centre and never thinner than a
-// tenth of its longest side (the domain Ω, docs/method.md).
+// Axis box around every contour point, scaled by `scale` about its centre, and on every axis at
+// least max(scale - 1, 0.1) times the box's longest side thick (the domain Ω, docs/method.md).
 // With no contour points at all, the box of the section origins is used.
 template <int D>
 Box<D> default_domain(const Sections<D>& s, double scale = 1.1) {
@@ -56,13 +56,16 @@ Box<D> default_domain(const Sections<D>& s, double scale = 1.1) {
     for (const auto& sec : s.sections) b.extend(sec.origin);
   const Vec<D> c = b.center();
   Vec<D> half = 0.5 * scale * b.sizes();
-  // Never thinner than a tenth of its longest side (the default margin of 5 % on each side of
-  // contours that lie in one axis-aligned hyperplane, as a single section's do): a flatter domain
-  // leaves the grid a layer or two across it, too few to close the shape in. Relative to the
-  // contours' size, so that the reconstruction does not depend on the unit of length; without
-  // contours (only origins) the unit is the coordinates'.
+  // Contours that lie in one axis-aligned hyperplane (a lone section's) leave the box flat, and a
+  // grid a layer or two across it, too few to close the shape in: across such an axis the domain
+  // reaches as far on each side as the margin along the longest one (5 % of it at scale 1.1, and
+  // never less), so that `scale` sets a lone section's thickness as it sets how far a stack
+  // reaches. Relative
+  // to the contours' size, so that the reconstruction does not depend on the unit of length;
+  // without contours (only origins) the unit is the coordinates'.
   const double longest = b.sizes().maxCoeff();
-  const double minimum = longest > 0.0 ? 0.05 * longest : 1e-3 * std::max(1.0, c.cwiseAbs().maxCoeff());
+  const double minimum = longest > 0.0 ? 0.5 * std::max(scale - 1.0, 0.1) * longest
+                                       : 1e-3 * std::max(1.0, c.cwiseAbs().maxCoeff());
   half = half.cwiseMax(minimum);
   return Box<D>(c - half, c + half);
 }

@@ -415,7 +415,7 @@ void validate_sections(Sections<D>& s, const std::string& file, const Options& o
     warn(where + "no section has a contour: the shape misses every " + hyperplane + ", so the reconstruction is empty");
   else if (holding == 1 && !s.domain)
     warn(where + "one section alone has contours: nothing says how far the shape reaches across its " + hyperplane +
-         " but the default domain (give the sections a domain to set it)");
+         " but the domain (domain_scale, or a domain given with the sections, sets it)");
 }
 
 template <int D>
