@@ -251,11 +251,12 @@ TEST_CASE("a single section gives a closed thin shape around its contour") {
     CHECK(test::closed_oriented_manifold(m));
     CHECK(test::euler_characteristic(m) == 2);
     CHECK(section_error_3(m, S3) <= R3.grid.spacing);
-    const double below = -m.V.col(2).minCoeff(), above = m.V.col(2).maxCoeff();
-    CHECK(below > 0.02);   // the domain reaches 0.1 beyond the plane on each side
-    CHECK(above > 0.02);
-    CHECK(below < 0.1);
-    CHECK(above < 0.1);
+    // the domain reaches 0.1 beyond the plane on each side, the lens about halfway
+    for (double beyond : {-m.V.col(2).minCoeff(), m.V.col(2).maxCoeff()}) {
+      CAPTURE(beyond);
+      CHECK(beyond > 0.4 * 0.1);
+      CHECK(beyond < 0.6 * 0.1);
+    }
 
     const Vec<2> n2(std::sin(tilt), std::cos(tilt));
     Sections<2> S2;
@@ -268,10 +269,11 @@ TEST_CASE("a single section gives a closed thin shape around its contour") {
     CHECK(section_error_2(R2.polygons, S2) <= R2.grid.spacing);
     Box<2> b;
     for (const auto& p : R2.polygons[0].outer()) b.extend(Vec<2>(p.x(), p.y()));
-    CHECK(-b.min()[1] > 0.02);
-    CHECK(b.max()[1] > 0.02);
-    CHECK(-b.min()[1] < 0.1);
-    CHECK(b.max()[1] < 0.1);
+    for (double beyond : {-b.min()[1], b.max()[1]}) {
+      CAPTURE(beyond);
+      CHECK(beyond > 0.4 * 0.1);
+      CHECK(beyond < 0.6 * 0.1);
+    }
   }
   // domain_scale sets the thickness as it sets how far a stack reaches: the domain then reaches
   // 0.4 beyond the plane on each side (2 * (1.4 - 1) / 2), the lens about halfway.
