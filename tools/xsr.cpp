@@ -63,9 +63,9 @@ InputError with_flags(const InputError& e) {
 using detail::extension;   // lower case, with its dot
 bool is_mesh(const std::string& e) { return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl"; }
 
-// The library's errors about shapes in memory name no file (the slicer's "section 3: the cut gives
-// an open polyline", the metrics' "reference: zero volume"): file_of(where) names the file the
-// shape came from.
+// The library's errors about shapes and sections in memory name no file (the slicer's "section 3:
+// the cut gives an open polyline", the metrics' "reference: zero volume"): file_of(where) names
+// the file they came from, or "" where the problem is no file's (an option's).
 template <class F, class File>
 auto naming_file(F f, File file_of) {
   try {
@@ -110,14 +110,10 @@ int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Option
     if (D != 2) throw InputError(a.reference, "", "--reference is for 2D figures");
     reference = read_wkt(a.reference);
   }
-  Result<D> R;
-  try {
-    R = reconstruct<D>(S, o);
-  } catch (const InputError& e) {
-    // The pipeline's errors about sections name no file: they are the input's.
-    if (!e.file.empty() || e.where.rfind("section", 0) != 0) throw;
-    throw InputError(a.input, e.where, e.problem);
-  }
+  // The pipeline's errors about sections are the input file's; those about options are not.
+  const Result<D> R = naming_file([&] { return reconstruct<D>(S, o); }, [&](const std::string& where) {
+    return where.rfind("section", 0) == 0 ? a.input : std::string();
+  });
   // Several labels: OUTPUT holds them all (3D and .wkt: the boundary of their union; .svg: every
   // label in its colour) and OUTPUT_label<K>.<ext> each label's own shape.
   std::vector<std::string> written;
@@ -253,7 +249,6 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
       naming_file([&] {
         out << ", \"section_error\": " << number(section_error_2(R, S))
             << ", \"unsupported_components\": " << unsupported_components_2(R, S);
-        return 0;
       }, file_of);
     }
   } else {
@@ -267,7 +262,6 @@ int eval_command(const std::string& ref, const std::string& rec, const std::stri
       naming_file([&] {
         out << ", \"section_error\": " << number(section_error_3(R, S))
             << ", \"unsupported_components\": " << unsupported_components_3(R, S);
-        return 0;
       }, file_of);
     }
   }
