@@ -185,6 +185,22 @@ TEST_CASE("degenerate 3D: three and four planes through one line, contours cross
   }
 }
 
+// Oblique planes through a sphere, each contour a polygon of its own vertex count and phase:
+// where two planes' polygons cross their common line their chords pass a sagitta apart, so a
+// contour vertex of one lies just outside the other's polygon. That is no disagreement: a
+// contour vertex is 0 whatever the votes, and the data agree everywhere else.
+TEST_CASE("degenerate 3D: consistent oblique sections report no disagreement") {
+  const Vec<3> a = Vec<3>(1, 0.3, 0.2).normalized(), b = Vec<3>(-0.2, 1, 0.4).normalized(),
+               c = Vec<3>(0.3, -0.25, 1).normalized();
+  Sections<3> S;
+  S.sections = {sphere_cut(0.1 * a, b.cross(a).normalized(), a.cross(b.cross(a)).normalized(), 37, 0.3),
+                sphere_cut(-0.2 * b, c.cross(b).normalized(), b.cross(c.cross(b)).normalized(), 45, 1.1),
+                sphere_cut(0.15 * c, a.cross(c).normalized(), c.cross(a.cross(c)).normalized(), 52, 2.0)};
+  const Result3 r = run_3d(S, 40);
+  check_3d(r);
+  CHECK(r.count("disagree") == 0);
+}
+
 TEST_CASE("degenerate 2D: three and four lines through one point") {
   for (int k : {3, 4}) {
     CAPTURE(k);

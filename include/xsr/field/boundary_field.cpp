@@ -341,7 +341,6 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
         ++local_count;
       }
     }
-    if (pos && neg) ++out.disagreements;
     const double sign = on_side ? -1.0 : (pos + neg ? double(pos - neg) / double(pos + neg) : -1.0);
 
     if (B.on_contour[v]) {   // f = 0 exactly, gradient: the contour's inward normal
@@ -355,6 +354,8 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       }
       continue;
     }
+    // A contour vertex is 0 whatever the votes (another plane's polygon may pass a sagitta beside it).
+    if (pos && neg) ++out.disagreements;
     Vec<D> q = x;
     double d = all.empty() ? P.domain.diagonal().norm() : all.query(x, q);
     Vec<D> grad = d > 0 && !all.empty() ? Vec<D>(sign * (x - q) / d) : Vec<D>::Zero();
