@@ -142,6 +142,11 @@ Stage<D> partition_and_mesh(const Sections<D>& input, const Options& o, Result<D
     m << "must be at least 1e-4 of the domain's diagonal (" << diagonal << "), got " << o.spacing;
     throw InputError("", "spacing", m.str());
   }
+  if (D == 3 && o.remesh > 0.0 && o.remesh < 1e-4 * diagonal) {   // likewise: 1e8 triangles and more
+    std::ostringstream m;
+    m << "must be at least 1e-4 of the domain's diagonal (" << diagonal << "), got " << o.remesh;
+    throw InputError("", "remesh", m.str());
+  }
   Stage<D> st{input, {}, {}};
   if constexpr (D == 3) drop_repeated_points(st.S, o.plane_tolerance * diagonal);
   double bytes = fields * sampling_memory<D>(R.domain, st.S, o);
@@ -267,6 +272,27 @@ Sampled<D> sample_stage(const Sections<D>& input, const Options& o, Result<D>& R
   return s;
 }
 
+// CGAL's isotropic remeshing to edge length L leaves about 2.8 A / L² triangles on an area A
+// (its edges end between 4/5 and 4/3 of L; equilateral ones would give 2.3) and holds about 300
+// bytes per triangle (a sphere: 562 000 triangles, 167 MiB more), 400 with the output's arrays.
+// Refused before the remeshing runs for minutes and runs out of memory.
+void check_remesh_memory(const TriangleMesh& m, const Options& o) {
+  double area = 0.0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Vec<3> a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  const double per_triangle = 400.0, limit = o.max_memory_mib * double(1 << 20);
+  const double triangles = 2.9 * area / (o.remesh * o.remesh);
+  if (triangles * per_triangle <= limit) return;
+  std::ostringstream msg;
+  msg << "an edge length of " << o.remesh << " gives about " << triangles << " triangles on this surface (area "
+      << area << "), about " << triangles * per_triangle / double(1 << 20) << " MiB, over the limit of "
+      << o.max_memory_mib << " MiB (max_memory_mib); the shortest edge within it is about "
+      << std::sqrt(2.9 * area * per_triangle / limit);
+  throw InputError("", "remesh", msg.str());
+}
+
 }  // namespace
 
 template <int D>
@@ -319,12 +345,21 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
     const TriangleMesh* out = &m;
     TriangleMesh remeshed;
     if (o.remesh > 0.0 && m.F.rows() > 0) {
-      int flat = 0;
-      remeshed = remesh_holding_contours(m, s.st.S, o.remesh, 1e-9 * R.domain.diagonal().norm(), &flat);
-      if (flat)
-        later("the remeshing left " + std::to_string(flat) + " triangle(s) lying in a plane; the mesh is given as extracted, not remeshed");
+      check_remesh_memory(m, o);
+      RemeshStats rs;
+      remeshed = remesh_holding_contours(m, s.st.S, o.remesh, 1e-9 * R.domain.diagonal().norm(), &rs);
+      if (rs.flat_triangles)
+        later("the remeshing left " + std::to_string(rs.flat_triangles) +
+              " triangle(s) lying in a plane; the mesh is given as extracted, not remeshed");
       else
         out = &remeshed;
+      if (rs.low_patches) {
+        std::ostringstream msg;
+        msg << "the remeshing kept " << rs.low_patches << " of " << rs.patches << " patches (" << 100.0 * rs.low_area
+            << " % of the area) as extracted: they rise less than the edge length (" << o.remesh
+            << ") from the planes, and would collapse into them" << (rs.low_patches == rs.patches ? "; nothing was remeshed" : "");
+        later(msg.str());
+      }
     }
     R.V = out->V;
     R.F = out->F;

@@ -70,3 +70,43 @@ TEST_CASE("remesh: refused for curves and for several materials") {
   o.remesh = -1;
   refused([&] { check_options(o); }, "finite edge length");
 }
+
+TEST_CASE("remesh: an edge length too long or too short for the surface") {
+  const Sections<3> S = slice_mesh(test::icosphere(3), {test::plane_through({0.1, 0, 0}, {1, 0.2, 0.1}), test::plane_through({0, 0, -0.3}, {0, 0, 1})});
+  Options o;
+  o.resolution = 24;
+  std::vector<std::string> warnings;
+  o.warning = [&](const std::string& w) { warnings.push_back(w); };
+  const Result<3> plain = reconstruct<3>(S, o);
+  const double diagonal = plain.domain.diagonal().norm();
+  SUBCASE("longer than every patch rises: kept as extracted, and said") {
+    warnings.clear();
+    o.remesh = diagonal;
+    const Result<3> r = reconstruct<3>(S, o);
+    CHECK(r.F.rows() == plain.F.rows());
+    CHECK(test::count_containing(warnings, "nothing was remeshed") == 1);
+    RemeshStats st;
+    remesh_holding_contours(test::mesh_of(plain), S, diagonal, 1e-9 * diagonal, &st);
+    CHECK(st.patches >= 4);   // two planes cut the sphere into four patches, at least
+    CHECK(st.low_patches == st.patches);
+    CHECK(st.low_area == doctest::Approx(1.0));
+  }
+  SUBCASE("so short that the mesh would not fit in memory: refused before the remeshing") {
+    o.remesh = 2e-4 * diagonal;   // some 6e7 triangles on this sphere, over 20 GiB
+    try {
+      reconstruct<3>(S, o);
+      FAIL("not refused");
+    } catch (const InputError& e) {
+      CHECK(e.where == "remesh");
+      CHECK_MESSAGE(e.problem.find("over the limit") != std::string::npos, e.problem);
+    }
+    o.remesh = 1e-5 * diagonal;   // refused before the sampling
+    try {
+      reconstruct<3>(S, o);
+      FAIL("not refused");
+    } catch (const InputError& e) {
+      CHECK(e.where == "remesh");
+      CHECK_MESSAGE(e.problem.find("at least 1e-4") != std::string::npos, e.problem);
+    }
+  }
+}

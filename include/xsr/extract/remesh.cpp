@@ -1,5 +1,6 @@
 #include "xsr/extract/remesh.h"
 
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 
 #include <algorithm>
@@ -40,7 +41,9 @@ std::vector<std::size_t> flat_patches(const SurfaceMesh& sm, const PlanesOf& pla
 
 }  // namespace
 
-TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S, double edge_length, double on, int* flat_triangles) {
+TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S, double edge_length, double on, RemeshStats* stats) {
+  RemeshStats local;
+  RemeshStats& st = stats ? *stats : local;
   std::vector<Hyperplane<3>> planes;
   for (const auto& s : S.sections) planes.push_back(s.hyperplane());
   // Patches (the surface between contours) kept as they are: those too low to remesh, and those
@@ -105,16 +108,28 @@ TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S
     if (round == 0) {
       // A patch that rises less than the target length from the planes would collapse into them
       // (its inner vertices merged into its border).
-      std::vector<double> rise(sm.number_of_faces(), 0.0);
-      for (auto f : sm.faces())
+      std::vector<double> rise(sm.number_of_faces(), 0.0), area(sm.number_of_faces(), 0.0);
+      double total = 0.0;
+      for (auto f : sm.faces()) {
         for (auto v : vertices_around_face(sm.halfedge(f), sm)) {
           const auto& p = sm.point(v);
           double nearest = std::numeric_limits<double>::infinity();
           for (const auto& H : planes) nearest = std::min(nearest, std::abs(H.signedDistance(Vec<3>(p.x(), p.y(), p.z()))));
           rise[patch[f]] = std::max(rise[patch[f]], nearest);
         }
-      for (std::size_t f = 0; f < rise.size(); ++f)
-        if (!planes.empty() && root(f) == f && rise[f] < edge_length) keep.push_back(f);
+        const double a = PMP::face_area(f, sm);
+        area[patch[f]] += a;
+        total += a;
+      }
+      for (std::size_t f = 0; f < rise.size(); ++f) {
+        if (root(f) != f) continue;
+        ++st.patches;
+        if (!planes.empty() && rise[f] < edge_length) {
+          keep.push_back(f);
+          ++st.low_patches;
+          st.low_area += total > 0.0 ? area[f] / total : 0.0;
+        }
+      }
     }
     std::sort(keep.begin(), keep.end());
     std::vector<SurfaceMesh::Face_index> remeshed;
@@ -149,7 +164,7 @@ TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S
       if (!flipped) break;
     }
     const std::vector<std::size_t> flat = flat_patches(sm, planes_of, patch);
-    if (flat_triangles) *flat_triangles = int(flat.size());
+    st.flat_triangles = int(flat.size());
     if (flat.empty() || round == 3) break;
     keep.insert(keep.end(), flat.begin(), flat.end());   // again, with those patches as they are
   }
@@ -189,7 +204,7 @@ TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S
       const int c = third(fa->second, a, b), d = third(fb->second, b, a);
       const double sc = H.signedDistance(V[std::size_t(c)]), sd = H.signedDistance(V[std::size_t(d)]);
       if (!((sc > on && sd > on) || (sc < -on && sd < -on))) {
-        if (flat_triangles) ++*flat_triangles;   // crosses the plane there: not mended
+        ++st.flat_triangles;   // crosses the plane there: not mended
         break;
       }
       const double lift = std::min(0.25 * (V[std::size_t(a)] - V[std::size_t(b)]).norm(), 0.5 * std::min(std::abs(sc), std::abs(sd)));

@@ -20,9 +20,14 @@ namespace xsr {
 // left between two points of one plane that is no contour edge is flipped away; a patch left
 // with a triangle in a plane is kept as it was, and the remeshing runs again (at most four
 // rounds); an edge left in a plane with both its triangles on one side is split and its middle
-// raised off the plane. flat_triangles (if given): how many triangles or edges still lie in a
-// plane after that (0 unless the remeshing had no room there).
+// raised off the plane. stats (if given): what was not remeshed.
+struct RemeshStats {
+  int flat_triangles = 0;   // triangles or edges still lying in a plane (0 unless the remeshing had no room there)
+  int patches = 0;          // patches of the input (1 if no section)
+  int low_patches = 0;      // of them kept as they were: they rise less than edge_length from the planes
+  double low_area = 0.0;    // the area of those, as a fraction of the input's
+};
 TriangleMesh remesh_holding_contours(const TriangleMesh& m, const Sections<3>& S, double edge_length, double on,
-                                     int* flat_triangles = nullptr);
+                                     RemeshStats* stats = nullptr);
 
 }  // namespace xsr
