@@ -199,6 +199,59 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
   }
 }
 
+// Nor on where it lies: the same sections moved far from the origin (survey coordinates, a
+// shape 2 wide some 3e8 away, where the coordinates' rounding is 1e-8 of the shape) give the
+// same field at every grid point and the same output moved back. The coordinates are multiples
+// of 2^-24, so the move is exact: any difference comes from the computation. Before the method
+// ran about the domain's centre, the 3D face meshes failed here ("vertices coincide").
+TEST_CASE("reconstruction does not depend on where the shape lies") {
+  auto quantised = [](auto S) {
+    auto q = [](auto& M) { M = (M * 0x1p24).array().round().matrix() * 0x1p-24; };
+    for (auto& s : S.sections) {
+      q(s.origin);
+      for (auto& c : s.contours) q(c);
+    }
+    return S;
+  };
+  auto moved = [](auto S, const auto& t) {
+    for (auto& s : S.sections) {
+      s.origin += t;
+      for (auto& c : s.contours) c.rowwise() += t.transpose();
+    }
+    return S;
+  };
+  auto compare = [](const auto& R0, const auto& Rt, const auto& t) {
+    REQUIRE(R0.grid.count() == Rt.grid.count());
+    CHECK((Rt.grid.origin - t - R0.grid.origin).norm() <= 1e-7);
+    int differ = 0;
+    for (std::int64_t i = 0; i < R0.grid.count(); ++i) {
+      const double a = R0.grid.value(i), b = Rt.grid.value(i);
+      differ += !(a == b || (std::isnan(a) && std::isnan(b)));
+    }
+    CHECK(differ == 0);
+    REQUIRE(R0.V.rows() == Rt.V.rows());
+    REQUIRE(R0.V.rows() > 0);
+    CHECK((Rt.V.rowwise() - t.transpose() - R0.V).cwiseAbs().maxCoeff() <= 1e-7);   // the rounding of 3e8
+  };
+  Options o;
+  o.resolution = 24;
+  Sections<3> S3;
+  for (const auto& [p, n] : std::vector<std::pair<Vec<3>, Vec<3>>>{
+           {{0, 0, 0.1}, {0, 0, 1}}, {{0.05, 0, 0}, {1, 0, 0}}, {{0.3, 0.3, 0}, {1, 1, 0.3}}})
+    S3.sections.push_back(test::sphere_section(Vec<3>(0, 0, 0), 1.0, p, n, 32));
+  Sections<2> S2;
+  for (double angle : {0.1, 1.2, 2.3}) {
+    const Vec<2> n(std::cos(angle), std::sin(angle));
+    S2.sections.push_back(test::disc_section(Vec<2>(0, 0), 1.0, 0.2 * n, n));
+  }
+  S3 = quantised(S3);
+  S2 = quantised(S2);
+  const Vec<3> t3(0x1p28, -3 * 0x1p26, 0x1p27);
+  const Vec<2> t2(-0x1p28, 0x1p27);
+  compare(reconstruct<3>(S3, o), reconstruct<3>(moved(S3, t3), o), t3);
+  compare(reconstruct<2>(S2, o), reconstruct<2>(moved(S2, t2), o), t2);
+}
+
 // Beyond a stack's outermost plane no section says where the shape ends; the domain does. Its
 // sides carry minus the distance to the nearest contour and the plane the in-plane distance, so
 // the field crosses zero about halfway between them (docs/options.md, domain_scale). A sphere

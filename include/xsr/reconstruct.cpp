@@ -30,6 +30,50 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Far from the origin against their size (survey coordinates: a section 100 m wide at 5e6 m)
+// the coordinates' rounding passes the arrangement's tolerances (1e-9 of the domain's
+// diagonal), and the face meshes fail. So the method runs about the domain's centre, rounded to
+// a multiple of the largest power of two not above the diagonal: 0 for a domain about the
+// origin, and otherwise an exact shift for every coordinate whose unit in the last place is at
+// most that power of two (all of them, far from the origin).
+template <int D>
+Vec<D> working_origin(const Sections<D>& S, double domain_scale) {
+  const Box<D> box = S.domain ? *S.domain : default_domain(S, domain_scale);
+  const double diagonal = box.diagonal().norm();
+  Vec<D> c = Vec<D>::Zero();
+  if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return c;
+  const double step = std::exp2(std::floor(std::log2(diagonal)));
+  for (int a = 0; a < D; ++a) c[a] = std::round(box.center()[a] / step) * step;
+  return c;
+}
+
+template <int D>
+void translate(Sections<D>& S, const Vec<D>& t) {
+  for (auto& sec : S.sections) {
+    sec.origin += t;
+    for (auto& C : sec.contours) C.rowwise() += t.transpose();
+  }
+  if (S.domain) S.domain->translate(t);
+}
+
+template <int D>
+void translate(Extracted<D>& X, const Vec<D>& t) {
+  X.V.rowwise() += t.transpose();
+  if constexpr (D == 2)
+    bg::for_each_point(X.polygons, [&](Point2& p) {
+      bg::set<0>(p, bg::get<0>(p) + t[0]);
+      bg::set<1>(p, bg::get<1>(p) + t[1]);
+    });
+}
+
+template <int D>
+void translate(Result<D>& R, const Vec<D>& t) {
+  translate<D>(static_cast<Extracted<D>&>(R), t);
+  for (auto& m : R.materials) translate<D>(m, t);
+  R.domain.translate(t);
+  R.grid.origin += t;
+}
+
 // Collects every warning into `list` and passes it on to the caller's callback.
 WarningCallback collect(std::vector<std::string>& list, const WarningCallback& user) {
   return [&list, user](const std::string& m) {
@@ -297,8 +341,12 @@ void check_remesh_memory(const TriangleMesh& m, const Options& o) {
 
 template <int D>
 Result<D> sample_field(const Sections<D>& input, const Options& o) {
+  Sections<D> S = input;
+  const Vec<D> c = working_origin<D>(S, o.domain_scale);
+  translate<D>(S, -c);
   Result<D> R;
-  sample_stage<D>(input, o, R, collect(R.warnings, o.warning));
+  sample_stage<D>(S, o, R, collect(R.warnings, o.warning));
+  translate<D>(R, c);
   return R;
 }
 
@@ -315,10 +363,13 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
   if (o.remesh > 0.0 && (D == 2 || has_labels(S)))
     throw InputError("", "remesh", D == 2 ? "is for surfaces (3D): a curve is not remeshed"
                                           : "is not available with several materials (labels): their shared interfaces would part");
+  const Vec<D> c = working_origin<D>(S, o.domain_scale);
+  translate<D>(S, -c);
   if (has_labels(S)) {
     Result<D> R;
     R.warnings = early;
     reconstruct_labels<D>(S, o, R, collect(R.warnings, o.warning));
+    translate<D>(R, c);
     return R;
   }
   Result<D> R;
@@ -374,6 +425,7 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
       << ") is too coarse for them; raise the resolution";
     later(m.str());
   }
+  translate<D>(R, c);
   return R;
 }
 
