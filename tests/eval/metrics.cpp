@@ -136,6 +136,14 @@ TEST_CASE("metrics_3: identical meshes give 1, 1, 0; a scaled copy the cube, squ
   const auto moved = xsr::metrics_3(o, scaled(o, 1.0, Eigen::RowVector3d(0.15, 0, 0)));
   CHECK(moved.volume_ratio == doctest::Approx(1.0).epsilon(1e-9));
   CHECK(moved.hausdorff * diagonal(o) == doctest::Approx(0.15).epsilon(1e-2));
+
+  // The same pair far from the origin (survey coordinates, 3e8 away) measures the same: a
+  // volume summed from the origin would cancel to nothing there.
+  const Eigen::RowVector3d far(3e8, -2e8, 1e8);
+  const auto distant = xsr::metrics_3(scaled(o, 1.0, far), scaled(o, 1.1, far));
+  CHECK(distant.volume_ratio == doctest::Approx(1.331).epsilon(1e-6));
+  CHECK(distant.area_ratio == doctest::Approx(1.21).epsilon(1e-6));
+  CHECK(distant.hausdorff * diagonal(o) == doctest::Approx(0.1).epsilon(1e-3));
 }
 
 TEST_CASE("section_error_3: 0 on the mesh's own slices, about the offset for a scaled copy") {

@@ -189,8 +189,17 @@ double section_error_2(const MultiPolygon2& reconstruction, const Sections<2>& s
 }
 
 Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruction, const WarningCallback& warn) {
-  const Mesh o = nonempty_surface_mesh(reference, "reference");
-  const Mesh r = nonempty_surface_mesh(reconstruction, "reconstruction");
+  // Both about the reference's centre: a volume is a sum of tetrahedra from the origin, which
+  // cancel to nothing for a mesh far from it (a femur moved to 3e8: volume ratio 0.48 for 1.07).
+  auto about = [](TriangleMesh m, const Eigen::RowVector3d& c) {
+    m.V.rowwise() -= c;
+    return m;
+  };
+  const Eigen::RowVector3d centre = reference.V.rows() > 0
+                                        ? Eigen::RowVector3d(0.5 * (reference.V.colwise().maxCoeff() + reference.V.colwise().minCoeff()))
+                                        : Eigen::RowVector3d::Zero();
+  const Mesh o = nonempty_surface_mesh(about(reference, centre), "reference");
+  const Mesh r = nonempty_surface_mesh(about(reconstruction, centre), "reconstruction");
   Metrics3 m;
   const double ao = PMP::area(o), ar = PMP::area(r);
   if (!(ao > 0)) throw InputError("", "reference", "zero surface area");
