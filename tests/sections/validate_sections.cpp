@@ -331,6 +331,63 @@ TEST_CASE("validate_sections: two contours of one section that cross or touch ar
   CHECK(s.sections[0].contours.size() == 4);   // the square and the triangle, now apart
 }
 
+// A contour given twice would bound no region with its copy (even-odd); the copy is dropped
+// with one warning, whatever its start and direction, in 3D and in 2D; with another label it is
+// refused. Before, the 3D pair was refused as crossing contours with no area left, and the 2D
+// pair as overlapping intervals.
+TEST_CASE("validate_sections: a contour given twice is dropped with a warning") {
+  std::vector<std::string> w;
+  const auto warn = [&](const std::string& m) { w.push_back(m); };
+  Sections<3> s = good_3d();
+  const Points<3> outer = s.sections[0].contours[0];
+  Points<3> copy = outer.colwise().reverse();                               // the other direction,
+  copy = (Points<3>(copy.rows(), 3) << copy.bottomRows(1), copy.topRows(copy.rows() - 1)).finished();   // another start
+  copy(1, 0) += 1e-9;                                                       // and a hair off
+  s.sections[0].contours.push_back(copy);
+  s.sections[0].contours.push_back(s.sections[0].contours[2]);            // the island again
+  s.sections[0].surface_normals.clear();
+  validate_sections(s, "input.json", {}, warn);
+  REQUIRE(w.size() == 1);
+  CHECK(has(w[0], "input.json: section 0: contour 3 repeats contour 0 (and 1 more contours repeat earlier ones)"));
+  REQUIRE(s.sections[0].contours.size() == 3);
+  for (int c = 0; c < 3; ++c) CHECK(s.sections[0].contours[std::size_t(c)] == good_3d().sections[0].contours[std::size_t(c)]);
+  // labels and surface normals go with their contours
+  s = good_3d();
+  s.sections[0].contours.push_back(outer);
+  s.sections[0].labels = {2, 1, 1, 2};
+  s.sections[0].surface_normals.assign(4, Points<3>());
+  for (std::size_t c = 0; c < 4; ++c) {   // contour c's normals all (1, c, 0), in the plane
+    s.sections[0].surface_normals[c] = Points<3>::Zero(s.sections[0].contours[c].rows(), 3);
+    s.sections[0].surface_normals[c].col(0).setOnes();
+    s.sections[0].surface_normals[c].col(1).setConstant(double(c));
+  }
+  w.clear();
+  validate_sections(s, "input.json", {}, warn);
+  CHECK(s.sections[0].labels == std::vector<int>{2, 1, 1});
+  REQUIRE(s.sections[0].surface_normals.size() == 3);
+  CHECK(s.sections[0].surface_normals[2](0, 1) == doctest::Approx(2.0 * s.sections[0].surface_normals[2](0, 0)));
+  s.sections[0].contours.push_back(outer);
+  s.sections[0].labels = {2, 1, 1, 3};
+  s.sections[0].surface_normals.clear();
+  CHECK(has(problem(s), "section 0: contours 0 and 3 are the same polygon with different labels (2 and 3)"));
+  // 2D: the same interval twice, its ends swapped
+  Sections<2> l = good_2d();
+  l.sections[1].contours.push_back(interval(Vec<2>(0.5, 0.5), Vec<2>(-0.5, 0.5)));
+  w.clear();
+  validate_sections(l, "input.json", {}, warn);
+  REQUIRE(w.size() == 1);
+  CHECK(has(w[0], "section 1: contour 1 repeats contour 0"));
+  CHECK(l.sections[1].contours.size() == 1);
+  // a contour that differs (a point moved beyond the tolerance) is no copy
+  s = good_3d();
+  copy = outer;
+  copy(1, 0) += 0.05;
+  s.sections[0].contours.push_back(copy);
+  w.clear();
+  validate_sections(s, "input.json", {}, warn);
+  CHECK(test::count_containing(w, "repeats") == 0);
+}
+
 TEST_CASE("validate_sections: duplicate hyperplanes") {
   Sections<3> s = good_3d();
   Section<3> again = plane_z(5);

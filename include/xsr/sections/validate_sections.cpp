@@ -97,6 +97,67 @@ void check_numbers(const Sections<D>& s, const std::string& file) {
   }
 }
 
+// A contour given twice on one hyperplane (the same points within tol, from any start, in
+// either direction; a hand-traced file exported twice) is dropped: as given, the even-odd region
+// of a contour and its copy is empty, which no one means. A copy with another label is an
+// InputError (which material is it?). One warning per section.
+template <int D>
+void drop_repeated_contours(Section<D>& S, std::size_t k, const std::string& file, double tol, const WarningCallback& warn) {
+  std::vector<Points<D>> rings;
+  for (const Points<D>& P : S.contours) {
+    if constexpr (D == 2) rings.push_back(P);
+    else {
+      const std::vector<Eigen::Index> keep = distinct_point_rows<3>(P, tol);
+      Points<3> R(Eigen::Index(keep.size()), 3);
+      for (std::size_t i = 0; i < keep.size(); ++i) R.row(Eigen::Index(i)) = P.row(keep[i]);
+      rings.push_back(R);
+    }
+  }
+  auto same = [&](const Points<D>& A, const Points<D>& B) {
+    const Eigen::Index n = A.rows();
+    if (n == 0 || B.rows() != n) return false;
+    if (((A.colwise().minCoeff() - B.colwise().minCoeff()).cwiseAbs().maxCoeff() > tol) ||
+        ((A.colwise().maxCoeff() - B.colwise().maxCoeff()).cwiseAbs().maxCoeff() > tol))
+      return false;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if ((B.row(j) - A.row(0)).norm() > tol) continue;
+      for (int dir : {1, -1}) {
+        Eigen::Index i = 1;
+        while (i < n && (B.row(((j + dir * i) % n + n) % n) - A.row(i)).norm() <= tol) ++i;
+        if (i == n) return true;
+      }
+    }
+    return false;
+  };
+  std::vector<std::pair<std::size_t, std::size_t>> copies;   // (copy, the contour it repeats)
+  std::vector<char> dropped(rings.size(), 0);
+  for (std::size_t b = 1; b < rings.size(); ++b)
+    for (std::size_t a = 0; a < b; ++a) {
+      if (dropped[a] || !same(rings[a], rings[b])) continue;
+      if (S.label(a) != S.label(b))
+        throw InputError(file, sec(k), "contours " + std::to_string(a) + " and " + std::to_string(b) +
+                                           " are the same polygon with different labels (" + std::to_string(S.label(a)) +
+                                           " and " + std::to_string(S.label(b)) + "): which material is it?");
+      dropped[b] = 1;
+      copies.push_back({b, a});
+      break;
+    }
+  if (copies.empty()) return;
+  std::ostringstream m;
+  if (!file.empty()) m << file << ": ";
+  m << sec(k) << ": contour " << copies[0].first << " repeats contour " << copies[0].second;
+  if (copies.size() > 1) m << " (and " << copies.size() - 1 << " more contours repeat earlier ones)";
+  m << ", the same points: dropped (a contour and its copy would bound no region); later messages count the contours without "
+    << (copies.size() > 1 ? "them" : "it");
+  for (std::size_t c = S.contours.size(); c-- > 0;) {
+    if (!dropped[c]) continue;
+    S.contours.erase(S.contours.begin() + std::ptrdiff_t(c));
+    if (!S.labels.empty()) S.labels.erase(S.labels.begin() + std::ptrdiff_t(c));
+    if (c < S.surface_normals.size()) S.surface_normals.erase(S.surface_normals.begin() + std::ptrdiff_t(c));
+  }
+  warn(m.str());
+}
+
 // Intervals on one line: ends on the line, non-zero length, pairwise disjoint.
 void check_section(const Section<2>& S, std::size_t k, const std::string& file, double tol) {
   const Vec<2> n = S.normal.normalized();
@@ -391,6 +452,7 @@ void validate_sections(Sections<D>& s, const std::string& file, const Options& o
   std::size_t repeats = 0;
   std::string first_repeat;
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    drop_repeated_contours<D>(s.sections[k], k, file, tol, warn);
     if constexpr (D == 2) check_section(s.sections[k], k, file, tol);
     else check_section(s.sections[k], k, file, tol, repeats, first_repeat, warn);
   }

@@ -18,6 +18,9 @@ namespace xsr {
 //  - D = 3: a contour point off its plane, a contour with fewer than 3 distinct points;
 //  - two sections on the same hyperplane (either normal sign): merge_duplicate_sections, which
 //    reconstruct runs first, merges those that repeat the same contours; any left is refused.
+// A contour that repeats another of its section (the same points within the tolerance, from
+// any start, in either direction) is dropped, in s, with one warning per section: with its copy
+// it would bound no region; a copy with another label is an InputError.
 // D = 3: contours that cross or touch themselves or each other are not refused but resolved, in
 // s, to the even-odd region they bound (repair_contours: simple contours that do not meet),
 // with a warning for each contour (or group of contours that meet) giving the area changed;
