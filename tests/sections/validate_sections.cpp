@@ -414,6 +414,18 @@ TEST_CASE("validate_sections: repeated consecutive points pass with a warning") 
   CHECK(m == "");
   REQUIRE(warnings.size() == 1);
   CHECK(has(warnings[0], "section 0, contour 0"));
+  CHECK(has(warnings[0], "repeat consecutive points"));
+  // Only the first point again at the end (a common way to close a polygon): said as such.
+  warnings.clear();
+  s = good_3d();
+  for (int c : {0, 2}) {
+    Points<3>& P = s.sections[0].contours[std::size_t(c)];
+    P.conservativeResize(P.rows() + 1, 3);
+    P.row(P.rows() - 1) = P.row(0);
+  }
+  CHECK(problem(s, {}, [&](const std::string& w) { warnings.push_back(w); }) == "");
+  REQUIRE(warnings.size() == 1);
+  CHECK(has(warnings[0], "section 0, contour 0 and 1 more contours end with their first point again"));
 }
 
 TEST_CASE("validate_sections: the tolerance scales with the domain") {

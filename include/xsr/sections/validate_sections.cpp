@@ -200,8 +200,13 @@ struct PlaneRings {
   std::vector<Points<2>> rings;
   std::vector<std::vector<Eigen::Index>> source;
 };
-PlaneRings plane_rings(const Section<3>& S, std::size_t k, const std::string& file, double tol, std::size_t& repeats,
-                       std::string& first_repeat) {
+// Contours with repeated consecutive points, for one warning: those that only end with their
+// first point again (a common way to close a polygon, harmless) apart from the others.
+struct Repeats {
+  std::size_t closing = 0, other = 0;
+  std::string first_closing, first_other;
+};
+PlaneRings plane_rings(const Section<3>& S, std::size_t k, const std::string& file, double tol, Repeats& repeats) {
   const Vec<3> n = S.normal.normalized();
   Vec<3> u, v;
   plane_frame(n, u, v);
@@ -222,7 +227,10 @@ PlaneRings plane_rings(const Section<3>& S, std::size_t k, const std::string& fi
     if (keep.size() < 3)
       throw InputError(file, con(k, c), "has fewer than 3 distinct points (" + std::to_string(keep.size()) + ")");
     if (Eigen::Index(keep.size()) < P.rows()) {
-      if (repeats++ == 0) first_repeat = con(k, c);
+      const bool closing = Eigen::Index(keep.size()) + 1 == P.rows() && keep.back() + 2 == P.rows() &&
+                           (P.row(P.rows() - 1) - P.row(0)).norm() <= tol;
+      if (closing && repeats.closing++ == 0) repeats.first_closing = con(k, c);
+      if (!closing && repeats.other++ == 0) repeats.first_other = con(k, c);
     }
     R.rings[c].resize(Eigen::Index(keep.size()), 2);
     for (std::size_t i = 0; i < keep.size(); ++i) {
@@ -264,9 +272,9 @@ std::vector<ContourCrossing> same_label_crossings(const Section<3>& S, const std
 // Contours on one plane: on the plane, >= 3 distinct points, each simple and all mutually
 // disjoint. Contours that cross or touch (themselves or each other) are resolved to their
 // even-odd region by repair_contours, with a warning for each group resolved together.
-void check_section(Section<3>& S, std::size_t k, const std::string& file, double tol, std::size_t& repeats,
-                   std::string& first_repeat, const WarningCallback& warn) {
-  const PlaneRings R = plane_rings(S, k, file, tol, repeats, first_repeat);
+void check_section(Section<3>& S, std::size_t k, const std::string& file, double tol, Repeats& repeats,
+                   const WarningCallback& warn) {
+  const PlaneRings R = plane_rings(S, k, file, tol, repeats);
   const std::vector<ContourCrossing> meets = same_label_crossings(S, R.rings);
   if (meets.empty()) return;
 
@@ -328,9 +336,8 @@ void check_section(Section<3>& S, std::size_t k, const std::string& file, double
     warn(m.str());
   }
   // repair_contours checked its result the way these checks read it; nothing unchecked goes on.
-  std::size_t again = 0;
-  std::string unused;
-  const PlaneRings after = plane_rings(S, k, file, tol, again, unused);
+  Repeats again;
+  const PlaneRings after = plane_rings(S, k, file, tol, again);
   if (!same_label_crossings(S, after.rings, 1).empty())
     throw InputError(file, sec(k), "its crossing contours could not be resolved into contours that do not meet");
 }
@@ -449,17 +456,20 @@ void validate_sections(Sections<D>& s, const std::string& file, const Options& o
       }
   }
 
-  std::size_t repeats = 0;
-  std::string first_repeat;
+  Repeats repeats;
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
     drop_repeated_contours<D>(s.sections[k], k, file, tol, warn);
     if constexpr (D == 2) check_section(s.sections[k], k, file, tol);
-    else check_section(s.sections[k], k, file, tol, repeats, first_repeat, warn);
+    else check_section(s.sections[k], k, file, tol, repeats, warn);
   }
-  if (repeats)
-    warn((file.empty() ? std::string() : file + ": ") + first_repeat +
-         (repeats > 1 ? " and " + std::to_string(repeats - 1) + " more contours" : std::string()) +
+  const std::string in = file.empty() ? std::string() : file + ": ";
+  const auto more = [](std::size_t n) { return n > 1 ? " and " + std::to_string(n - 1) + " more contours" : std::string(); };
+  if (repeats.other)
+    warn(in + repeats.first_other + more(repeats.other) +
          " repeat consecutive points (closer than the tolerance); they count once");
+  if (repeats.closing)
+    warn(in + repeats.first_closing + more(repeats.closing) +
+         " end with their first point again; a contour is closed without it, so it counts once");
 
   for (std::size_t i = 0; i < s.sections.size(); ++i)
     for (std::size_t j = i + 1; j < s.sections.size(); ++j)
