@@ -15,6 +15,7 @@
 
 #include "xsr/core/error.h"
 #include "xsr/eval/shapes_2.h"
+#include "xsr/sections/validate_sections.h"
 
 namespace {
 using xsr::test::icosphere;
@@ -80,6 +81,30 @@ TEST_CASE("slice_mesh: a sphere's cut is one circle of radius sqrt(R^2 - d^2) on
     CHECK((c.row(i) - c.row((i + 1) % c.rows())).norm() > 1e-12);
   }
   CHECK(signed_area(c, n) > 0);  // an outer ring runs counter-clockwise seen from the normal
+}
+
+// A plane a hair (1e-9) beside a mesh vertex crosses the vertex's edges at points closer than
+// reconstruct's tolerance (1e-6 of the domain's diagonal): they count once already in the
+// section, so that reconstruct, given the slicer's own sections, has no repeats to warn of.
+TEST_CASE("slice_mesh: a plane a hair beside a vertex gives no points within the tolerance") {
+  const xsr::TriangleMesh m = icosphere(3);
+  const Eigen::Vector3d v = m.V.row(0).transpose(), n = Eigen::Vector3d(0.3, -0.2, 1).normalized();
+  const auto s = xsr::slice_mesh(m, {plane(v - 1e-9 * n, n), plane(v + 1e-9 * n, n)});
+  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  for (const auto& sec : s.sections) {
+    REQUIRE(sec.contours.size() == 1);
+    const auto& c = sec.contours[0];
+    double closest = INFINITY;
+    for (Eigen::Index i = 0; i < c.rows(); ++i) closest = std::min(closest, (c.row(i) - c.row((i + 1) % c.rows())).norm());
+    CHECK(closest > 1.1e-6 * diag);
+  }
+  std::vector<std::string> warnings;
+  for (const auto& sec : s.sections) {   // one at a time: 2e-9 apart, the two are one plane to it
+    xsr::Sections<3> one;
+    one.sections = {sec};
+    xsr::validate_sections<3>(one, "", {}, [&](const std::string& w) { warnings.push_back(w); });
+  }
+  CHECK(xsr::test::count_containing(warnings, "repeat") == 0);
 }
 
 // with_normals: the mesh's interpolated vertex normals at the contour points. On an icosphere

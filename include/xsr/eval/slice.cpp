@@ -135,7 +135,11 @@ Sections<3> slice_mesh(const TriangleMesh& closed_mesh, const std::vector<Sectio
     return Vec<3>(outward * m.normalized());
   };
   const double diag = (closed_mesh.V.colwise().maxCoeff() - closed_mesh.V.colwise().minCoeff()).norm();
-  const double dup = 1e-12 * diag;
+  // Points closer than this count once: a plane passing within rounding of a mesh vertex crosses
+  // its edges at nearly one point. Above the tolerance that reconstruct reads repeats with (1e-6
+  // of its domain's diagonal; the default domain's is at most 1.1 times the mesh's), so that the
+  // sections it is given repeat no point.
+  const double dup = 2e-6 * diag;
   CGAL::Polygon_mesh_slicer<Mesh, K> slicer(sm);  // builds the AABB tree once for all planes
   for (std::size_t pi = 0; pi < planes.size(); ++pi) {
     Section<3> s;

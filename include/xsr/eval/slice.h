@@ -18,7 +18,8 @@ std::vector<Section<D>> read_planes(const std::string& path);
 
 // Cuts a closed triangle mesh (V #V by 3, F #F by 3) by every plane (origin and normal of each
 // entry of planes; their contours are ignored). Each closed polyline becomes one contour
-// (#P by 3, no repeated last point, no consecutive duplicates); contours are oriented
+// (#P by 3, no repeated last point, no consecutive points within 2e-6 of the mesh's diagonal,
+// which reconstruct would count as one); contours are oriented
 // counter-clockwise seen from the normal's side when they bound the region (even nesting
 // depth) and clockwise for holes, as .csl expects. A plane that misses the mesh gives a section
 // with no contours. with_normals: each contour point also gets the mesh's outward normal there
