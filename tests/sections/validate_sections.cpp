@@ -121,6 +121,18 @@ TEST_CASE("validate_sections: valid inputs pass, including sections with no cont
   lone.domain = Box<3>(Vec<3>(-2, -2, -1), Vec<3>(2, 2, 6));
   CHECK(problem(lone, {}, keep) == "");
   CHECK(warnings.size() == 1);
+  // Every contour of label 0 (the outside): nothing is inside, also warned.
+  warnings.clear();
+  Sections<3> holes = good_3d();
+  holes.sections[0].labels = {0, 0, 0};
+  holes.sections[2].labels = {0};
+  CHECK(problem(holes, {}, keep) == "");
+  REQUIRE(warnings.size() == 1);
+  CHECK(has(warnings[0], "input.json: every contour has label 0"));
+  holes.sections[2].labels = {3};
+  warnings.clear();
+  CHECK(problem(holes, {}, keep) == "");
+  CHECK(warnings.empty());
   // Near-parallel distinct planes and a point off its plane well inside the tolerance.
   Sections<3> s = good_3d();
   s.sections.push_back(plane_z(0.01));

@@ -483,8 +483,15 @@ void validate_sections(Sections<D>& s, const std::string& file, const Options& o
   const std::string where = file.empty() ? std::string() : file + ": ";
   const char* hyperplane = D == 2 ? "line" : "plane";
   const auto holding = std::count_if(s.sections.begin(), s.sections.end(), [](const Section<D>& sec) { return !sec.contours.empty(); });
+  const bool inside = std::any_of(s.sections.begin(), s.sections.end(), [](const Section<D>& sec) {
+    for (std::size_t c = 0; c < sec.contours.size(); ++c)
+      if (sec.label(c) != 0) return true;
+    return false;
+  });
   if (holding == 0)
     warn(where + "no section has a contour: the shape misses every " + hyperplane + ", so the reconstruction is empty");
+  else if (!inside)
+    warn(where + "every contour has label 0 (the outside: a hole in the label around it), so nothing is inside and the reconstruction is empty");
   else if (holding == 1 && !s.domain)
     warn(where + "one section alone has contours: nothing says how far the shape reaches across its " + hyperplane +
          " but the domain (domain_scale, or a domain given with the sections, sets it)");
