@@ -173,6 +173,33 @@ TEST_CASE("validate_sections: zero or non-finite normal, origin or coordinates")
   CHECK(has(m, "point 2 is not finite"));
 }
 
+// A normal's length does not matter, however far from 1: 1e300 overflowed when squared (the
+// planes' frames came out NaN and the contour "crossed itself at more than 256 places"), 1e-300
+// underflowed ("the normal is zero"). The checks scale every normal to unit length.
+TEST_CASE("validate_sections: normals of any length pass and come out of unit length") {
+  for (double length : {1e300, 1e-300}) {
+    CAPTURE(length);
+    Sections<3> s = good_3d();
+    for (auto& sec : s.sections) sec.normal *= length;
+    s.sections[0].surface_normals.clear();
+    for (const auto& P : s.sections[0].contours) {
+      Points<3> G = Points<3>::Zero(P.rows(), 3);
+      G.col(0).setConstant(length);
+      G.col(2).setConstant(-length);   // leaning out of the plane: a plain outward-down normal
+      s.sections[0].surface_normals.push_back(G);
+    }
+    CHECK(problem(s, {}, [](const std::string&) {}) == "");
+    validate_sections(s, "input.json", {}, [](const std::string&) {});
+    for (const auto& sec : s.sections) CHECK(sec.normal.norm() == doctest::Approx(1.0));
+    CHECK(s.sections[2].normal.isApprox(Vec<3>(1, 1, 1).normalized()));
+    for (const auto& G : s.sections[0].surface_normals)
+      for (Eigen::Index i = 0; i < G.rows(); ++i) CHECK(G.row(i).norm() == doctest::Approx(1.0));
+  }
+  Sections<3> s = good_3d();
+  s.sections[1].normal = Vec<3>(0, 0, 1e-320);   // subnormal, but not zero
+  CHECK(problem(s) == "");
+}
+
 TEST_CASE("validate_sections: coordinates beyond 1e15 and contours too small for their position") {
   Sections<3> s = good_3d();
   s.sections[2].origin[0] = 2e15;

@@ -30,19 +30,23 @@ bool finite(const Vec<D>& v) {
 }
 
 // Every number finite and within max_coordinate; the contours span a length that rounding
-// resolves at their position.
+// resolves at their position. Scales every normal (the sections' and their surface normals) to
+// unit length.
 template <int D>
-void check_numbers(const Sections<D>& s, const std::string& file) {
+void check_numbers(Sections<D>& s, const std::string& file) {
   const auto too_large = [](const Vec<D>& p) { return !(p.cwiseAbs().maxCoeff() <= max_coordinate); };
   const std::string limit = "exceeds the supported magnitude of 1e15 (rescale the input)";
   Box<D> extent;
   double largest = 0.0;
   for (std::size_t k = 0; k < s.sections.size(); ++k) {
-    const Section<D>& S = s.sections[k];
+    Section<D>& S = s.sections[k];
     if (!finite<D>(S.origin)) throw InputError(file, sec(k), "the origin is not finite");
     if (too_large(S.origin)) throw InputError(file, sec(k), "the origin " + limit);
     if (!finite<D>(S.normal)) throw InputError(file, sec(k), "the normal is not finite");
-    if (!(S.normal.norm() > 0)) throw InputError(file, sec(k), "the normal is zero");
+    // Scaled to unit length here, once: normalized() squares the components, which overflows
+    // for a normal of 1e300 and underflows for 1e-300; stableNorm does not.
+    if (!(S.normal.stableNorm() > 0)) throw InputError(file, sec(k), "the normal is zero");
+    S.normal /= S.normal.stableNorm();
     if (!S.labels.empty() && S.labels.size() != S.contours.size())
       throw InputError(file, sec(k), std::to_string(S.labels.size()) + " labels for " +
                                          std::to_string(S.contours.size()) + " contours (one each, or none)");
@@ -63,7 +67,7 @@ void check_numbers(const Sections<D>& s, const std::string& file) {
         largest = std::max(largest, p.cwiseAbs().maxCoeff());
       }
       if (S.surface_normals.empty()) continue;
-      const Points<D>& G = S.surface_normals[c];
+      Points<D>& G = S.surface_normals[c];
       if (G.rows() != P.rows() || G.cols() != D)
         throw InputError(file, con(k, c), std::to_string(G.rows()) + " surface normals for " + std::to_string(P.rows()) +
                                               " points (one each)");
@@ -71,6 +75,7 @@ void check_numbers(const Sections<D>& s, const std::string& file) {
         const Vec<D> n = G.row(i).transpose();
         if (!finite<D>(n)) throw InputError(file, con(k, c), "the normal at point " + std::to_string(i) + " is not finite");
         if (!(n.stableNorm() > 0)) throw InputError(file, con(k, c), "the normal at point " + std::to_string(i) + " is zero");
+        G.row(i) /= n.stableNorm();
       }
     }
   }

@@ -11,7 +11,8 @@ namespace xsr {
 
 // Throws InputError(file, where, problem) for the first problem found; where is "section K",
 // "section K, contour C" or "sections J and K" (indices from 0, in the order of s.sections):
-//  - no sections at all; a zero or non-finite normal, a non-finite origin or coordinate;
+//  - no sections at all; a zero or non-finite normal, a non-finite origin or coordinate
+//    (the normals, the sections' and their surface normals, are scaled to unit length in s);
 //    a given domain that is empty or not finite, or a contour point outside it;
 //  - D = 2: a contour that is not exactly 2 points, an interval end off its line, an interval of
 //    zero length, two intervals of one line that overlap or touch;
