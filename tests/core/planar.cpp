@@ -159,3 +159,53 @@ TEST_CASE("without_repeated_points drops consecutive repeats, the wrap-around pa
   const Points<2> S = square(0, 0, 1);
   CHECK(without_repeated_points(S, 1e-3) == S);
 }
+
+// EvenOddRegion answers as contains_point XOR-ed over the rings, point for point: random points,
+// the rings' own vertices and edge midpoints, points on a vertex's height (where the half-open
+// crossing rule decides), a ring of 20 000 points (many bands), a comb of long edges (few
+// bands), and no rings or a flat ring.
+TEST_CASE("EvenOddRegion: the same answer as contains_point over the rings") {
+  std::vector<Points<2>> rings;
+  const int n = 20000;
+  Points<2> flower(n, 2);
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * i / n, r = 1 + 0.3 * std::cos(7 * t);
+    flower.row(i) << r * std::cos(t), r * std::sin(t);
+  }
+  rings.push_back(flower);
+  rings.push_back(square(-0.2, -0.2, 0.4, false));   // a hole
+  rings.push_back(square(0.9, -0.1, 0.6));          // crossing the flower's edge
+  Points<2> comb(40, 2);                             // 20 teeth, each two edges 4 high
+  for (int k = 0; k < 20; ++k) {
+    comb.row(2 * k) << -2 + 0.2 * k, -2;
+    comb.row(2 * k + 1) << -1.9 + 0.2 * k, 2;
+  }
+  rings.push_back(comb);
+  const EvenOddRegion region(rings);
+  auto reference = [&](const Vec<2>& q) {
+    bool in = false;
+    for (const auto& r : rings) in ^= contains_point(r, q);
+    return in;
+  };
+  std::vector<Vec<2>> queries;
+  std::srand(7);
+  for (int i = 0; i < 20000; ++i) queries.push_back(Vec<2>(3.0 * std::rand() / RAND_MAX - 1.5, 5.0 * std::rand() / RAND_MAX - 2.5));
+  for (const auto& r : rings)
+    for (Eigen::Index i = 0; i < r.rows(); i += 7) {
+      const Vec<2> a = r.row(i).transpose(), b = r.row((i + 1) % r.rows()).transpose();
+      queries.push_back(a);
+      queries.push_back(0.5 * (a + b));
+      queries.push_back(Vec<2>(a[0] - 0.01, a[1]));
+    }
+  int differ = 0, inside = 0;
+  for (const auto& q : queries) {
+    differ += region.contains(q) != reference(q);
+    inside += reference(q);
+  }
+  CHECK(differ == 0);
+  CHECK(inside > 1000);   // the test reads both answers
+  CHECK_FALSE(EvenOddRegion(std::vector<Points<2>>{}).contains(Vec<2>(0, 0)));
+  Points<2> flat(3, 2);
+  flat << 0, 1, 1, 1, 2, 1;
+  CHECK_FALSE(EvenOddRegion(std::vector<Points<2>>{flat}).contains(Vec<2>(0.5, 1)));
+}

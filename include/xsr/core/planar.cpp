@@ -1,5 +1,6 @@
 #include "xsr/core/planar.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace xsr {
@@ -41,6 +42,54 @@ bool contains_point(const Points<2>& p, const Vec<2>& q) {
   for (Eigen::Index i = 0, n = p.rows(), j = n - 1; i < n; j = i++) {
     const double xi = p(i, 0), yi = p(i, 1), xj = p(j, 0), yj = p(j, 1);
     if ((yi > q[1]) != (yj > q[1]) && q[0] < (xj - xi) * (q[1] - yi) / (yj - yi) + xi) in = !in;
+  }
+  return in;
+}
+
+EvenOddRegion::EvenOddRegion(const std::vector<Points<2>>& rings) {
+  for (const Points<2>& p : rings)
+    for (Eigen::Index i = 0, n = p.rows(), j = n - 1; i < n; j = i++)
+      edges.push_back({p(i, 0), p(i, 1), p(j, 0), p(j, 1)});
+  if (edges.empty()) return;
+  y_min = y_max = edges[0].yi;
+  for (const Edge& e : edges) {
+    y_min = std::min(y_min, e.yi);
+    y_max = std::max(y_max, e.yi);
+  }
+  // About two edges per band; fewer bands where long edges would be stored in too many.
+  const std::size_t m = edges.size();
+  for (bands = int(std::clamp<std::size_t>(m / 2, 1, 1 << 20));; bands = std::max(1, bands / 2)) {
+    per_unit = y_max > y_min ? bands / (y_max - y_min) : 0.0;
+    if (!std::isfinite(per_unit)) per_unit = 0.0, bands = 1;   // a height range that rounds to nothing
+    std::size_t stored = 0;
+    for (const Edge& e : edges) stored += std::size_t(band(std::max(e.yi, e.yj)) - band(std::min(e.yi, e.yj)) + 1);
+    if (stored <= 8 * m || bands == 1) break;
+  }
+  first.assign(std::size_t(bands) + 1, 0);
+  for (const Edge& e : edges)
+    for (int b = band(std::min(e.yi, e.yj)); b <= band(std::max(e.yi, e.yj)); ++b) ++first[std::size_t(b) + 1];
+  for (int b = 0; b < bands; ++b) first[std::size_t(b) + 1] += first[std::size_t(b)];
+  in_band.resize(first.back());
+  std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+  for (std::size_t k = 0; k < m; ++k)
+    for (int b = band(std::min(edges[k].yi, edges[k].yj)); b <= band(std::max(edges[k].yi, edges[k].yj)); ++b)
+      in_band[fill[std::size_t(b)]++] = std::uint32_t(k);
+}
+
+// Monotone in y, so an edge stored in the bands of its ends' heights is in the band of every
+// height between them.
+int EvenOddRegion::band(double y) const {
+  return int(std::clamp(std::floor((y - y_min) * per_unit), 0.0, double(bands - 1)));
+}
+
+bool EvenOddRegion::contains(const Vec<2>& q) const {
+  // Beyond the edges' heights no edge has its ends on two sides of q's.
+  if (edges.empty() || !(q[1] >= y_min) || !(q[1] < y_max)) return false;
+  const int b = band(q[1]);
+  bool in = false;
+  for (std::size_t k = first[std::size_t(b)]; k < first[std::size_t(b) + 1]; ++k) {
+    const Edge& e = edges[in_band[k]];
+    if ((e.yi > q[1]) != (e.yj > q[1]) && q[0] < (e.xj - e.xi) * (q[1] - e.yi) / (e.yj - e.yi) + e.xi) in = !in;
   }
   return in;
 }

@@ -2,6 +2,7 @@
 // area, even-odd point in contour, nesting, and repeated points. One copy of each.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 #include "xsr/core/types.h"
 
@@ -23,6 +24,28 @@ double signed_area(const Points<2>& ring);
 // Even-odd (crossing number) test: is q inside the closed polygon (#P by 2)? Points on the
 // boundary may fall either way.
 bool contains_point(const Points<2>& ring, const Vec<2>& q);
+
+// The even-odd region of several closed polygons (each #P by 2) for many point queries: the
+// same crossing rule as contains_point, hence the same answer as XOR-ing it over the rings, but
+// the edges sorted into horizontal bands so that a query reads only the edges of its band (a
+// section's contours of 1e5 points: the test per face-mesh vertex grew with the points).
+class EvenOddRegion {
+ public:
+  EvenOddRegion() = default;
+  explicit EvenOddRegion(const std::vector<Points<2>>& rings);
+  bool contains(const Vec<2>& q) const;
+
+ private:
+  struct Edge {
+    double xi, yi, xj, yj;   // from end j to end i, as contains_point reads it
+  };
+  int band(double y) const;
+  std::vector<Edge> edges;
+  std::vector<std::size_t> first;       // band b holds in_band[first[b] .. first[b + 1])
+  std::vector<std::uint32_t> in_band;   // edge indices
+  double y_min = 0, y_max = 0, per_unit = 0;
+  int bands = 0;
+};
 
 // For each ring, the other rings (of at least 3 points) that contain its first point, in
 // increasing order; an empty ring is in none.

@@ -257,18 +257,12 @@ struct SideTest<2> {
 template <>
 struct SideTest<3> {
   Vec<3> u, v;
-  std::vector<Points<2>> rings;
+  EvenOddRegion region;   // all the contours together
   explicit SideTest(const Section<3>& s) {
     plane_frame(s.normal.normalized(), u, v);
-    rings = to_frame(s.contours, u, v);
+    region = EvenOddRegion(to_frame(s.contours, u, v));
   }
-  // Even-odd over all the contours together.
-  int operator()(const Vec<3>& x) const {
-    const Vec<2> q(x.dot(u), x.dot(v));
-    bool in = false;
-    for (const auto& r : rings) in ^= contains_point(r, q);
-    return in ? 1 : -1;
-  }
+  int operator()(const Vec<3>& x) const { return region.contains(Vec<2>(x.dot(u), x.dot(v))) ? 1 : -1; }
 };
 
 }  // namespace
