@@ -31,6 +31,22 @@ Result2 run_2d(const MultiPolygon2& shape, const std::vector<Section<2>>& lines,
   const MultiPolygon2& rec = R.polygons;
   return {metrics_2(shape, rec), section_error_2(rec, S), R.grid.spacing, bg::is_valid(rec)};
 }
+// The unit sphere cut by three planes and the unit disc by three lines, none through the centre.
+Sections<3> three_sphere_cuts() {
+  Sections<3> S;
+  for (const auto& [p, n] : std::vector<std::pair<Vec<3>, Vec<3>>>{
+           {{0, 0, 0.1}, {0, 0, 1}}, {{0.05, 0, 0}, {1, 0, 0}}, {{0.3, 0.3, 0}, {1, 1, 0.3}}})
+    S.sections.push_back(test::sphere_section(Vec<3>(0, 0, 0), 1.0, p, n, 32));
+  return S;
+}
+Sections<2> three_disc_cuts() {
+  Sections<2> S;
+  for (double angle : {0.1, 1.2, 2.3}) {
+    const Vec<2> n(std::cos(angle), std::sin(angle));
+    S.sections.push_back(test::disc_section(Vec<2>(0, 0), 1.0, 0.2 * n, n));
+  }
+  return S;
+}
 }  // namespace
 
 // Bounds are regression guards, not the thesis's figures (our shapes and lines differ from its
@@ -177,15 +193,8 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
   };
   Options o;
   o.resolution = 24;
-  Sections<3> S3;
-  for (const auto& [p, n] : std::vector<std::pair<Vec<3>, Vec<3>>>{
-           {{0, 0, 0.1}, {0, 0, 1}}, {{0.05, 0, 0}, {1, 0, 0}}, {{0.3, 0.3, 0}, {1, 1, 0.3}}})
-    S3.sections.push_back(test::sphere_section(Vec<3>(0, 0, 0), 1.0, p, n, 32));
-  Sections<2> S2;
-  for (double angle : {0.1, 1.2, 2.3}) {
-    const Vec<2> n(std::cos(angle), std::sin(angle));
-    S2.sections.push_back(test::disc_section(Vec<2>(0, 0), 1.0, 0.2 * n, n));
-  }
+  const Sections<3> S3 = three_sphere_cuts();
+  const Sections<2> S2 = three_disc_cuts();
   const Result<3> R3 = reconstruct<3>(S3, o);
   const Result<2> R2 = reconstruct<2>(S2, o);
   for (double a : {std::ldexp(1.0, -70), std::ldexp(1.0, 40)}) {
@@ -235,17 +244,8 @@ TEST_CASE("reconstruction does not depend on where the shape lies") {
   };
   Options o;
   o.resolution = 24;
-  Sections<3> S3;
-  for (const auto& [p, n] : std::vector<std::pair<Vec<3>, Vec<3>>>{
-           {{0, 0, 0.1}, {0, 0, 1}}, {{0.05, 0, 0}, {1, 0, 0}}, {{0.3, 0.3, 0}, {1, 1, 0.3}}})
-    S3.sections.push_back(test::sphere_section(Vec<3>(0, 0, 0), 1.0, p, n, 32));
-  Sections<2> S2;
-  for (double angle : {0.1, 1.2, 2.3}) {
-    const Vec<2> n(std::cos(angle), std::sin(angle));
-    S2.sections.push_back(test::disc_section(Vec<2>(0, 0), 1.0, 0.2 * n, n));
-  }
-  S3 = quantised(S3);
-  S2 = quantised(S2);
+  const Sections<3> S3 = quantised(three_sphere_cuts());
+  const Sections<2> S2 = quantised(three_disc_cuts());
   const Vec<3> t3(0x1p28, -3 * 0x1p26, 0x1p27);
   const Vec<2> t2(-0x1p28, 0x1p27);
   compare(reconstruct<3>(S3, o), reconstruct<3>(moved(S3, t3), o), t3);

@@ -15,6 +15,20 @@
 
 using namespace xsr;
 
+namespace {
+// run() throws an InputError that names the option remesh and says `why`.
+template <typename Run>
+void refused(Run&& run, const std::string& why) {
+  try {
+    run();
+    FAIL("not refused");
+  } catch (const InputError& e) {
+    CHECK(e.where == "remesh");
+    CHECK_MESSAGE(e.problem.find(why) != std::string::npos, e.problem);
+  }
+}
+}  // namespace
+
 TEST_CASE("remesh: the contours are kept, the slivers go") {
   const Sections<3> S = slice_mesh(test::icosphere(4), {test::plane_through({0.1, 0, 0}, {1, 0.2, 0.1}), test::plane_through({0, -0.2, 0.1}, {0.1, 1, -0.3}),
                                                         test::plane_through({0, 0, 0.3}, {-0.2, 0.3, 1}), test::plane_through({0, 0, -0.4}, {0, 0, 1})});
@@ -43,16 +57,6 @@ TEST_CASE("remesh: the contours are kept, the slivers go") {
 }
 
 TEST_CASE("remesh: refused for curves and for several materials") {
-  // The error names the option and says why.
-  auto refused = [](auto&& run, const std::string& why) {
-    try {
-      run();
-      FAIL("not refused");
-    } catch (const InputError& e) {
-      CHECK(e.where == "remesh");
-      CHECK_MESSAGE(e.problem.find(why) != std::string::npos, e.problem);
-    }
-  };
   Options o;
   o.remesh = 0.1;
   Sections<2> lines;
@@ -93,20 +97,8 @@ TEST_CASE("remesh: an edge length too long or too short for the surface") {
   }
   SUBCASE("so short that the mesh would not fit in memory: refused before the remeshing") {
     o.remesh = 2e-4 * diagonal;   // some 6e7 triangles on this sphere, over 20 GiB
-    try {
-      reconstruct<3>(S, o);
-      FAIL("not refused");
-    } catch (const InputError& e) {
-      CHECK(e.where == "remesh");
-      CHECK_MESSAGE(e.problem.find("over the limit") != std::string::npos, e.problem);
-    }
+    refused([&] { reconstruct<3>(S, o); }, "over the limit");
     o.remesh = 1e-5 * diagonal;   // refused before the sampling
-    try {
-      reconstruct<3>(S, o);
-      FAIL("not refused");
-    } catch (const InputError& e) {
-      CHECK(e.where == "remesh");
-      CHECK_MESSAGE(e.problem.find("at least 1e-4") != std::string::npos, e.problem);
-    }
+    refused([&] { reconstruct<3>(S, o); }, "at least 1e-4");
   }
 }
