@@ -333,10 +333,10 @@ TEST_CASE("degenerate 2D: an interval end lying exactly on another line") {
 // ---------------------------------------------------------------------------------------------
 // Exact crossings on the common line with only two planes (a third plane would meet their
 // polygons' chords a hair apart, which is itself a disagreement), and the same data with one
-// contour scaled by 5 %: the second reconstructs too, and says at how many places and by how
-// much the contours disagree.
+// contour scaled by 1e-7, 1e-3 and 5 %: each reconstructs, and says what it did to the crossings
+// and, at 5 %, at how many places and by how much the contours disagree.
 TEST_CASE("degenerate 3D: contours of two planes that disagree along their common line") {
-  for (double scale : {1.0, 1.05}) {
+  for (double scale : {1.0, 1.0 + 1e-7, 1.0 + 1e-3, 1.05}) {
     CAPTURE(scale);
     Sections<3> S;
     S.sections.push_back(sphere_cut(O, Y, X, 32));          // z = 0, vertices at (0, ±1, 0)
@@ -346,12 +346,15 @@ TEST_CASE("degenerate 3D: contours of two planes that disagree along their commo
     const Result3 r = run_3d(S, 32);
     check_3d(r);
     const auto [places, gap] = disagreement_report(r.warnings);
-    if (scale == 1.0) {
-      CHECK(places == 0);
-    } else {
-      CHECK(places == 2);                                     // at y = +1 and y = -1
-      CHECK(gap == doctest::Approx(0.05).epsilon(1e-6));      // 1.05 - 1
-    }
+    // Gaps far below a contour segment (0.2 here) are no disagreement: two polygons of one
+    // shape cross a line a sagitta apart. The conforming extraction moves the later section's
+    // crossings onto the earlier one's and says so, unless the move is within the data's
+    // rounding (1e-5 of the diagonal: 1 + 1e-7 moves them by 1e-7, silently). At 5 % it cannot
+    // hold the contours (marching cubes instead, which moves nothing).
+    CHECK(places == (scale > 1.01 ? 2 : 0));                  // at y = +1 and y = -1
+    if (scale > 1.01) CHECK(gap == doctest::Approx(0.05).epsilon(1e-6));   // 1.05 - 1
+    CHECK(r.count("cross their common lines at points up to") == (scale == 1.0 + 1e-3 ? 1 : 0));
+    CHECK(r.count("cannot hold the contours exactly") == (scale > 1.01 ? 1 : 0));
   }
 }
 

@@ -31,6 +31,7 @@
 #include <unordered_map>
 #include <tuple>
 #include <utility>
+#include <sstream>
 #include <vector>
 
 #include "xsr/core/mesh_components.h"
@@ -1156,10 +1157,16 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
       }
       patch.cubes.insert(patch.cubes.end(), part.patch.cubes.begin(), part.patch.cubes.end());
     }
-    if (moved && warn)
-      warn("contours of different sections cross their common lines at points up to " + std::to_string(largest_move) +
-           " apart: the surface passes through the earlier section's point there (" + std::to_string(moved) +
-           " places); elsewhere it holds every contour exactly");
+    // Moves within 1e-5 of the grid's diagonal (ten times the default on-plane tolerance) are the
+    // data's own rounding, or repeated points counted once: not worth a word.
+    const double quiet = 1e-5 * g.spacing * (g.size - Grid<3>::Index::Ones()).cast<double>().norm();
+    if (moved && warn && largest_move > quiet) {
+      std::ostringstream m;
+      m << "contours of different sections cross their common lines at points up to " << largest_move
+        << " apart: the surface passes through the earlier section's point there (" << moved
+        << " places); elsewhere it holds every contour exactly";
+      warn(m.str());
+    }
   } catch (const Unfit& e) {
     st.fell_back = true;
     if (warn) warn(std::string("the surface cannot hold the contours exactly (") + e.what() + "); it was extracted by marching cubes instead");

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "xsr/core/error.h"
+#include "xsr/core/parallel_for.h"
 #include "xsr/core/planar.h"
 #include "xsr/sections/surface_normals.h"
 
@@ -64,8 +65,9 @@ struct ContourDistance {
     normal = given() ? given_normal : inward;
     for (const auto& p : points) box.extend(p);
     if constexpr (D == 3)
-      if (!segments.empty()) {
+      if (!segments.empty()) {   // built now, not at the first query: the queries run on several threads
         tree.insert(segments.begin(), segments.end());
+        tree.build();
         tree.accelerate_distance_queries();
       }
   }
@@ -176,9 +178,25 @@ SurfaceNormal<D> surface_normal(const Vec<D>& x, const Vec<D>& a, int k, const s
     const double u = dir.dot(a), v = dir.dot(N), length = std::sqrt(u * u + v * v);
     if (length > 1e-6 * dir.norm()) seen.push_back({d, u / length, v / length, length * length / scale});
   };
-  for (int j = 0; j < int(own.size()); ++j) {
-    if (j == k || own[j].empty()) continue;
-    const auto hit = own[j].nearest(x);
+  // Only sections within 1.5 times the reach count (below), and a section's contour box bounds
+  // its distance from below: so the sections are queried nearest box first, until the boxes lie
+  // beyond 1.5 times the reach found so far (it only shrinks), and the hits are read in the
+  // sections' order as before. (Querying every section made a stack of 200 planes 20 times
+  // slower than the distance gradient.)
+  std::vector<std::pair<double, int>> by_box;
+  for (int j = 0; j < int(own.size()); ++j)
+    if (j != k && !own[j].empty()) by_box.push_back({own[j].box.exteriorDistance(x), j});
+  std::sort(by_box.begin(), by_box.end());
+  std::vector<std::pair<int, typename ContourDistance<D>::Nearest>> hits;
+  for (const auto& [bound, j] : by_box) {
+    if (bound > 1.5 * reach) break;
+    hits.push_back({j, own[std::size_t(j)].nearest(x)});
+    const auto& hit = hits.back().second;
+    if (hit.d > 0 && hit.inward.dot(a) >= 0.5 && std::abs((hit.q - x).dot(N)) >= 0.2 * hit.d) reach = std::min(reach, hit.d);
+  }
+  std::sort(hits.begin(), hits.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  reach = std::numeric_limits<double>::infinity();
+  for (const auto& [j, hit] : hits) {
     if (!(hit.d > 0) || hit.inward.dot(a) < 0.5) continue;
     const Vec<D> r = hit.q - x;
     if (std::abs(r.dot(N)) >= 0.2 * hit.d) reach = std::min(reach, hit.d);
@@ -276,6 +294,7 @@ template <int D>
 BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& B, const Sections<D>& S,
                                 const Options& options, const WarningCallback& warn) {
   const int n = int(B.vertices.size());
+  const int threads = thread_count(options.threads);
   BoundaryField<D> out;
   out.f.setZero(n);
   out.g.assign(n, Vec<D>::Zero());
@@ -300,90 +319,104 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       own[k].add(S.sections[k], true);
       own[k].build();
     }
-    if (options.gradient == Gradient::surface)   // every contour point's tilted normal, once
+    if (options.gradient == Gradient::surface) {   // every contour point's tilted normal, once
+      std::vector<std::pair<int, int>> estimated;   // (section, point)
       for (std::size_t k = 0; k < own.size(); ++k) {
         outer[k] = outermost_side<D>(own, normals, int(k), P.tolerance_length());
-        if (own[k].given()) {   // the section's own normals, not an estimate
-          learned = true;
-          continue;
-        }
-        for (std::size_t i = 0; i < own[k].points.size(); ++i) {
-          const SurfaceNormal<D> s = surface_normal<D>(own[k].points[i], own[k].inward[i], int(k), own, normals, outer[k]);
-          own[k].normal[i] = s.n;
-          learned = learned || s.learned;
-        }
+        if (own[k].given()) learned = true;   // the section's own normals, not an estimate
+        else
+          for (std::size_t i = 0; i < own[k].points.size(); ++i) estimated.push_back({int(k), int(i)});
       }
+      // Into a buffer first: the estimates read the sections (not their normals) while they run.
+      std::vector<SurfaceNormal<D>> found(estimated.size());
+      parallel_for(std::int64_t(estimated.size() + 255) / 256, threads, [&](std::int64_t c) {
+        for (std::size_t e = std::size_t(c) * 256; e < std::min(estimated.size(), std::size_t(c + 1) * 256); ++e) {
+          const auto [k, i] = estimated[e];
+          const ContourDistance<D>& C = own[std::size_t(k)];
+          found[e] = surface_normal<D>(C.points[std::size_t(i)], C.inward[std::size_t(i)], k, own, normals, outer[std::size_t(k)]);
+        }
+      });
+      for (std::size_t e = 0; e < estimated.size(); ++e) {
+        own[std::size_t(estimated[e].first)].normal[std::size_t(estimated[e].second)] = found[e].n;
+        learned = learned || found[e].learned;
+      }
+    }
   }
 
-  for (int v = 0; v < n; ++v) {
-    const Vec<D>& x = B.vertices[v];
-    bool on_side = false;
-    int pos = 0, neg = 0;
-    double local_sum = 0.0;
-    int local_count = 0;
-    Vec<D> local_grad = Vec<D>::Zero();
-    for (int p : B.planes[v]) {
-      if (!P.is_cut(p)) { on_side = true; continue; }
-      const int k = p - P.first_cut;
-      const int side = side_of[k](x);
-      (side > 0 ? pos : neg)++;
-      if (options.field == Field::local && !own[k].empty()) {
-        Vec<D> q;
-        const double d = own[k].query(x, q);
-        local_sum += side * d;
-        if (d > 0) local_grad += side * (x - q) / d;
-        ++local_count;
-      }
-    }
-    const double sign = on_side ? -1.0 : (pos + neg ? double(pos - neg) / double(pos + neg) : -1.0);
-
-    if (B.on_contour[v]) {   // f = 0 exactly, gradient: the contour's inward normal
-      out.f[v] = 0.0;
-      out.g[v] = B.contour_normal[v];
-      if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
-        int k = -1;
-        for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
-        out.g[v] = own[k].given() ? own[k].nearest(x).normal
-                                  : surface_normal<D>(x, B.contour_normal[v], k, own, normals, outer[k]).n;
-      }
-      continue;
-    }
-    // A contour vertex is 0 whatever the votes (another plane's polygon may pass a sagitta beside it).
-    if (pos && neg) ++out.disagreements;
-    Vec<D> q = x;
-    double d = all.empty() ? P.domain.diagonal().norm() : all.query(x, q);
-    Vec<D> grad = d > 0 && !all.empty() ? Vec<D>(sign * (x - q) / d) : Vec<D>::Zero();
-    switch (options.field) {
-      case Field::sdf: out.f[v] = sign * d; break;
-      case Field::chi: out.f[v] = sign; grad.setZero(); break;
-      case Field::local:
-        if (local_count && !on_side) {
-          out.f[v] = local_sum / local_count;
-          grad = local_grad / local_count;
-        } else {   // no contour on the vertex's hyperplanes: the global distance, outside
-          out.f[v] = -d;
-          grad = d > 0 && !all.empty() ? Vec<D>(-(x - q) / d) : Vec<D>::Zero();
+  // Each vertex on its own, in chunks on the CPU threads.
+  std::vector<char> disagrees(std::size_t(n), 0);
+  parallel_for((std::int64_t(n) + 255) / 256, threads, [&](std::int64_t chunk) {
+    for (int v = int(chunk) * 256; v < std::min(n, int(chunk + 1) * 256); ++v) {
+      const Vec<D>& x = B.vertices[v];
+      bool on_side = false;
+      int pos = 0, neg = 0;
+      double local_sum = 0.0;
+      int local_count = 0;
+      Vec<D> local_grad = Vec<D>::Zero();
+      for (int p : B.planes[v]) {
+        if (!P.is_cut(p)) { on_side = true; continue; }
+        const int k = p - P.first_cut;
+        const int side = side_of[k](x);
+        (side > 0 ? pos : neg)++;
+        if (options.field == Field::local && !own[k].empty()) {
+          Vec<D> q;
+          const double d = own[k].query(x, q);
+          local_sum += side * d;
+          if (d > 0) local_grad += side * (x - q) / d;
+          ++local_count;
         }
-        break;
-    }
-    if (options.gradient != Gradient::zero) out.g[v] = grad;
-    // Gradient::surface away from the contours: the surface's normal near x, as the normals at
-    // the nearest contour point of each section around (within 6 times the nearest distance),
-    // weighted by 1 / distance. The distance gradient points at one contour point; the true
-    // one is the normal at the nearest point of the surface, which lies between the sections.
-    // (Where no section showed a slope, e.g. a single one, the distance gradient stays; chi has
-    // no gradients.)
-    if (options.gradient == Gradient::surface && options.field != Field::chi && learned) {
-      Vec<D> m = Vec<D>::Zero();
-      const double eps = 1e-9 * P.domain.diagonal().norm();
-      for (const auto& c : own) {
-        if (c.empty() || c.box.exteriorDistance(x) > 6 * d) continue;
-        const auto hit = c.nearest(x);
-        m += hit.normal / std::max(hit.d, eps);
       }
-      if (m.norm() > 0) out.g[v] = m.normalized();
+      const double sign = on_side ? -1.0 : (pos + neg ? double(pos - neg) / double(pos + neg) : -1.0);
+
+      if (B.on_contour[v]) {   // f = 0 exactly, gradient: the contour's inward normal
+        out.f[v] = 0.0;
+        out.g[v] = B.contour_normal[v];
+        if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
+          int k = -1;
+          for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
+          out.g[v] = own[k].given() ? own[k].nearest(x).normal
+                                    : surface_normal<D>(x, B.contour_normal[v], k, own, normals, outer[k]).n;
+        }
+        continue;
+      }
+      // A contour vertex is 0 whatever the votes (another plane's polygon may pass a sagitta beside it).
+      if (pos && neg) disagrees[std::size_t(v)] = 1;
+      Vec<D> q = x;
+      double d = all.empty() ? P.domain.diagonal().norm() : all.query(x, q);
+      Vec<D> grad = d > 0 && !all.empty() ? Vec<D>(sign * (x - q) / d) : Vec<D>::Zero();
+      switch (options.field) {
+        case Field::sdf: out.f[v] = sign * d; break;
+        case Field::chi: out.f[v] = sign; grad.setZero(); break;
+        case Field::local:
+          if (local_count && !on_side) {
+            out.f[v] = local_sum / local_count;
+            grad = local_grad / local_count;
+          } else {   // no contour on the vertex's hyperplanes: the global distance, outside
+            out.f[v] = -d;
+            grad = d > 0 && !all.empty() ? Vec<D>(-(x - q) / d) : Vec<D>::Zero();
+          }
+          break;
+      }
+      if (options.gradient != Gradient::zero) out.g[v] = grad;
+      // Gradient::surface away from the contours: the surface's normal near x, as the normals at
+      // the nearest contour point of each section around (within 6 times the nearest distance),
+      // weighted by 1 / distance. The distance gradient points at one contour point; the true
+      // one is the normal at the nearest point of the surface, which lies between the sections.
+      // (Where no section showed a slope, e.g. a single one, the distance gradient stays; chi has
+      // no gradients.)
+      if (options.gradient == Gradient::surface && options.field != Field::chi && learned) {
+        Vec<D> m = Vec<D>::Zero();
+        const double eps = 1e-9 * P.domain.diagonal().norm();
+        for (const auto& c : own) {
+          if (c.empty() || c.box.exteriorDistance(x) > 6 * d) continue;
+          const auto hit = c.nearest(x);
+          m += hit.normal / std::max(hit.d, eps);
+        }
+        if (m.norm() > 0) out.g[v] = m.normalized();
+      }
     }
-  }
+  });
+  out.disagreements = int(std::count(disagrees.begin(), disagrees.end(), char(1)));
   if (options.gradient != Gradient::surface)
     for (const auto& s : S.sections)
       if (!s.surface_normals.empty()) {

@@ -4,6 +4,7 @@
 // backend is a run-time value (Options::backend); the evaluators are in evaluator.h.
 #pragma once
 #include <vector>
+#include "xsr/core/parallel_for.h"
 #include "xsr/field/boundary_field.h"
 #include "xsr/interpolate/evaluator.h"
 #include "xsr/partition/partition_domain.h"
@@ -27,23 +28,4 @@ template <int D>
 void evaluate_points(const std::vector<CellBoundary<D>>& cells, std::vector<CellBatch>& batches,
                      const Grid<D>& grid, double eps, const Options& options, EvaluateStats* stats = nullptr);
 
-// Runs body(i) for i in [0, n) on `threads` threads, dynamically balanced.
-template <class Body>
-void parallel_for(std::int64_t n, int threads, Body body);
-
 }  // namespace xsr
-
-#include <atomic>
-#include <thread>
-
-template <class Body>
-void xsr::parallel_for(std::int64_t n, int threads, Body body) {
-  std::atomic<std::int64_t> next{0};
-  auto work = [&] {
-    for (std::int64_t i; (i = next.fetch_add(1)) < n;) body(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-}
