@@ -1,5 +1,6 @@
 // Planar helpers shared by every stage that works in a hyperplane: the plane's frame, signed
-// area, even-odd point in contour, nesting, and repeated points. One copy of each.
+// area, even-odd point in contour (one, or many at once: EvenOddRegion), nesting, and repeated
+// points. One copy of each.
 #pragma once
 #include <cstddef>
 #include <cstdint>
