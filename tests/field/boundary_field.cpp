@@ -425,3 +425,28 @@ TEST_CASE("surface gradient: normals given with the sections") {
     CHECK(given.volume_error <= estimate.volume_error);
   }
 }
+
+// The face-mesh vertices get their data on several threads, and the contour points their slope
+// estimates: the data do not depend on how many (a torus cut by 7 parallel and 5 oblique planes,
+// every field and gradient, 1 thread against 3).
+TEST_CASE("boundary_field: the same data on one thread and on three") {
+  std::vector<Section<3>> planes = stack(torus_box, 2, 7);
+  for (const auto& h : test::random_hyperplanes<3>(5, 11, 0.5)) planes.push_back(test::plane_through(-h.offset() * h.normal(), h.normal()));
+  const Sections<3> S = torus().cut(planes);
+  for (Gradient g : {Gradient::distance, Gradient::surface})
+    for (Field f : {Field::sdf, Field::local}) {
+      CAPTURE(to_string(g));
+      CAPTURE(int(f));
+      Options o;
+      o.gradient = g;
+      o.field = f;
+      o.threads = 1;
+      const test::FaceData one = test::face_data(S, o);
+      o.threads = 3;
+      const test::FaceData three = test::face_data(S, o);
+      REQUIRE(one.F.f.size() > 1000);
+      CHECK(one.F.f == three.F.f);
+      CHECK(one.F.g == three.F.g);
+      CHECK(one.F.disagreements == three.F.disagreements);
+    }
+}
