@@ -118,12 +118,9 @@ void drop_repeated_contours(Section<D>& S, std::size_t k, const std::string& fil
       rings.push_back(R);
     }
   }
+  // Same points within tol, from any start, in either direction (the boxes agree already).
   auto same = [&](const Points<D>& A, const Points<D>& B) {
     const Eigen::Index n = A.rows();
-    if (n == 0 || B.rows() != n) return false;
-    if (((A.colwise().minCoeff() - B.colwise().minCoeff()).cwiseAbs().maxCoeff() > tol) ||
-        ((A.colwise().maxCoeff() - B.colwise().maxCoeff()).cwiseAbs().maxCoeff() > tol))
-      return false;
     for (Eigen::Index j = 0; j < n; ++j) {
       if ((B.row(j) - A.row(0)).norm() > tol) continue;
       for (int dir : {1, -1}) {
@@ -134,19 +131,38 @@ void drop_repeated_contours(Section<D>& S, std::size_t k, const std::string& fil
     }
     return false;
   };
-  std::vector<std::pair<std::size_t, std::size_t>> copies;   // (copy, the contour it repeats)
-  std::vector<char> dropped(rings.size(), 0);
-  for (std::size_t b = 1; b < rings.size(); ++b)
-    for (std::size_t a = 0; a < b; ++a) {
-      if (dropped[a] || !same(rings[a], rings[b])) continue;
-      if (S.label(a) != S.label(b))
-        throw InputError(file, sec(k), "contours " + std::to_string(a) + " and " + std::to_string(b) +
-                                           " are the same polygon with different labels (" + std::to_string(S.label(a)) +
-                                           " and " + std::to_string(S.label(b)) + "): which material is it?");
-      dropped[b] = 1;
-      copies.push_back({b, a});
-      break;
+  // Candidates: as many points and boxes within tol, found along the boxes' lower x in order
+  // (a section of thousands of contours, most pairs far apart).
+  const std::size_t C = rings.size();
+  std::vector<Vec<D>> lo(C), hi(C);
+  std::vector<std::size_t> by_x;
+  for (std::size_t c = 0; c < C; ++c) {
+    if (rings[c].rows() == 0) continue;
+    lo[c] = rings[c].colwise().minCoeff().transpose();
+    hi[c] = rings[c].colwise().maxCoeff().transpose();
+    by_x.push_back(c);
+  }
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return lo[a][0] < lo[b][0]; });
+  std::vector<std::pair<std::size_t, std::size_t>> candidates;   // (later, earlier)
+  for (std::size_t p = 0; p < by_x.size(); ++p)
+    for (std::size_t q = p + 1; q < by_x.size() && lo[by_x[q]][0] - lo[by_x[p]][0] <= tol; ++q) {
+      const std::size_t a = std::min(by_x[p], by_x[q]), b = std::max(by_x[p], by_x[q]);
+      if (rings[a].rows() == rings[b].rows() && (lo[a] - lo[b]).cwiseAbs().maxCoeff() <= tol &&
+          (hi[a] - hi[b]).cwiseAbs().maxCoeff() <= tol)
+        candidates.push_back({b, a});
     }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<std::pair<std::size_t, std::size_t>> copies;   // (copy, the contour it repeats)
+  std::vector<char> dropped(C, 0);
+  for (const auto& [b, a] : candidates) {   // each copy repeats the first contour it matches
+    if (dropped[b] || dropped[a] || !same(rings[a], rings[b])) continue;
+    if (S.label(a) != S.label(b))
+      throw InputError(file, sec(k), "contours " + std::to_string(a) + " and " + std::to_string(b) +
+                                         " are the same polygon with different labels (" + std::to_string(S.label(a)) +
+                                         " and " + std::to_string(S.label(b)) + "): which material is it?");
+    dropped[b] = 1;
+    copies.push_back({b, a});
+  }
   if (copies.empty()) return;
   std::ostringstream m;
   if (!file.empty()) m << file << ": ";
