@@ -58,7 +58,7 @@ void translate(Sections<D>& S, const Vec<D>& t) {
 
 template <int D>
 void translate(Extracted<D>& X, const Vec<D>& t) {
-  X.V.rowwise() += t.transpose();
+  if (X.V.rows() > 0) X.V.rowwise() += t.transpose();   // (an empty V may have no columns)
   if constexpr (D == 2)
     bg::for_each_point(X.polygons, [&](Point2& p) {
       bg::set<0>(p, bg::get<0>(p) + t[0]);

@@ -192,7 +192,7 @@ Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruc
   // Both about the reference's centre: a volume is a sum of tetrahedra from the origin, which
   // cancel to nothing for a mesh far from it (a femur moved to 3e8: volume ratio 0.48 for 1.07).
   auto about = [](TriangleMesh m, const Eigen::RowVector3d& c) {
-    m.V.rowwise() -= c;
+    if (m.V.rows() > 0) m.V.rowwise() -= c;   // (an empty V may have no columns)
     return m;
   };
   const Eigen::RowVector3d centre = reference.V.rows() > 0
