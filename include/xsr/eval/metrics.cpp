@@ -190,7 +190,8 @@ double section_error_2(const MultiPolygon2& reconstruction, const Sections<2>& s
 
 Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruction, const WarningCallback& warn) {
   // Both about the reference's centre: a volume is a sum of tetrahedra from the origin, which
-  // cancel to nothing for a mesh far from it (a femur moved to 3e8: volume ratio 0.48 for 1.07).
+  // cancel to nothing for a mesh far from it (a sphere and its copy scaled by 1.1, both 3e8 away:
+  // volume ratio 0.857 for 1.331).
   auto about = [](TriangleMesh m, const Eigen::RowVector3d& c) {
     if (m.V.rows() > 0) m.V.rowwise() -= c;   // (an empty V may have no columns)
     return m;
