@@ -8,7 +8,11 @@
 
 #include "analytic_sections.h"
 #include "mesh_checks.h"
+#include "xsr/eval/slice.h"
+#include "xsr/io/mesh_io.h"
 #include "xsr/reconstruct.h"
+#include "xsr/sections/label_regions.h"
+#include "xsr/sections/validate_sections.h"
 
 using namespace xsr;
 using namespace xsr::test;
@@ -169,6 +173,49 @@ TEST_CASE("materials: three touching boxes") {
   CHECK(shared(R.materials[0], R.materials[1]) > 0);
   CHECK(shared(R.materials[1], R.materials[2]) > 0);
   CHECK(shared(R.materials[0], R.materials[2]) == 0);
+}
+
+// The femur (libcgal-demo) cut by 200 parallel planes, each contour with a copy half its size
+// about its centroid as label 2 (so that they overlap and nest). The polygon operations leave
+// vertices of two regions' boundaries within the tolerance of each other (6 pairs here), one a
+// rounding off the other's edge: neither was inserted into the other's edge, and on such data
+// (the same contours written to JSON and read back) the face mesh refused a plane ("edges that
+// cross each other"). Vertices of different boundaries within the tolerance are now one point.
+TEST_CASE("materials: overlapping labelled contours whose boundaries leave vertices a hair apart") {
+  const TriangleMesh femur = read_mesh(std::string(XSR_DATA_DIR) + "/meshes/femur.off");
+  Box<3> box;
+  for (Eigen::Index v = 0; v < femur.V.rows(); ++v) box.extend(Vec<3>(femur.V.row(v).transpose()));
+  Sections<3> S = slice_mesh(femur, parallel_planes<3>(box, 200));
+  for (Section<3>& s : S.sections) {
+    const std::vector<Points<3>> given = s.contours;
+    s.contours.clear();
+    for (const Points<3>& C : given) {
+      const Eigen::RowVector3d m = C.colwise().mean();
+      s.contours.push_back(C);
+      s.contours.push_back(((C.rowwise() - m) * 0.5).rowwise() + m);
+      s.labels.push_back(1);
+      s.labels.push_back(2);
+    }
+  }
+  Options o;
+  o.resolution = 48;
+  o.warning = [](const std::string&) {};
+  Sections<3> V = S;
+  validate_sections<3>(V, "", o, o.warning);
+  const double tol = o.plane_tolerance * default_domain(V).diagonal().norm();
+  const LabelRegions<3> regions = label_regions<3>(V, "", tol, o.warning);
+  int apart = 0;   // vertex pairs of two boundaries closer than tol but not the same point
+  for (const Section<3>& b : regions.boundaries.sections)
+    for (std::size_t i = 0; i < b.contours.size(); ++i)
+      for (std::size_t j = i + 1; j < b.contours.size(); ++j)
+        for (Eigen::Index p = 0; p < b.contours[i].rows(); ++p)
+          for (Eigen::Index q = 0; q < b.contours[j].rows(); ++q) {
+            const double d = (b.contours[i].row(p) - b.contours[j].row(q)).norm();
+            apart += d > 0 && d <= tol;
+          }
+  CHECK(apart == 0);
+  const Result<3> R = reconstruct<3>(S, o);
+  check_materials(R, {1, 2});
 }
 
 TEST_CASE("materials: two spheres side by side stay apart") {

@@ -82,6 +82,48 @@ std::vector<Points<3>> shared_boundaries(const std::vector<MultiPolygon2>& regio
       add(p.outer());
       for (const auto& h : p.inners()) add(h);
     }
+  // Vertices of different rings within tol are one point: the region operations can leave the
+  // two sides of a shared stretch a rounding apart, and a vertex within tol of another ring's
+  // vertex is not inserted into that ring's edges below, so it would be left lying on one (a
+  // "crossing" no face mesh holds). Each takes the first point of its cluster.
+  {
+    std::vector<std::pair<Point2, std::size_t>> flat;
+    std::vector<std::size_t> ring_of;
+    for (std::size_t r = 0; r < rings.size(); ++r)
+      for (const Vec<2>& q : rings[r]) {
+        flat.emplace_back(Point2(q.x(), q.y()), flat.size());
+        ring_of.push_back(r);
+      }
+    const bgi::rtree<std::pair<Point2, std::size_t>, bgi::quadratic<16>> near_tree(flat.begin(), flat.end());
+    std::vector<std::size_t> parent(flat.size());
+    std::iota(parent.begin(), parent.end(), std::size_t(0));
+    const auto root = [&](std::size_t i) {
+      while (parent[i] != i) i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    for (const auto& [pt, i] : flat) {
+      const bg::model::box<Point2> box(Point2(pt.x() - tol, pt.y() - tol), Point2(pt.x() + tol, pt.y() + tol));
+      std::vector<std::pair<Point2, std::size_t>> close;
+      near_tree.query(bgi::intersects(box), std::back_inserter(close));
+      for (const auto& [qt, j] : close)
+        if (ring_of[j] != ring_of[i] && bg::distance(pt, qt) <= tol) {
+          const std::size_t a = root(i), b = root(j);
+          parent[std::max(a, b)] = std::min(a, b);
+        }
+    }
+    std::size_t i = 0;
+    for (auto& r : rings) {
+      std::vector<Vec<2>> snapped;
+      for (std::size_t k = 0; k < r.size(); ++k, ++i) {
+        const Point2& p = flat[root(i)].first;
+        const Vec<2> q(p.x(), p.y());
+        if (snapped.empty() || q != snapped.back()) snapped.push_back(q);
+      }
+      while (snapped.size() > 1 && snapped.back() == snapped.front()) snapped.pop_back();
+      r = std::move(snapped);
+    }
+    rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.size() < 3; }), rings.end());
+  }
   std::vector<std::pair<Point2, Vec<2>>> points;
   for (const auto& r : rings)
     for (const Vec<2>& q : r) points.emplace_back(Point2(q.x(), q.y()), q);
