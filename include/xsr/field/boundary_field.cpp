@@ -329,12 +329,10 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
       }
       // Into a buffer first: the estimates read the sections (not their normals) while they run.
       std::vector<SurfaceNormal<D>> found(estimated.size());
-      parallel_for(std::int64_t(estimated.size() + 255) / 256, threads, [&](std::int64_t c) {
-        for (std::size_t e = std::size_t(c) * 256; e < std::min(estimated.size(), std::size_t(c + 1) * 256); ++e) {
-          const auto [k, i] = estimated[e];
-          const ContourDistance<D>& C = own[std::size_t(k)];
-          found[e] = surface_normal<D>(C.points[std::size_t(i)], C.inward[std::size_t(i)], k, own, normals, outer[std::size_t(k)]);
-        }
+      parallel_for_chunked(std::int64_t(estimated.size()), 256, threads, [&](std::int64_t e) {
+        const auto [k, i] = estimated[std::size_t(e)];
+        const ContourDistance<D>& C = own[std::size_t(k)];
+        found[std::size_t(e)] = surface_normal<D>(C.points[std::size_t(i)], C.inward[std::size_t(i)], k, own, normals, outer[std::size_t(k)]);
       });
       for (std::size_t e = 0; e < estimated.size(); ++e) {
         own[std::size_t(estimated[e].first)].normal[std::size_t(estimated[e].second)] = found[e].n;
@@ -343,77 +341,76 @@ BoundaryField<D> boundary_field(const Partition<D>& P, const CellBoundaries<D>& 
     }
   }
 
-  // Each vertex on its own, in chunks on the CPU threads.
+  // Each vertex on its own, on the CPU threads.
   std::vector<char> disagrees(std::size_t(n), 0);
-  parallel_for((std::int64_t(n) + 255) / 256, threads, [&](std::int64_t chunk) {
-    for (int v = int(chunk) * 256; v < std::min(n, int(chunk + 1) * 256); ++v) {
-      const Vec<D>& x = B.vertices[v];
-      bool on_side = false;
-      int pos = 0, neg = 0;
-      double local_sum = 0.0;
-      int local_count = 0;
-      Vec<D> local_grad = Vec<D>::Zero();
-      for (int p : B.planes[v]) {
-        if (!P.is_cut(p)) { on_side = true; continue; }
-        const int k = p - P.first_cut;
-        const int side = side_of[k](x);
-        (side > 0 ? pos : neg)++;
-        if (options.field == Field::local && !own[k].empty()) {
-          Vec<D> q;
-          const double d = own[k].query(x, q);
-          local_sum += side * d;
-          if (d > 0) local_grad += side * (x - q) / d;
-          ++local_count;
-        }
+  parallel_for_chunked(n, 256, threads, [&](std::int64_t vertex) {
+    const int v = int(vertex);
+    const Vec<D>& x = B.vertices[v];
+    bool on_side = false;
+    int pos = 0, neg = 0;
+    double local_sum = 0.0;
+    int local_count = 0;
+    Vec<D> local_grad = Vec<D>::Zero();
+    for (int p : B.planes[v]) {
+      if (!P.is_cut(p)) { on_side = true; continue; }
+      const int k = p - P.first_cut;
+      const int side = side_of[k](x);
+      (side > 0 ? pos : neg)++;
+      if (options.field == Field::local && !own[k].empty()) {
+        Vec<D> q;
+        const double d = own[k].query(x, q);
+        local_sum += side * d;
+        if (d > 0) local_grad += side * (x - q) / d;
+        ++local_count;
       }
-      const double sign = on_side ? -1.0 : (pos + neg ? double(pos - neg) / double(pos + neg) : -1.0);
+    }
+    const double sign = on_side ? -1.0 : (pos + neg ? double(pos - neg) / double(pos + neg) : -1.0);
 
-      if (B.on_contour[v]) {   // f = 0 exactly, gradient: the contour's inward normal
-        out.f[v] = 0.0;
-        out.g[v] = B.contour_normal[v];
-        if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
-          int k = -1;
-          for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
-          out.g[v] = own[k].given() ? own[k].nearest(x).normal
-                                    : surface_normal<D>(x, B.contour_normal[v], k, own, normals, outer[k]).n;
+    if (B.on_contour[v]) {   // f = 0 exactly, gradient: the contour's inward normal
+      out.f[v] = 0.0;
+      out.g[v] = B.contour_normal[v];
+      if (options.gradient == Gradient::surface && pos + neg == 1 && !on_side && out.g[v].squaredNorm() > 0) {
+        int k = -1;
+        for (int p : B.planes[v]) if (P.is_cut(p)) k = p - P.first_cut;
+        out.g[v] = own[k].given() ? own[k].nearest(x).normal
+                                  : surface_normal<D>(x, B.contour_normal[v], k, own, normals, outer[k]).n;
+      }
+      return;
+    }
+    // A contour vertex is 0 whatever the votes (another plane's polygon may pass a sagitta beside it).
+    if (pos && neg) disagrees[std::size_t(v)] = 1;
+    Vec<D> q = x;
+    double d = all.empty() ? P.domain.diagonal().norm() : all.query(x, q);
+    Vec<D> grad = d > 0 && !all.empty() ? Vec<D>(sign * (x - q) / d) : Vec<D>::Zero();
+    switch (options.field) {
+      case Field::sdf: out.f[v] = sign * d; break;
+      case Field::chi: out.f[v] = sign; grad.setZero(); break;
+      case Field::local:
+        if (local_count && !on_side) {
+          out.f[v] = local_sum / local_count;
+          grad = local_grad / local_count;
+        } else {   // no contour on the vertex's hyperplanes: the global distance, outside
+          out.f[v] = -d;
+          grad = d > 0 && !all.empty() ? Vec<D>(-(x - q) / d) : Vec<D>::Zero();
         }
-        continue;
+        break;
+    }
+    if (options.gradient != Gradient::zero) out.g[v] = grad;
+    // Gradient::surface away from the contours: the surface's normal near x, as the normals at
+    // the nearest contour point of each section around (within 6 times the nearest distance),
+    // weighted by 1 / distance. The distance gradient points at one contour point; the true
+    // one is the normal at the nearest point of the surface, which lies between the sections.
+    // (Where no section showed a slope, e.g. a single one, the distance gradient stays; chi has
+    // no gradients.)
+    if (options.gradient == Gradient::surface && options.field != Field::chi && learned) {
+      Vec<D> m = Vec<D>::Zero();
+      const double eps = 1e-9 * P.domain.diagonal().norm();
+      for (const auto& c : own) {
+        if (c.empty() || c.box.exteriorDistance(x) > 6 * d) continue;
+        const auto hit = c.nearest(x);
+        m += hit.normal / std::max(hit.d, eps);
       }
-      // A contour vertex is 0 whatever the votes (another plane's polygon may pass a sagitta beside it).
-      if (pos && neg) disagrees[std::size_t(v)] = 1;
-      Vec<D> q = x;
-      double d = all.empty() ? P.domain.diagonal().norm() : all.query(x, q);
-      Vec<D> grad = d > 0 && !all.empty() ? Vec<D>(sign * (x - q) / d) : Vec<D>::Zero();
-      switch (options.field) {
-        case Field::sdf: out.f[v] = sign * d; break;
-        case Field::chi: out.f[v] = sign; grad.setZero(); break;
-        case Field::local:
-          if (local_count && !on_side) {
-            out.f[v] = local_sum / local_count;
-            grad = local_grad / local_count;
-          } else {   // no contour on the vertex's hyperplanes: the global distance, outside
-            out.f[v] = -d;
-            grad = d > 0 && !all.empty() ? Vec<D>(-(x - q) / d) : Vec<D>::Zero();
-          }
-          break;
-      }
-      if (options.gradient != Gradient::zero) out.g[v] = grad;
-      // Gradient::surface away from the contours: the surface's normal near x, as the normals at
-      // the nearest contour point of each section around (within 6 times the nearest distance),
-      // weighted by 1 / distance. The distance gradient points at one contour point; the true
-      // one is the normal at the nearest point of the surface, which lies between the sections.
-      // (Where no section showed a slope, e.g. a single one, the distance gradient stays; chi has
-      // no gradients.)
-      if (options.gradient == Gradient::surface && options.field != Field::chi && learned) {
-        Vec<D> m = Vec<D>::Zero();
-        const double eps = 1e-9 * P.domain.diagonal().norm();
-        for (const auto& c : own) {
-          if (c.empty() || c.box.exteriorDistance(x) > 6 * d) continue;
-          const auto hit = c.nearest(x);
-          m += hit.normal / std::max(hit.d, eps);
-        }
-        if (m.norm() > 0) out.g[v] = m.normalized();
-      }
+      if (m.norm() > 0) out.g[v] = m.normalized();
     }
   });
   out.disagreements = int(std::count(disagrees.begin(), disagrees.end(), char(1)));

@@ -68,11 +68,8 @@ std::vector<CellBatch> batch_points(const Partition<D>& P, const Grid<D>& grid, 
   const bool all = points.empty();
   const std::int64_t n = all ? grid.count() : std::int64_t(points.size());
   std::vector<int> cell_of(n);
-  const std::int64_t chunk = 4096;
-  parallel_for((n + chunk - 1) / chunk, thread_count(threads), [&](std::int64_t c) {
-    for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i)
-      cell_of[i] = P.locate(grid.point(all ? i : points[i]));
-  });
+  parallel_for_chunked(n, 4096, thread_count(threads),
+                       [&](std::int64_t i) { cell_of[i] = P.locate(grid.point(all ? i : points[i])); });
   std::vector<CellBatch> batches(P.cells.size());
   for (std::size_t c = 0; c < batches.size(); ++c) batches[c].cell = int(c);
   for (std::int64_t i = 0; i < n; ++i) batches[cell_of[i]].points.push_back(all ? i : points[i]);

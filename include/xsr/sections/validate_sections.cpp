@@ -111,12 +111,7 @@ void drop_repeated_contours(Section<D>& S, std::size_t k, const std::string& fil
   std::vector<Points<D>> rings;
   for (const Points<D>& P : S.contours) {
     if constexpr (D == 2) rings.push_back(P);
-    else {
-      const std::vector<Eigen::Index> keep = distinct_point_rows<3>(P, tol);
-      Points<3> R(Eigen::Index(keep.size()), 3);
-      for (std::size_t i = 0; i < keep.size(); ++i) R.row(Eigen::Index(i)) = P.row(keep[i]);
-      rings.push_back(R);
-    }
+    else rings.push_back(without_repeated_points<3>(P, tol));
   }
   // Same points within tol, from any start, in either direction (the boxes agree already).
   auto same = [&](const Points<D>& A, const Points<D>& B) {
