@@ -13,7 +13,7 @@ namespace {
 template <int D>
 bool inside(const Partition<D>& P, int c, const Vec<D>& x, double tol) {
   for (const auto& f : P.cells[c].faces) {
-    const int s = f.plane < P.first_cut ? 1 : -P.cells[c].signs[f.plane - P.first_cut];
+    const int s = f.plane < P.first_cut ? 1 : -P.cells[c].sign(f.plane - P.first_cut);
     if (s * P.hyperplanes[f.plane].signedDistance(x) > tol) return false;
   }
   return true;

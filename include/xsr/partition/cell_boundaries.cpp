@@ -179,12 +179,29 @@ void mesh_faces_3(Builder<3>& bld) {
     const std::vector<int>& plane_faces = faces_of_plane[plane];
     std::vector<Points<2>> face_ring(plane_faces.size());
     std::vector<double> orient(plane_faces.size());
+    std::vector<Eigen::AlignedBox<double, 2>> face_box(plane_faces.size());
     for (std::size_t i = 0; i < plane_faces.size(); ++i) {
       const auto& cyc = faces[plane_faces[i]].cycle;
       face_ring[i].resize(Eigen::Index(cyc.size()), 2);
-      for (std::size_t q = 0; q < cyc.size(); ++q) face_ring[i].row(Eigen::Index(q)) = F(P.vertices[cyc[q]]).transpose();
+      for (std::size_t q = 0; q < cyc.size(); ++q) {
+        face_ring[i].row(Eigen::Index(q)) = F(P.vertices[cyc[q]]).transpose();
+        face_box[i].extend(face_ring[i].row(Eigen::Index(q)).transpose());
+      }
       orient[i] = signed_area(face_ring[i]) > 0 ? 1.0 : -1.0;
     }
+    // The face that holds a point is the one it lies deepest in (depth >= 0, every other < 0),
+    // and that face's box holds it; only where rounding put it outside every face are all read.
+    const double margin = 1e-9 * P.domain.diagonal().norm() + bld.snap;
+    auto depth_in = [&](std::size_t f, const Vec2& m) {
+      const Points<2>& ring = face_ring[f];
+      const Eigen::Index r = ring.rows();
+      double depth = std::numeric_limits<double>::infinity();
+      for (Eigen::Index q = 0; q < r; ++q) {
+        const Vec2 p0 = ring.row(q).transpose(), p1 = ring.row((q + 1) % r).transpose();
+        depth = std::min(depth, orient[f] * cross2(p1 - p0, m - p0) / (p1 - p0).norm());
+      }
+      return depth;
+    };
     for (int c = 0; c < int(sec.contours.size()); ++c) {
       const int n = int(sec.contours[c].rows());
       for (int k = 0; k < n; ++k) {
@@ -198,16 +215,12 @@ void mesh_faces_3(Builder<3>& bld) {
           const Vec2 m = F(0.5 * (B.vertices[a] + B.vertices[b]));
           int best = -1;
           double best_depth = -std::numeric_limits<double>::infinity();
-          for (std::size_t f = 0; f < plane_faces.size(); ++f) {
-            const Points<2>& ring = face_ring[f];
-            const Eigen::Index r = ring.rows();
-            double depth = std::numeric_limits<double>::infinity();
-            for (Eigen::Index q = 0; q < r; ++q) {
-              const Vec2 p0 = ring.row(q).transpose(), p1 = ring.row((q + 1) % r).transpose();
-              depth = std::min(depth, orient[f] * cross2(p1 - p0, m - p0) / (p1 - p0).norm());
+          for (int pass = 0; pass < 2 && best_depth < 0; ++pass)
+            for (std::size_t f = 0; f < plane_faces.size(); ++f) {
+              if (pass == 0 && face_box[f].exteriorDistance(m) > margin) continue;
+              const double depth = depth_in(f, m);
+              if (depth > best_depth) { best_depth = depth; best = plane_faces[f]; }
             }
-            if (depth > best_depth) { best_depth = depth; best = plane_faces[f]; }
-          }
           if (best >= 0) faces[best].constraints.push_back({a, b});
         }
       }

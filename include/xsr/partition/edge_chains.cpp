@@ -111,6 +111,16 @@ void Builder<D>::build_chain(int a, int b) {
   const std::vector<int> L = common_planes(P.vertex_planes[a], P.vertex_planes[b]);
   std::vector<std::pair<double, int>> split = {{0.0, a}, {1.0, b}};
   std::vector<Hit> hits;
+  if constexpr (D == 3)
+    if (contour_frame_box.empty())
+      for (int s = 0; s < int(S.sections.size()); ++s) {
+        const PlaneFrame F = frame_of(P.first_cut + s);
+        for (int c = 0; c < int(S.sections[s].contours.size()); ++c) {
+          Eigen::AlignedBox<double, 2> box;
+          for (int k = 0; k < int(S.sections[s].contours[c].rows()); ++k) box.extend(F(contour_point(s, c, k)));
+          contour_frame_box.push_back(box);
+        }
+      }
   for (int p : L) {
     if (!P.is_cut(p)) continue;
     const int s = p - P.first_cut;
@@ -128,6 +138,13 @@ void Builder<D>::build_chain(int a, int b) {
       } else {
         const PlaneFrame F = frame_of(p);
         const Vec<2> a2 = F(xa), b2 = F(xb), e = b2 - a2;
+        // A hit lies within snap of the edge and of a contour segment (a vertex on the edge:
+        // within snap of its line, and of its ends along it).
+        Eigen::AlignedBox<double, 2> reach(a2.cwiseMin(b2), a2.cwiseMax(b2));
+        const double m = 3 * snap + 1e-12 * len;
+        reach.min().array() -= m;
+        reach.max().array() += m;
+        if (!reach.intersects(contour_frame_box[std::size_t(flat(s, c))])) continue;
         const int n = int(sec.contours[c].rows());
         for (int k = 0; k < n; ++k) {
           const Vec<2> p0 = F(contour_point(s, c, k)), p1 = F(contour_point(s, c, k + 1)), g = p1 - p0;

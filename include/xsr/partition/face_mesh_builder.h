@@ -43,6 +43,9 @@ struct Builder {
   std::unordered_map<std::uint64_t, std::vector<int>> chains;  // edge (a < b) -> ids from a to b
   std::vector<std::vector<Vec<3>>> contour_edge_normals;        // 3D: per section*contour, per edge
   std::vector<int> section_offset;                              // first flat contour index per section
+  // 3D: per flat contour, the box of its points in its plane's frame (filled by the first
+  // build_chain), so that an edge skips the contours it cannot meet without reading them
+  std::vector<Eigen::AlignedBox<double, 2>> contour_frame_box;
 
   // Where the contours of two planes through an arrangement edge cross it at points farther
   // apart than `snap` and than polygons of one smooth shape would (scanned or traced data rarely

@@ -95,9 +95,23 @@ template <int D>
 struct Clipper {
   Partition<D>& P;
   int plane;
-  std::vector<signed char> side;                 // per vertex: -1, 0, +1 against `plane`
-  std::vector<double> dist;
+  const Hyperplane<D>& h;
+  double eps;
+  // Per vertex, filled only for the vertices of the cells the plane may cross: the cut that
+  // `side` and `dist` were last computed for, the side (-1, 0, +1) and the signed distance.
+  std::vector<int>& stamp;
+  std::vector<signed char>& side;
+  std::vector<double>& dist;
   std::unordered_map<std::uint64_t, int> crossing;  // edge (a, b), a < b -> new vertex
+
+  void classify(int v) {
+    if (stamp[std::size_t(v)] == plane) return;
+    stamp[std::size_t(v)] = plane;
+    const double d = h.signedDistance(P.vertices[std::size_t(v)]);
+    dist[std::size_t(v)] = d;
+    side[std::size_t(v)] = std::abs(d) <= eps ? 0 : (d > 0 ? 1 : -1);
+    if (side[std::size_t(v)] == 0) add_plane(P.vertex_planes[std::size_t(v)], plane);
+  }
 
   int cross(int a, int b) {
     if (a > b) std::swap(a, b);
@@ -111,6 +125,7 @@ struct Clipper {
     const int id = int(P.vertices.size());
     P.vertices.push_back(x);
     P.vertex_planes.push_back(planes);
+    stamp.push_back(plane);
     side.push_back(0);
     dist.push_back(0.0);
     crossing.emplace(key, id);
@@ -163,32 +178,56 @@ Partition<D> partition_domain(const Box<D>& domain, const std::vector<Hyperplane
   P.tolerance = options.partition_tolerance;
   initial_box(P);
   const double eps = options.partition_tolerance * domain.diagonal().norm();
+  // A cell whose box lies beyond eps + slack of a hyperplane lies wholly on one side of it, so
+  // a cut reads the vertices of the cells it may cross only, not of every cell (slack: far above
+  // the rounding of the box test, so that test never decides what the vertices would not).
+  const double slack = 1e-12 * domain.diagonal().norm();
+  auto box_of = [&P](const typename Partition<D>::Cell& cell) {
+    Box<D> b;
+    for (const auto& f : cell.faces)
+      for (int v : f.vertices) b.extend(P.vertices[std::size_t(v)]);
+    return b;
+  };
+  std::vector<Box<D>> boxes{box_of(P.cells[0])};
+  std::vector<int> stamp(P.vertices.size(), -1);
+  std::vector<signed char> side(P.vertices.size(), 0);
+  std::vector<double> dist(P.vertices.size(), 0.0);
+  const char* cuts_are = D == 2 ? " lines" : " planes";
+  // The cells' sides, word by word (bits[w][c]: cuts 64 w .. 64 w + 63 of cell c), so that a cut
+  // writes one array in order rather than every cell's own key.
+  std::vector<std::vector<std::uint64_t>> bits;
 
   for (std::size_t k = 0; k < cuts.size(); ++k) {
-    Clipper<D> C{P, int(P.hyperplanes.size()), {}, {}, {}};
     Hyperplane<D> h = cuts[k];
     h.normalize();
     P.hyperplanes.push_back(h);
-    for (std::size_t v = 0; v < P.vertices.size(); ++v) {
-      const double d = h.signedDistance(P.vertices[v]);
-      C.dist.push_back(d);
-      C.side.push_back(std::abs(d) <= eps ? 0 : (d > 0 ? 1 : -1));
-      if (C.side.back() == 0) add_plane(P.vertex_planes[v], C.plane);
-    }
-    std::vector<typename Partition<D>::Cell> next;
-    for (auto& cell : P.cells) {
-      bool has_pos = false, has_neg = false;
-      for (auto& f : cell.faces)
-        for (int v : f.vertices) { has_pos |= C.side[v] > 0; has_neg |= C.side[v] < 0; }
+    Clipper<D> C{P, int(P.hyperplanes.size()) - 1, P.hyperplanes.back(), eps, stamp, side, dist, {}};
+    const Vec<D> abs_normal = h.normal().cwiseAbs();
+    const std::size_t word = k / 64;
+    const std::uint64_t bit = std::uint64_t(1) << (k % 64);
+    // A split cell's positive part takes its place, its negative part goes at the end.
+    const std::size_t n = P.cells.size();
+    if (k % 64 == 0) bits.emplace_back(n, 0);
+    std::vector<std::uint64_t>& sides = bits[word];
+    for (std::size_t c = 0; c < n; ++c) {
+      auto& cell = P.cells[c];
+      const double centre = h.signedDistance(boxes[c].center());
+      const double reach = abs_normal.dot(boxes[c].sizes()) / 2;
+      bool has_pos = centre - reach > eps + slack, has_neg = centre + reach < -eps - slack;
+      if (!has_pos && !has_neg)
+        for (auto& f : cell.faces)
+          for (int v : f.vertices) {
+            C.classify(v);
+            has_pos |= side[std::size_t(v)] > 0;
+            has_neg |= side[std::size_t(v)] < 0;
+          }
       if (!(has_pos && has_neg)) {
-        cell.signs.push_back(has_neg ? -1 : 1);
-        next.push_back(std::move(cell));
+        if (!has_neg) sides[c] |= bit;
         continue;
       }
+      for (auto& b : bits) b.push_back(b[c]);   // the negative part, at the end
+      sides[c] |= bit;
       typename Partition<D>::Cell cp, cn;
-      cp.signs = cn.signs = cell.signs;
-      cp.signs.push_back(1);
-      cn.signs.push_back(-1);
       std::vector<int> on;
       for (auto& f : cell.faces) {
         FaceT<D> fp, fn;
@@ -204,24 +243,39 @@ Partition<D> partition_domain(const Box<D>& domain, const std::vector<Hyperplane
       capn.vertices = order_face<D>(on, P.vertices, h.normal());
       cp.faces.push_back(std::move(capp));
       cn.faces.push_back(std::move(capn));
-      next.push_back(std::move(cp));
-      next.push_back(std::move(cn));
+      boxes[c] = box_of(cp);
+      boxes.push_back(box_of(cn));
+      P.cells[c] = std::move(cp);
+      P.cells.push_back(std::move(cn));
     }
-    P.cells = std::move(next);
     if (P.cells.size() > options.max_cells)
       throw InputError("", "sections", "the first " + std::to_string(k + 1) + " of " + std::to_string(cuts.size()) +
-                                           " planes already cut the domain into " + std::to_string(P.cells.size()) +
+                                           cuts_are + " already cut the domain into " + std::to_string(P.cells.size()) +
                                            " cells, over the limit of " + std::to_string(options.max_cells) +
                                            " (max_cells); use fewer sections");
   }
 
+  for (std::size_t c = 0; c < P.cells.size(); ++c)
+    for (const auto& b : bits) P.cells[c].key.push_back(b[c]);
+  // The cells in the order of the cuts that split them: two cells come in the order of the first
+  // cut that tells them apart, the one on its positive side first. So the first cell holding a
+  // face on a cut, whose cycle the face mesh takes its frame (and its lattice) from, is always
+  // the one on the cut's positive side, whatever the order of the sections.
+  std::vector<int> order(P.cells.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&P](int a, int b) {
+    const auto &ka = P.cells[std::size_t(a)].key, &kb = P.cells[std::size_t(b)].key;
+    for (std::size_t w = 0; w < ka.size(); ++w)
+      if (const std::uint64_t x = ka[w] ^ kb[w]) return (ka[w] & x & (~x + 1)) != 0;
+    return false;
+  });
+  std::vector<typename Partition<D>::Cell> ordered;
+  ordered.reserve(P.cells.size());
+  for (int c : order) ordered.push_back(std::move(P.cells[std::size_t(c)]));
+  P.cells = std::move(ordered);
+
   std::vector<std::pair<std::vector<std::uint64_t>, int>> sorted;
-  for (int c = 0; c < int(P.cells.size()); ++c) {
-    std::vector<std::uint64_t> key(std::size_t(P.key_words()), 0);
-    for (int k = 0; k < P.cut_count(); ++k)
-      if (P.cells[c].signs[k] > 0) key[k / 64] |= std::uint64_t(1) << (k % 64);
-    sorted.push_back({key, c});
-  }
+  for (int c = 0; c < int(P.cells.size()); ++c) sorted.push_back({P.cells[c].key, c});
   std::sort(sorted.begin(), sorted.end());
   for (const auto& [key, c] : sorted) {
     P.keys.insert(P.keys.end(), key.begin(), key.end());
@@ -278,7 +332,7 @@ int Partition<D>::locate(const Vec<D>& x) const {
     double violation = 0.0;
     for (const auto& f : cells[i].faces) {
       // outward normal: the side's own normal, or opposite to the cell's side of a cut
-      const int s = f.plane < first_cut ? 1 : -cells[i].signs[f.plane - first_cut];
+      const int s = f.plane < first_cut ? 1 : -cells[i].sign(f.plane - first_cut);
       violation = std::max(violation, s * hyperplanes[f.plane].signedDistance(x));
     }
     if (violation < best_violation) { best_violation = violation; best = i; }

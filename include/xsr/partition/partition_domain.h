@@ -23,7 +23,10 @@ struct Partition {
   };
   struct Cell {
     std::vector<Face> faces;
-    std::vector<signed char> signs;   // per cutting hyperplane: +1 on the normal's side, -1 else
+    // The cell's side of each cutting hyperplane, packed as in `keys`: bit k set, the side its
+    // normal points to (sign(k) = +1), clear, the other (-1).
+    std::vector<std::uint64_t> key;
+    int sign(int cut) const { return (key[std::size_t(cut / 64)] >> (cut % 64)) & 1 ? 1 : -1; }
   };
 
   Box<D> domain;
