@@ -1,6 +1,7 @@
 // End to end: sections of known shapes -> reconstruct (validation, field, extraction) -> the metrics of docs/metrics.md.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <array>
 
 #include "analytic_sections.h"
@@ -250,6 +251,29 @@ TEST_CASE("reconstruction does not depend on where the shape lies") {
   const Vec<2> t2(-0x1p28, 0x1p27);
   compare(reconstruct<3>(S3, o), reconstruct<3>(moved(S3, t3), o), t3);
   compare(reconstruct<2>(S2, o), reconstruct<2>(moved(S2, t2), o), t2);
+}
+
+// Nor on the order of the lines in the file (2D). An arrangement vertex on a symmetry line of
+// the lines is as near to two interval ends, and the first in the file gave it its gradient:
+// three lines through a disc at equal angles, back to front, gave fields 2.5e-3 apart. 3D still
+// depends on the order at rounding ties (docs/robustness.md), so it is not compared here.
+TEST_CASE("2D reconstruction does not depend on the order of the sections") {
+  Options o;
+  o.resolution = 32;
+  Sections<2> S = three_disc_cuts(), Sr = S;
+  std::reverse(Sr.sections.begin(), Sr.sections.end());
+  const Result<2> R = reconstruct<2>(S, o), Rr = reconstruct<2>(Sr, o);
+  REQUIRE(R.grid.count() == Rr.grid.count());
+  double worst = 0.0;
+  int side_mismatch = 0;
+  for (std::int64_t i = 0; i < R.grid.count(); ++i) {
+    const double a = R.grid.value(i), b = Rr.grid.value(i);
+    if (std::isinf(a) || std::isinf(b)) side_mismatch += a != b;
+    else if (!std::isnan(a) || !std::isnan(b)) worst = std::max(worst, std::abs(a - b));
+  }
+  CHECK(side_mismatch == 0);
+  CHECK(worst <= 1e-12 * R.domain.diagonal().norm());
+  CHECK(metrics_2(R.polygons, Rr.polygons).hausdorff <= 1e-12);
 }
 
 // Beyond a stack's outermost plane no section says where the shape ends; the domain does. Its

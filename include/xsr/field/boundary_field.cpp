@@ -100,15 +100,21 @@ struct ContourDistance {
         r.normal = blend(normal[i], normal[j]);
       }
     } else {
-      for (std::size_t i = 0; i < points.size(); ++i)
-        if ((points[i] - x).norm() < r.d) {
-          r.d = (points[i] - x).norm();
+      // Points equally near (x on the medial axis: an arrangement vertex on a symmetry line of
+      // the sections) are told apart by their coordinates, not by the order of the file.
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const double d = (points[i] - x).norm();
+        const bool tie = std::abs(d - r.d) <= 1e-12 * d;
+        if (tie ? std::lexicographical_compare(points[i].data(), points[i].data() + D, r.q.data(), r.q.data() + D)
+                : d < r.d) {
+          r.d = d;
           r.q = points[i];
           if (!inward.empty()) {
             r.inward = inward[i];
             r.normal = normal[i];
           }
         }
+      }
     }
     return r;
   }
