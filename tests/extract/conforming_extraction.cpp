@@ -297,3 +297,21 @@ TEST_CASE("conforming_extraction_3: femur.off cut by 7 random planes, resolution
     check_conforming_3(S, res, res == 32);
   }
 }
+
+// Two crossings on one edge of a grid face are joined by a chord bent into the face. A chord of
+// another pair that leaves the same edge at a shallow angle passes close beside them, and a bend
+// as deep as a quarter of the way to the face's centre crossed it: the surface crossed itself
+// there (before the bends were kept clear: 16 of 30 of the meshes' spread, parallel and random
+// sets at resolutions 48 and 96, the hand cut by 7 random planes with seed 1 at 32 among them).
+TEST_CASE("conforming_extraction_3: bent chords keep the surface from crossing itself") {
+  for (const std::string name : {"hand", "bunny00", "elephant"}) {
+    const TriangleMesh mesh = read_mesh(std::string(XSR_DATA_DIR) + "/meshes/" + name + ".off");
+    Box<3> box;
+    for (int i = 0; i < mesh.V.rows(); ++i) box.extend(mesh.V.row(i).transpose());
+    for (unsigned seed : {1u, 2u, 3u}) {
+      CAPTURE(name);
+      CAPTURE(seed);
+      check_conforming_3(slice_mesh(mesh, random_planes<3>(box, 7, seed)), 32);
+    }
+  }
+}

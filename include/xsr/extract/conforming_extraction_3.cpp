@@ -714,8 +714,11 @@ class Extractor {
   }
 
   // A chord between two crossings on one edge would lie along that edge (on a plane, outside
-  // its contours): it bends through a point inside the face instead.
-  Id bend(Id a, Id b, const Face& f) {
+  // its contours): it bends through a point inside the face instead, no deeper than keeps it
+  // clear of the face's other chords (`others`, segments of the face): a chord that leaves the
+  // same edge at a shallow angle passes close beside it, and a bend across it made the surface
+  // cross itself.
+  Id bend(Id a, Id b, const Face& f, const std::vector<std::pair<Id, Id>>& others) {
     std::vector<std::int64_t> na = name_of(a), nb = name_of(b);
     if (nb < na) {
       std::swap(na, nb);
@@ -733,7 +736,29 @@ class Extractor {
     if (it != bends.end()) return it->second;
     const Vec3 xa = id_position(a), xb = id_position(b), mid = 0.5 * (xa + xb), c = face_centre(f);
     const double to_centre = (c - mid).norm();
-    const double lambda = to_centre > 0 ? std::min(0.25, 0.5 * (xb - xa).norm() / to_centre) : 0.0;
+    double lambda = to_centre > 0 ? std::min(0.25, 0.5 * (xb - xa).norm() / to_centre) : 0.0;
+    // In the face's plane, dropping the normal's largest axis (exact for a grid face).
+    int drop = 0;
+    f.normal.cwiseAbs().maxCoeff(&drop);
+    auto flat = [drop](const Vec3& x) { return P2{x[(drop + 1) % 3], x[(drop + 2) % 3]}; };
+    auto touch = [](P2 p, P2 q, P2 u, P2 v) {   // closed segments pq and uv meet
+      return orient(p, q, u) * orient(p, q, v) <= 0 && orient(u, v, p) * orient(u, v, q) <= 0;
+    };
+    const P2 pa = flat(xa), pb = flat(xb);
+    auto clear = [&](const Vec3& m) {
+      const P2 pm = flat(m);
+      for (const auto& [u, v] : others) {
+        if (u == a || u == b || v == a || v == b) continue;
+        const P2 pu = flat(id_position(u)), pv = flat(id_position(v));
+        if (touch(pa, pm, pu, pv) || touch(pm, pb, pu, pv)) return false;
+      }
+      return true;
+    };
+    int halvings = 0;
+    while (!clear(mid + lambda * (c - mid))) {
+      if (++halvings > 40) throw Unfit("a face's chords lie too close to bend one between them");
+      lambda *= 0.5;
+    }
     const Id id = new_vertex(mid + lambda * (c - mid), key);
     bends.emplace(std::move(key), id);
     return id;
@@ -779,13 +804,36 @@ class Extractor {
       join = ((v[0] + v[1]) + (v[2] + v[3])) * 0.25 >= 0.0;
     }
     const std::size_t n = L.size();
+    std::vector<std::pair<const Event*, const Event*>> pairs;
     for (std::size_t k = 0; k < n; ++k) {
       const Event &e = L[k], &e1 = L[(k + 1) % n];
       if (join ? e.in_after : !e.in_after) continue;
-      const Event &from = join ? e1 : e, &to = join ? e : e1;
-      Polyline s{from.c.id};
-      if (from.edge == to.edge) s.push_back(bend(from.c.id, to.c.id, f));
-      s.push_back(to.c.id);
+      pairs.push_back(join ? std::make_pair(&e1, &e) : std::make_pair(&e, &e1));
+    }
+    // The straight chords first, then each bend clear of them and of the bends before it, the
+    // longest first: a pair that lies within another one's span on their edge bends inside
+    // that one's bend.
+    std::vector<std::pair<Id, Id>> chords;
+    std::vector<std::size_t> bent;
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (pairs[k].first->edge != pairs[k].second->edge) chords.push_back({pairs[k].first->c.id, pairs[k].second->c.id});
+      else bent.push_back(k);
+    auto span = [&](std::size_t k) { return (id_position(pairs[k].second->c.id) - id_position(pairs[k].first->c.id)).norm(); };
+    std::sort(bent.begin(), bent.end(), [&](std::size_t x, std::size_t y) {
+      const double sx = span(x), sy = span(y);
+      return sx != sy ? sx > sy : x < y;
+    });
+    std::vector<Id> apex(pairs.size(), -1);
+    for (std::size_t k : bent) {
+      const Id a = pairs[k].first->c.id, b = pairs[k].second->c.id;
+      apex[k] = bend(a, b, f, chords);
+      chords.push_back({a, apex[k]});
+      chords.push_back({apex[k], b});
+    }
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      Polyline s{pairs[k].first->c.id};
+      if (apex[k] >= 0) s.push_back(apex[k]);
+      s.push_back(pairs[k].second->c.id);
       segments.push_back(s);
     }
   }
