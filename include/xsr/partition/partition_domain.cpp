@@ -180,8 +180,10 @@ Partition<D> partition_domain(const Box<D>& domain, const std::vector<Hyperplane
   const double eps = options.partition_tolerance * domain.diagonal().norm();
   // A cell whose box lies beyond eps + slack of a hyperplane lies wholly on one side of it, so
   // a cut reads the vertices of the cells it may cross only, not of every cell (slack: far above
-  // the rounding of the box test, so that test never decides what the vertices would not).
-  const double slack = 1e-12 * domain.diagonal().norm();
+  // the rounding of the box test, also for a domain far from the origin, so that test never
+  // decides what the vertices would not).
+  const double slack =
+      1e-12 * (domain.diagonal().norm() + domain.min().cwiseAbs().maxCoeff() + domain.max().cwiseAbs().maxCoeff());
   auto box_of = [&P](const typename Partition<D>::Cell& cell) {
     Box<D> b;
     for (const auto& f : cell.faces)
