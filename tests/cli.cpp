@@ -298,6 +298,9 @@ TEST_CASE("3D bad input: exit 2 with file, section and problem") {
       {missing + "/o.off: --output: its folder " + missing + " does not exist"});
   bad("reconstruct " + good3 + " -o " + out + " --save-field " + missing + "/f.nrrd --quiet --resolution 16",
       {missing + "/f.nrrd: --save-field: its folder " + missing + " does not exist"});
+  // an output that is a folder: refused, not "written as ..., not ''"
+  bad("reconstruct " + good3 + " -o " + scratch().string() + " --quiet --resolution 16",
+      {scratch().string() + ": --output: is a folder"});
   const std::string tet = write("tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
   bad("slice " + tet + " --parallel 2 -o " + missing + "/s.json",
       {missing + "/s.json: --output: its folder " + missing + " does not exist"});

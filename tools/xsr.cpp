@@ -82,6 +82,7 @@ void check_output_folder(const std::string& path, const char* flag) {
   std::error_code ec;
   if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
     throw InputError(path, flag, "its folder " + folder.string() + " does not exist");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, flag, "is a folder; give the file to write");
 }
 
 struct ReconstructArgs {
@@ -98,12 +99,12 @@ CLI::Option* add_enum(CLI::App* app, const char* flag, E& value, E (*parse)(cons
 
 template <int D>
 int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Options& o) {
+  check_output_folder(a.output, "--output");
   const std::string ext = extension(a.output);
   if (D == 2 && ext != ".wkt" && ext != ".svg")
     throw InputError(a.output, "", "a 2D reconstruction is written as .wkt or .svg, not '" + ext + "'");
   if (D == 3 && !is_mesh(ext))
     throw InputError(a.output, "", "a 3D reconstruction is written as .off, .obj, .ply or .stl, not '" + ext + "'");
-  check_output_folder(a.output, "--output");
   if (!a.save_field.empty()) check_output_folder(a.save_field, "--save-field");
   MultiPolygon2 reference;
   if (!a.reference.empty()) {
