@@ -30,6 +30,7 @@ using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constrai
 using Vec2 = Vec<2>;
 using detail::Builder;
 using detail::contour_normals;
+using detail::contour_frame_boxes;
 using detail::cross2;
 using detail::PlaneFrame;
 
@@ -375,6 +376,7 @@ CellBoundaries<D> mesh_cell_boundaries(const Partition<D>& P, const Sections<D>&
   for (const auto& sec : S.sections) { bld.section_offset.push_back(offset); offset += int(sec.contours.size()); }
   if constexpr (D == 3) {
     contour_normals(bld);
+    contour_frame_boxes(bld);
     bld.max_gap = 0.1 * P.domain.diagonal().norm();
     mesh_faces_3(bld);
     if (bld.disagree_places) {

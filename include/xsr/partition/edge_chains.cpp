@@ -111,16 +111,6 @@ void Builder<D>::build_chain(int a, int b) {
   const std::vector<int> L = common_planes(P.vertex_planes[a], P.vertex_planes[b]);
   std::vector<std::pair<double, int>> split = {{0.0, a}, {1.0, b}};
   std::vector<Hit> hits;
-  if constexpr (D == 3)
-    if (contour_frame_box.empty())
-      for (int s = 0; s < int(S.sections.size()); ++s) {
-        const PlaneFrame F = frame_of(P.first_cut + s);
-        for (int c = 0; c < int(S.sections[s].contours.size()); ++c) {
-          Eigen::AlignedBox<double, 2> box;
-          for (int k = 0; k < int(S.sections[s].contours[c].rows()); ++k) box.extend(F(contour_point(s, c, k)));
-          contour_frame_box.push_back(box);
-        }
-      }
   for (int p : L) {
     if (!P.is_cut(p)) continue;
     const int s = p - P.first_cut;
@@ -220,6 +210,17 @@ template struct Builder<3>;
 void contour_normals(Builder<3>& bld) {
   for (const auto& sec : bld.S.sections)
     for (auto& N : inward_edge_normals(sec.contours, sec.normal.normalized())) bld.contour_edge_normals.push_back(std::move(N));
+}
+
+void contour_frame_boxes(Builder<3>& bld) {
+  for (int s = 0; s < int(bld.S.sections.size()); ++s) {
+    const PlaneFrame F = bld.frame_of(bld.P.first_cut + s);
+    for (int c = 0; c < int(bld.S.sections[s].contours.size()); ++c) {
+      Eigen::AlignedBox<double, 2> box;
+      for (int k = 0; k < int(bld.S.sections[s].contours[c].rows()); ++k) box.extend(F(bld.contour_point(s, c, k)));
+      bld.contour_frame_box.push_back(box);
+    }
+  }
 }
 
 }  // namespace xsr::detail

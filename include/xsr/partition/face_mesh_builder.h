@@ -43,8 +43,8 @@ struct Builder {
   std::unordered_map<std::uint64_t, std::vector<int>> chains;  // edge (a < b) -> ids from a to b
   std::vector<std::vector<Vec<3>>> contour_edge_normals;        // 3D: per section*contour, per edge
   std::vector<int> section_offset;                              // first flat contour index per section
-  // 3D: per flat contour, the box of its points in its plane's frame (filled by the first
-  // build_chain), so that an edge skips the contours it cannot meet without reading them
+  // 3D: per flat contour, the box of its points in its plane's frame (contour_frame_boxes), so
+  // that an edge skips the contours it cannot meet without reading them
   std::vector<Eigen::AlignedBox<double, 2>> contour_frame_box;
 
   // Where the contours of two planes through an arrangement edge cross it at points farther
@@ -110,5 +110,7 @@ extern template struct Builder<3>;
 // 3D only: in-plane inward normals of every contour edge (even-odd fill of the section), into
 // bld.contour_edge_normals.
 void contour_normals(Builder<3>& bld);
+// 3D only: each contour's box in its plane's frame, into bld.contour_frame_box.
+void contour_frame_boxes(Builder<3>& bld);
 
 }  // namespace xsr::detail
