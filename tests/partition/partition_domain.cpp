@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include "analytic_sections.h"
@@ -49,6 +50,24 @@ void check_partition(int planes, unsigned seed) {
     sum += P.cell_measure(c);
   }
   CHECK(sum == doctest::Approx(box.volume()).epsilon(1e-9));
+
+  // of the two cells beside a face on a cut, the one on its positive side comes first: the face
+  // meshes take a face's frame from the first cell holding it, so it does not depend on the
+  // order of the sections
+  std::map<std::vector<int>, int> first_holder;
+  int shared = 0;
+  for (int c = 0; c < int(P.cells.size()); ++c)
+    for (const auto& f : P.cells[c].faces) {
+      if (!P.is_cut(f.plane)) continue;
+      std::vector<int> key = f.vertices;
+      std::sort(key.begin(), key.end());
+      const auto [it, first] = first_holder.emplace(key, c);
+      if (first) continue;
+      ++shared;
+      CHECK(P.cells[std::size_t(it->second)].sign(f.plane - P.first_cut) == 1);
+      CHECK(P.cells[std::size_t(c)].sign(f.plane - P.first_cut) == -1);
+    }
+  CHECK(shared >= planes);
 
   // every point's sign vector finds the cell that contains it
   std::mt19937 rng(seed + 1);
