@@ -347,14 +347,15 @@ TEST_CASE("degenerate 3D: contours of two planes that disagree along their commo
     check_3d(r);
     const auto [places, gap] = disagreement_report(r.warnings);
     // Gaps far below a contour segment (0.2 here) are no disagreement: two polygons of one
-    // shape cross a line a sagitta apart. The conforming extraction moves the later section's
-    // crossings onto the earlier one's and says so, unless the move is within the data's
-    // rounding (1e-5 of the diagonal: 1 + 1e-7 moves them by 1e-7, silently). At 5 % it cannot
-    // hold the contours (marching cubes instead, which moves nothing).
+    // shape cross a line a sagitta apart. The conforming extraction moves both sections'
+    // crossings to their midpoint and says so, unless they are within the data's rounding (1e-5
+    // of the diagonal: 1 + 1e-7 puts them 1e-7 apart, silently). At 5 % it holds the contours
+    // too (when the later section's crossings moved the whole gap onto the earlier one's, it
+    // could not, and marching cubes took over).
     CHECK(places == (scale > 1.01 ? 2 : 0));                  // at y = +1 and y = -1
     if (scale > 1.01) CHECK(gap == doctest::Approx(0.05).epsilon(1e-6));   // 1.05 - 1
-    CHECK(r.count("cross their common lines at points up to") == (scale == 1.0 + 1e-3 ? 1 : 0));
-    CHECK(r.count("cannot hold the contours exactly") == (scale > 1.01 ? 1 : 0));
+    CHECK(r.count("cross their common lines at points up to") == (scale > 1.0 + 1e-6 ? 1 : 0));
+    CHECK(r.count("cannot hold the contours exactly") == 0);
   }
 }
 

@@ -253,27 +253,48 @@ TEST_CASE("reconstruction does not depend on where the shape lies") {
   compare(reconstruct<2>(S2, o), reconstruct<2>(moved(S2, t2), o), t2);
 }
 
-// Nor on the order of the lines in the file (2D). An arrangement vertex on a symmetry line of
-// the lines is as near to two interval ends, and the first in the file gave it its gradient:
-// three lines through a disc at equal angles, back to front, gave fields 2.5e-3 apart. 3D still
-// depends on the order at rounding ties (docs/robustness.md), so it is not compared here.
-TEST_CASE("2D reconstruction does not depend on the order of the sections") {
+// Nor on the order of the sections in the file. Three ways it did:
+// - 2D: an arrangement vertex on a symmetry line of the lines is as near to two interval ends,
+//   and the first in the file gave it its gradient (three lines through a disc, back to front:
+//   fields 2.5e-3 apart);
+// - 3D: the face meshes' interior points lie on a lattice laid from each face's box, and one
+//   column of it lay exactly at the clearance from a face side along the box, so rounding, which
+//   followed the order in which the cuts made the face, kept or dropped that column (here:
+//   fields 0.05 apart);
+// - 3D: where two sections' contours cross their common line a little apart, the later one's
+//   crossing moved to the earlier one's for the extraction (here: meshes 1.1e-3 apart).
+TEST_CASE("reconstruction does not depend on the order of the sections") {
+  auto reversed = [](auto S) {
+    std::reverse(S.sections.begin(), S.sections.end());
+    return S;
+  };
+  auto compare = [](const auto& R0, const auto& Rr) {
+    REQUIRE(R0.grid.count() == Rr.grid.count());
+    double worst = 0.0;
+    int side_mismatch = 0;
+    for (std::int64_t i = 0; i < R0.grid.count(); ++i) {
+      const double a = R0.grid.value(i), b = Rr.grid.value(i);
+      if (std::isinf(a) || std::isinf(b)) side_mismatch += a != b;
+      else if (!std::isnan(a) || !std::isnan(b)) worst = std::max(worst, std::abs(a - b));
+    }
+    CHECK(side_mismatch == 0);
+    CHECK(worst <= 1e-12 * R0.domain.diagonal().norm());
+  };
   Options o;
   o.resolution = 32;
-  Sections<2> S = three_disc_cuts(), Sr = S;
-  std::reverse(Sr.sections.begin(), Sr.sections.end());
-  const Result<2> R = reconstruct<2>(S, o), Rr = reconstruct<2>(Sr, o);
-  REQUIRE(R.grid.count() == Rr.grid.count());
-  double worst = 0.0;
-  int side_mismatch = 0;
-  for (std::int64_t i = 0; i < R.grid.count(); ++i) {
-    const double a = R.grid.value(i), b = Rr.grid.value(i);
-    if (std::isinf(a) || std::isinf(b)) side_mismatch += a != b;
-    else if (!std::isnan(a) || !std::isnan(b)) worst = std::max(worst, std::abs(a - b));
-  }
-  CHECK(side_mismatch == 0);
-  CHECK(worst <= 1e-12 * R.domain.diagonal().norm());
-  CHECK(metrics_2(R.polygons, Rr.polygons).hausdorff <= 1e-12);
+  Sections<3> S3 = three_sphere_cuts();
+  for (const auto& [p, n] : std::vector<std::pair<Vec<3>, Vec<3>>>{{{0, 0.1, 0}, {0.2, 1, 0}}, {{0, 0, -0.5}, {0.1, 0.1, 1}}})
+    S3.sections.push_back(test::sphere_section(Vec<3>(0, 0, 0), 1.0, p, n, 32));
+  const Result<3> R3 = reconstruct<3>(S3, o), R3r = reconstruct<3>(reversed(S3), o);
+  compare(R3, R3r);
+  // The same surface (its vertices need not come in the same order).
+  const Metrics3 m = metrics_3(test::mesh_of(R3), test::mesh_of(R3r));
+  CHECK(m.hausdorff <= 1e-12);
+  CHECK(m.volume_ratio == doctest::Approx(1.0).epsilon(1e-12));
+  const Sections<2> S2 = three_disc_cuts();
+  const Result<2> R2 = reconstruct<2>(S2, o), R2r = reconstruct<2>(reversed(S2), o);
+  compare(R2, R2r);
+  CHECK(metrics_2(R2.polygons, R2r.polygons).hausdorff <= 1e-12);
 }
 
 // Beyond a stack's outermost plane no section says where the shape ends; the domain does. Its

@@ -256,10 +256,10 @@ struct KeyHash {
 
 // Two sections' contours cross their common line at points a little apart (drawn or scanned
 // data rarely agree exactly; polygons of one smooth shape cut chords): between such points the
-// two planes would give the line's points opposite sides. Each crossing of the later section is
-// moved onto the earlier section's: that point is inserted into the later contour's segment
-// (crossings paired in order along the line, the same count on both, at most max_gap apart).
-// Returns how many points were inserted and the largest move.
+// two planes would give the line's points opposite sides. Each pair of crossings (paired in
+// order along the line, the same count on both, at most max_gap apart) moves to its midpoint,
+// which is inserted into both contours' segments, so that the order of the sections does not
+// matter. Returns how many pairs were moved and the largest gap.
 std::pair<int, double> meet_on_common_lines(Sections<3>& S, double max_gap, double min_gap) {
   struct Hit {
     double along;
@@ -296,7 +296,10 @@ std::pair<int, double> meet_on_common_lines(Sections<3>& S, double max_gap, doub
       for (std::size_t k = 0; k < hp.size(); ++k) {
         const double gap = (hp[k].x - hq[k].x).norm();
         if (gap <= min_gap || gap > max_gap) continue;
-        insert[{q, hq[k].contour}].push_back({hq[k].segment, hp[k].x});
+        // Both to their midpoint (on the line too): neither section's order in the file decides.
+        const Vec3 m = 0.5 * (hp[k].x + hq[k].x);
+        insert[{p, hp[k].contour}].push_back({hp[k].segment, m});
+        insert[{q, hq[k].contour}].push_back({hq[k].segment, m});
         ++count;
         largest = std::max(largest, gap);
       }
@@ -1211,7 +1214,7 @@ TriangleMesh conforming_extraction_3(const Sections<3>& S, const Grid<3>& g, boo
     if (moved && warn && largest_move > quiet) {
       std::ostringstream m;
       m << "contours of different sections cross their common lines at points up to " << largest_move
-        << " apart: the surface passes through the earlier section's point there (" << moved
+        << " apart: the surface passes halfway between them there (" << moved
         << " places); elsewhere it holds every contour exactly";
       warn(m.str());
     }

@@ -280,10 +280,14 @@ void mesh_faces_3(Builder<3>& bld) {
     Eigen::AlignedBox<double, 2> box;
     for (int v : f.cycle) box.extend(F(P.vertices[v]));
     const double h = bld.h, clear = 0.5 * h;
-    const double row = h * std::sqrt(0.75);   // a triangular lattice: equilateral triangles
+    // A triangular lattice (equilateral triangles) whose first row and columns lie 0.43 h, 0.25 h
+    // and 0.75 h from the box's sides, never at the clearance: a face side along the box would
+    // otherwise keep or drop a whole column by the rounding of its distance, which follows the
+    // order in which the cuts made the face.
+    const double row = h * std::sqrt(0.75);
     int r = 0;
     for (double y = box.min().y() + 0.5 * row; y < box.max().y(); y += row, ++r)
-      for (double x = box.min().x() + (r % 2 ? 0.5 : 0.25) * h; x < box.max().x(); x += h) {
+      for (double x = box.min().x() + (r % 2 ? 0.75 : 0.25) * h; x < box.max().x(); x += h) {
         const Vec2 p(x, y);
         bool ok = true;
         for (std::size_t q = 0; q < segs.size() && ok; ++q) {
