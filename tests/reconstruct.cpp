@@ -48,6 +48,23 @@ Sections<2> three_disc_cuts() {
   }
   return S;
 }
+// Ra's field is R1's times a at every grid point (sparse sampling: the same samples settled to
+// the same side), within 1e-12 of the domain's diagonal.
+template <class R>
+void check_same_field(const R& R1, const R& Ra, double a = 1.0) {
+  REQUIRE(R1.grid.count() == Ra.grid.count());
+  double worst = 0.0;
+  int nan_mismatch = 0, side_mismatch = 0;
+  for (std::int64_t i = 0; i < R1.grid.count(); ++i) {
+    const double v1 = R1.grid.value(i), va = Ra.grid.value(i) / a;
+    if (std::isnan(v1) != std::isnan(va)) ++nan_mismatch;
+    else if (std::isinf(v1) || std::isinf(va)) side_mismatch += v1 != va;
+    else if (!std::isnan(v1)) worst = std::max(worst, std::abs(va - v1));
+  }
+  CHECK(nan_mismatch == 0);
+  CHECK(side_mismatch == 0);
+  CHECK(worst <= 1e-12 * R1.domain.diagonal().norm());
+}
 }  // namespace
 
 // Bounds are regression guards, not the thesis's figures (our shapes and lines differ from its
@@ -178,20 +195,6 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
     }
     return S;
   };
-  auto compare = [](const auto& R1, const auto& Ra, double a) {
-    REQUIRE(R1.grid.count() == Ra.grid.count());
-    double worst = 0.0;
-    int nan_mismatch = 0, side_mismatch = 0;
-    for (std::int64_t i = 0; i < R1.grid.count(); ++i) {
-      const double v1 = R1.grid.value(i), va = Ra.grid.value(i) / a;
-      if (std::isnan(v1) != std::isnan(va)) ++nan_mismatch;
-      else if (std::isinf(v1) || std::isinf(va)) side_mismatch += v1 != va;   // sparse: the same samples
-      else if (!std::isnan(v1)) worst = std::max(worst, std::abs(va - v1));
-    }
-    CHECK(nan_mismatch == 0);
-    CHECK(side_mismatch == 0);
-    CHECK(worst <= 1e-12 * R1.domain.diagonal().norm());
-  };
   Options o;
   o.resolution = 24;
   const Sections<3> S3 = three_sphere_cuts();
@@ -200,12 +203,12 @@ TEST_CASE("reconstruction does not depend on the unit of length") {
   const Result<2> R2 = reconstruct<2>(S2, o);
   for (double a : {std::ldexp(1.0, -70), std::ldexp(1.0, 40)}) {
     CAPTURE(a);
-    compare(R3, reconstruct<3>(scaled(S3, a), o), a);
+    check_same_field(R3, reconstruct<3>(scaled(S3, a), o), a);
   }
   // 2D down to 2^-30: its polygons need a span of 1e-12 (validate_sections).
   for (double a : {std::ldexp(1.0, -30), std::ldexp(1.0, 40)}) {
     CAPTURE(a);
-    compare(R2, reconstruct<2>(scaled(S2, a), o), a);
+    check_same_field(R2, reconstruct<2>(scaled(S2, a), o), a);
   }
 }
 
@@ -268,32 +271,20 @@ TEST_CASE("reconstruction does not depend on the order of the sections") {
     std::reverse(S.sections.begin(), S.sections.end());
     return S;
   };
-  auto compare = [](const auto& R0, const auto& Rr) {
-    REQUIRE(R0.grid.count() == Rr.grid.count());
-    double worst = 0.0;
-    int side_mismatch = 0;
-    for (std::int64_t i = 0; i < R0.grid.count(); ++i) {
-      const double a = R0.grid.value(i), b = Rr.grid.value(i);
-      if (std::isinf(a) || std::isinf(b)) side_mismatch += a != b;
-      else if (!std::isnan(a) || !std::isnan(b)) worst = std::max(worst, std::abs(a - b));
-    }
-    CHECK(side_mismatch == 0);
-    CHECK(worst <= 1e-12 * R0.domain.diagonal().norm());
-  };
   Options o;
   o.resolution = 32;
   Sections<3> S3 = three_sphere_cuts();
   for (const auto& [p, n] : std::vector<std::pair<Vec<3>, Vec<3>>>{{{0, 0.1, 0}, {0.2, 1, 0}}, {{0, 0, -0.5}, {0.1, 0.1, 1}}})
     S3.sections.push_back(test::sphere_section(Vec<3>(0, 0, 0), 1.0, p, n, 32));
   const Result<3> R3 = reconstruct<3>(S3, o), R3r = reconstruct<3>(reversed(S3), o);
-  compare(R3, R3r);
+  check_same_field(R3, R3r);
   // The same surface (its vertices need not come in the same order).
   const Metrics3 m = metrics_3(test::mesh_of(R3), test::mesh_of(R3r));
   CHECK(m.hausdorff <= 1e-12);
   CHECK(m.volume_ratio == doctest::Approx(1.0).epsilon(1e-12));
   const Sections<2> S2 = three_disc_cuts();
   const Result<2> R2 = reconstruct<2>(S2, o), R2r = reconstruct<2>(reversed(S2), o);
-  compare(R2, R2r);
+  check_same_field(R2, R2r);
   CHECK(metrics_2(R2.polygons, R2r.polygons).hausdorff <= 1e-12);
 }
 

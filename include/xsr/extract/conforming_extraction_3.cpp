@@ -748,13 +748,13 @@ class Extractor {
       return orient(p, q, u) * orient(p, q, v) <= 0 && orient(u, v, p) * orient(u, v, q) <= 0;
     };
     const P2 pa = flat(xa), pb = flat(xb);
+    std::vector<std::pair<P2, P2>> obstacles;   // the chords not ending at a or b
+    for (const auto& [u, v] : others)
+      if (u != a && u != b && v != a && v != b) obstacles.push_back({flat(id_position(u)), flat(id_position(v))});
     auto clear = [&](const Vec3& m) {
       const P2 pm = flat(m);
-      for (const auto& [u, v] : others) {
-        if (u == a || u == b || v == a || v == b) continue;
-        const P2 pu = flat(id_position(u)), pv = flat(id_position(v));
+      for (const auto& [pu, pv] : obstacles)
         if (touch(pa, pm, pu, pv) || touch(pm, pb, pu, pv)) return false;
-      }
       return true;
     };
     int halvings = 0;
