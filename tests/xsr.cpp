@@ -169,6 +169,9 @@ TEST_CASE("xsr.h: bad options and bad sections throw InputError naming the optio
   o = {};
   o.plane_tolerance = 0;
   CHECK(where(o) == "plane_tolerance");
+  o = {};
+  o.contour_tolerance = -1e-4;
+  CHECK(where(o) == "contour_tolerance");
   CHECK_THROWS_WITH_AS(xsr::parse_backend("gpu"), "backend: unknown value 'gpu' (expected cpu or opencl)",
                        xsr::InputError);
   xsr::Sections<3> off = S;

@@ -46,7 +46,8 @@ const std::pair<const char*, const char*> option_flags[] = {
     {"threads", "--threads"},             {"spacing", "--spacing"},
     {"domain_scale", "--domain-scale"},   {"max_memory_mib", "--max-memory"},
     {"max_cells", "--max-cells"},         {"plane_tolerance", "--plane-tolerance"},
-    {"partition_tolerance", "--partition-tolerance"}, {"snap", "--snap"}};
+    {"partition_tolerance", "--partition-tolerance"}, {"snap", "--snap"},
+    {"contour_tolerance", "--contour-tolerance"}};
 
 InputError with_flags(const InputError& e) {
   std::string where = e.where, problem = e.problem;
@@ -312,6 +313,9 @@ int main(int argc, char** argv) {
   rec->add_option("--partition-tolerance", o.partition_tolerance, "arrangement tolerance, relative to the diagonal")
       ->capture_default_str();
   rec->add_option("--snap", o.snap, "contour-to-arrangement snapping distance, relative to the diagonal")
+      ->capture_default_str();
+  rec->add_option("--contour-tolerance", o.contour_tolerance,
+                  "3D: thin each contour to within this of it, relative to the diagonal (0: every point kept)")
       ->capture_default_str();
   rec->add_option("--save-field", r.save_field, "write the sampled field as NRRD");
   rec->add_option("--reference", r.reference, "2D: the original shape (.wkt), drawn dashed in the SVG");

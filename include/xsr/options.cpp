@@ -47,6 +47,9 @@ void check_options(const Options& o) {
   if (!(o.remesh >= 0.0) || !std::isfinite(o.remesh)) bad("remesh", "must be a finite edge length, or 0 for none", o.remesh);
   if (!(o.far_field_tolerance >= 0.0 && o.far_field_tolerance <= 1.0))
     bad("far_field_tolerance", "must be in [0, 1] (0: every triangle exact)", o.far_field_tolerance);
+  if (!(o.contour_tolerance >= 0.0 && o.contour_tolerance < 1e-2))
+    bad("contour_tolerance", "must be a fraction of the domain's diagonal in [0, 0.01) (0: every contour point kept)",
+        o.contour_tolerance);
   const std::pair<const char*, double> tolerances[] = {
       {"plane_tolerance", o.plane_tolerance}, {"partition_tolerance", o.partition_tolerance}, {"snap", o.snap}};
   for (const auto& [name, t] : tolerances)

@@ -21,6 +21,7 @@
 #include "xsr/partition/partition_domain.h"
 #include "xsr/sections/label_regions.h"
 #include "xsr/sections/surface_normals.h"
+#include "xsr/sections/thin_contours.h"
 #include "xsr/sections/validate_sections.h"
 
 namespace xsr {
@@ -160,6 +161,33 @@ void drop_repeated_points(Sections<3>& S, double tol) {
       if (!sec.surface_normals.empty()) sec.surface_normals[c] = sec.surface_normals[c](rows, Eigen::all).eval();
     }
   }
+}
+
+// Options::contour_tolerance thins the contours, within the grid of the contours as given (the
+// domain is fixed first). Without it, contours traced much finer than the grid are worth a word:
+// every point costs in every stage, and the grid shows nothing that fine.
+void thin_or_warn(Sections<3>& S, const Options& o, const WarningCallback& warn) {
+  const Box<3> domain = S.domain ? *S.domain : default_domain(S, o.domain_scale);
+  const double diagonal = domain.diagonal().norm();
+  if (!(diagonal > 0.0)) return;
+  if (o.contour_tolerance > 0.0) {
+    S.domain = domain;
+    const ThinningStats st = thin_contours(S, o.contour_tolerance * diagonal, o.plane_tolerance * diagonal);
+    if (st.kept)
+      warn(std::to_string(st.kept) + " contour(s) kept every point (contour_tolerance): thinned, they would have met " +
+           "themselves or another contour, or kept fewer than 3 points");
+    return;
+  }
+  const double h = make_grid<3>(domain, o.resolution).spacing;
+  const ContourDensity d = contour_density(S);
+  if (d.points < 20000 || !(d.median_segment < 0.25 * h)) return;
+  // Thinning within a fiftieth of a spacing changes nothing the grid can show.
+  const double t = 0.02 * h / diagonal, step = std::pow(10.0, std::floor(std::log10(t)));
+  std::ostringstream m;
+  m << "the contours have " << d.points << " points, " << d.median_segment / h
+    << " grid spacings apart (median): each costs time in every stage, and the grid shows nothing that fine; "
+    << "contour_tolerance " << std::floor(t / step) * step << " would thin them to within that fraction of the domain's diagonal";
+  warn(m.str());
 }
 
 // What the field of every label is built on: the sections as the face meshes see them, the
@@ -360,6 +388,9 @@ Result<D> reconstruct(const Sections<D>& input, const Options& o) {
   Sections<D> S = input;
   merge_duplicate_sections<D>(S, S.source, o, warn);
   validate_sections<D>(S, S.source, o, warn);
+  if (D == 2 && o.contour_tolerance > 0.0)
+    throw InputError("", "contour_tolerance", "is for contours on planes (3D): an interval has only its two ends");
+  if constexpr (D == 3) thin_or_warn(S, o, warn);
   if (o.remesh > 0.0 && (D == 2 || has_labels(S)))
     throw InputError("", "remesh", D == 2 ? "is for surfaces (3D): a curve is not remeshed"
                                           : "is not available with several materials (labels): their shared interfaces would part");

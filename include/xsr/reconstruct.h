@@ -70,7 +70,7 @@ struct Result : Extracted<D> {
 template <int D>
 Result<D> reconstruct(const Sections<D>& sections, const Options& options = {});
 
-// The field only (no merging, validation or extraction), for callers who checked the sections
+// The field only (no merging, validation, thinning or extraction), for callers who checked the sections
 // themselves: the result's V, F, E stay empty. Labels are not read: the field is that of all the
 // contours as one label (even-odd), not the occupied region's that reconstruct stores.
 template <int D>

@@ -494,7 +494,7 @@ class BadInput(unittest.TestCase):
         d = xsr.default_options()
         self.assertEqual(set(d), {"resolution", "field", "gradient", "interpolation", "backend", "sampling", "extraction", "keep_unsupported", "remesh", "far_field_tolerance", "device",
                                   "threads", "spacing", "domain_scale", "max_memory_mib", "max_cells", "plane_tolerance",
-                                  "partition_tolerance", "snap", "progress", "warning"})
+                                  "partition_tolerance", "snap", "contour_tolerance", "progress", "warning"})
         self.assertIn("resolution=%r" % d["resolution"], xsr.reconstruct.__doc__)
         # every option is accepted with its default
         r = xsr.reconstruct(disc_sections(), **dict(d, resolution=16))
