@@ -239,6 +239,9 @@ TEST_CASE("2D bad input: exit 2 with file, section and problem") {
   for (const char* v : {"-3", "100000000"}) bad("reconstruct " + good + " -o " + out + " --threads " + v, {"--threads"});
   for (const char* v : {"inf", "0.5", "nan"})
     bad("reconstruct " + good + " -o " + out + " --domain-scale " + v, {"--domain-scale"});
+  for (const char* v : {"-1e-4", "0.5", "nan"})
+    bad("reconstruct " + good + " -o " + out + " --contour-tolerance " + v, {"--contour-tolerance"});
+  bad("reconstruct " + good + " -o " + out + " --contour-tolerance 1e-4", {"--contour-tolerance", "3D"});   // 2D: nothing to thin
   // too many cells (two lines make four) and absurd plane counts: refused before the work
   bad("reconstruct " + good + " -o " + out + " --max-cells 3", {"--max-cells", "4 cells"});
   for (const char* v : {"0", "nan"}) bad("reconstruct " + good + " -o " + out + " --max-cells " + v, {"--max-cells"});
