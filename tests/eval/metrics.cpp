@@ -4,12 +4,15 @@
 
 #include "test_meshes.h"
 
+#include <CGAL/Random.h>
+
 #include <array>
 #include <cmath>
 #include <map>
 
 #include "xsr/eval/shapes_2.h"
 #include "xsr/eval/slice.h"
+#include "xsr/io/mesh_io.h"
 #include "xsr/reconstruct.h"
 
 namespace {
@@ -144,6 +147,26 @@ TEST_CASE("metrics_3: identical meshes give 1, 1, 0; a scaled copy the cube, squ
   CHECK(distant.volume_ratio == doctest::Approx(1.331).epsilon(1e-6));
   CHECK(distant.area_ratio == doctest::Approx(1.21).epsilon(1e-6));
   CHECK(distant.hausdorff * diagonal(o) == doctest::Approx(0.1).epsilon(1e-3));
+}
+
+TEST_CASE("metrics_3: the same pair measures the same every time") {
+  // Sampled points decide d̂_H, so every sample must come from a seeded generator: the edges'
+  // too, which CGAL samples with its default one whatever the seed passed (on this pair d̂_H
+  // moved in its third figure from one call to the next).
+  const xsr::TriangleMesh femur = xsr::read_mesh(std::string(XSR_DATA_DIR) + "/meshes/femur.off");
+  xsr::Box<3> box;
+  for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
+  xsr::Options o;
+  o.resolution = 48;
+  const xsr::Result<3> r = xsr::reconstruct<3>(xsr::slice_mesh(femur, xsr::parallel_planes<3>(box, 10)), o);
+  xsr::TriangleMesh rec;
+  rec.V = r.V;
+  rec.F = r.F;
+  const double first = xsr::metrics_3(femur, rec).hausdorff;
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    CGAL::get_default_random() = CGAL::Random(seed);   // whatever state the caller's generator is in
+    CHECK(xsr::metrics_3(femur, rec).hausdorff == first);
+  }
 }
 
 TEST_CASE("section_error_3: 0 on the mesh's own slices, about the offset for a scaled copy") {

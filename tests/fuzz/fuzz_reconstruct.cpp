@@ -1,8 +1,9 @@
 // libFuzzer harness: a whole reconstruction of a tiny input. The fuzz input is a JSON sections
 // text; it is parsed, then xsr::reconstruct merges, validates, samples the field on a coarse grid
 // (8 to 12 samples along the longest side, 64 MiB, 1 thread, the CPU backend, each of the three
-// Options::gradient and the Hermite interpolations mean-value and across, chosen by the input
-// like the resolution) and extracts its
+// Options::gradient and the Hermite interpolations mean-value and across, in 3D with or without
+// thinning the contours (Options::contour_tolerance), chosen by the input like the resolution)
+// and extracts its
 // zero level set. Only InputError may escape the library. Warnings are collected in
 // Result::warnings (Options::warning is left empty), so nothing is printed. Inputs beyond a few
 // sections and short contours are skipped (return 0) so that each run stays far below the
@@ -34,13 +35,14 @@ bool small_enough(const xsr::Sections<D>& s) {
 }
 
 template <int D>
-void run(const xsr::Sections<D>& s, int resolution, xsr::Gradient gradient, xsr::Interpolation how) {
+void run(const xsr::Sections<D>& s, int resolution, xsr::Gradient gradient, xsr::Interpolation how, double thin) {
   if (!small_enough(s)) return;
   try {
     xsr::Options o;
     o.resolution = resolution;
     o.gradient = gradient;
     o.interpolation = how;
+    if (D == 3) o.contour_tolerance = thin;
     o.max_memory_mib = 64;
     o.threads = 1;
     const xsr::Result<D> r = xsr::reconstruct<D>(s, o);
@@ -77,7 +79,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const xsr::Gradient gradients[] = {xsr::Gradient::distance, xsr::Gradient::surface, xsr::Gradient::zero};
   const xsr::Gradient gradient = gradients[(h / 5) % 3];
   const xsr::Interpolation how = (h / 15) % 2 ? xsr::Interpolation::across : xsr::Interpolation::hermite;
-  if (a.dimension == 2) run(a.s2, resolution, gradient, how);
-  else run(a.s3, resolution, gradient, how);
+  const double thin = ((h / 30) % 3) * 3e-3;   // 0: every contour point kept
+  if (a.dimension == 2) run(a.s2, resolution, gradient, how, thin);
+  else run(a.s3, resolution, gradient, how, thin);
   return 0;
 }

@@ -8,6 +8,7 @@
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Random.h>
 #include <CGAL/Surface_mesh.h>
 #include <polyclipping/clipper.hpp>
 
@@ -220,7 +221,15 @@ Metrics3 metrics_3(const TriangleMesh& reference, const TriangleMesh& reconstruc
     const auto n = std::size_t(std::clamp(area / (h * h), 1000.0, 2e5));
     return CGAL::parameters::number_of_points_on_faces(n).random_seed(0);
   };
-  m.hausdorff = PMP::approximate_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(o, r, np(ao), np(ar)) / diag;
+  {
+    // PMP samples the edges with CGAL's default generator (this thread's, seeded from the clock),
+    // whatever random_seed says: d̂_H moved in its third figure from run to run. A generator of
+    // fixed seed for the call; the caller's is put back after.
+    const CGAL::Random callers = CGAL::get_default_random();
+    CGAL::get_default_random() = CGAL::Random(0);
+    m.hausdorff = PMP::approximate_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(o, r, np(ao), np(ar)) / diag;
+    CGAL::get_default_random() = callers;
+  }
 
   // Normals: each face of R against the face of O nearest its centroid, weighted by area.
   using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;

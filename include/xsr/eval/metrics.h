@@ -45,7 +45,8 @@ struct Metrics3 {
 // Volumes and areas through CGAL PMP (a mesh that is not closed has volume_ratio NaN and a
 // warning). d̂_H through PMP::approximate_symmetric_Hausdorff_distance (sequential), sampling
 // each mesh with about one point per (2e-3 · diagonal)² of area (at least 1000, at most 2e5
-// points, plus vertices and edges) with a fixed seed, so repeated runs agree.
+// points, plus vertices and edges) with a fixed seed, so repeated runs agree (CGAL's default
+// generator, from which it samples the edges, is seeded for the call and then put back).
 // Normals: for each face of R, the face of O nearest its centroid; normal_angle is the mean
 // angle between their normals (degrees) and normal_consistency its mean cosine, both weighted
 // by R's face areas. They tell a smooth surface from a ribbed one of the same Hausdorff distance.
