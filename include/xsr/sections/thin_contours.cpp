@@ -59,10 +59,17 @@ std::vector<std::vector<char>> pinned_points(const Sections<3>& S, std::size_t k
       }
     }
   }
-  // Points shared with another contour: a hash grid of cell `same`, the 3 × 3 cells around each.
+  // Points shared with another contour: a hash grid of cell `same` from the section's lowest
+  // corner (so the cell numbers stay small wherever the shape lies), the 3 × 3 cells around each.
   if (p.size() > 1 && same > 0.0) {
+    double x0 = INFINITY, y0 = INFINITY;
+    for (const Points<2>& c : p) {
+      x0 = std::min(x0, c.col(0).minCoeff());
+      y0 = std::min(y0, c.col(1).minCoeff());
+    }
     auto key = [&](double x, double y) {
-      return (std::uint64_t(std::int64_t(std::floor(x / same))) << 32) ^ std::uint64_t(std::uint32_t(std::int64_t(std::floor(y / same))));
+      const auto i = std::int64_t(std::floor((x - x0) / same)), j = std::int64_t(std::floor((y - y0) / same));
+      return (std::uint64_t(i) << 32) ^ std::uint64_t(std::uint32_t(j));
     };
     std::unordered_multimap<std::uint64_t, std::pair<std::size_t, Eigen::Index>> cells;
     for (std::size_t c = 0; c < p.size(); ++c)
@@ -82,7 +89,7 @@ std::vector<std::vector<char>> pinned_points(const Sections<3>& S, std::size_t k
 }
 
 // The rows of contour p that Douglas–Peucker keeps within tol, the pinned ones always.
-std::vector<Eigen::Index> thinned_rows(const Points<2>& p, std::vector<char> pin, double tol) {
+std::vector<Eigen::Index> thinned_rows(const Points<2>& p, const std::vector<char>& pin, double tol) {
   const Eigen::Index n = p.rows();
   std::vector<Eigen::Index> pins;
   for (Eigen::Index i = 0; i < n; ++i)
