@@ -31,7 +31,7 @@ demo: build data
 # half the time of -g; -Og builds a quarter faster than -O1 and runs the subset a quarter slower.
 # Test files run JOBS at a time (each is its own process with its own scratch folder).
 SAN      = build-sanitize
-SAN_SET  = materials|regressions|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/mesh_io|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/surface_normals|sections/repair_contours|sections/contour_crossings|io/shape_wkt|cli|xsr|core/planar
+SAN_SET  = materials|regressions|partition/partition_domain|partition/cell_boundaries|interpolate/mean_value_coordinates|interpolate/cell_tables_3|interpolate/hermite_mvc|interpolate/hermite_across|interpolate/evaluate_opencl|extract/marching_squares|extract/conforming_extraction|extract/marching_cubes|io/mesh_io|io/sections_io|io/sections_rtstruct|sections/validate_sections|sections/surface_normals|sections/repair_contours|sections/contour_crossings|sections/thin_contours|io/shape_wkt|cli|xsr|core/planar
 test: build data
 	@cd $(BUILD) && ctest -j $(JOBS) --output-on-failure
 	@cmake -S . -B $(SAN) $(CMAKE_FLAGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DXSR_SANITIZE=ON -DXSR_WITH_OPENCL=OFF \
