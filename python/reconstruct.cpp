@@ -122,7 +122,7 @@ const OptionSpec kOptions[] = {
     {"snap", "x domain diagonal: contour points this close to an arrangement edge join it",
      [](xsr::Options& o, py::handle h, const char* n) { o.snap = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.snap); }},
-    {"contour_tolerance", "3D: x domain diagonal: each contour thinned to the fewest of its points within this of it; 0 = every point kept",
+    {"contour_tolerance", "3D: x domain diagonal: each contour thinned (Douglas-Peucker) to within this of it; 0 = every point kept",
      [](xsr::Options& o, py::handle h, const char* n) { o.contour_tolerance = to_double(h, n); },
      [](const xsr::Options& o) -> py::object { return py::float_(o.contour_tolerance); }},
 };

@@ -193,6 +193,29 @@ TEST_CASE("contours narrower than the grid spacing and an empty result are repor
   CHECK(r.err.find("raise the resolution") != std::string::npos);
 }
 
+TEST_CASE("contours far finer than the grid: a warning names the flag that thins them, and the flag does") {
+  // A sphere by 5 planes, 4000 points per contour: 20 000 points, far under a spacing apart.
+  std::ostringstream j;
+  j << R"({"dimension": 3, "sections": [)";
+  for (int k = 0; k < 5; ++k) {
+    const double z = -0.6 + 0.3 * k, r = std::sqrt(1 - z * z);
+    j << (k ? "," : "") << R"({"origin": [0, 0, )" << z << R"(], "normal": [0, 0, 1], "contours": [[)";
+    for (int i = 0; i < 4000; ++i)
+      j << (i ? "," : "") << "[" << r * std::cos(2 * M_PI * i / 4000) << "," << r * std::sin(2 * M_PI * i / 4000) << "," << z << "]";
+    j << "]]}";
+  }
+  j << "]}";
+  const std::string dense = write("dense.json", j.str()), out = (scratch() / "dense.off").string();
+  Run r = run_cli("reconstruct " + dense + " -o " + out + " --resolution 16 --quiet");
+  CHECK(r.status == 0);
+  CHECK(r.err.find("the contours have 20000 points") != std::string::npos);
+  CHECK(r.err.find("--contour-tolerance 0.00") != std::string::npos);   // the flag, not the field's name
+  CHECK(r.err.find("contour_tolerance") == std::string::npos);
+  r = run_cli("reconstruct " + dense + " -o " + out + " --resolution 16 --quiet --contour-tolerance 1e-4");
+  CHECK(r.status == 0);
+  CHECK(r.err.find("the contours have") == std::string::npos);
+}
+
 TEST_CASE("a section given twice with the same contours is merged with a warning") {
   const std::string in = write("twice.json", sections_2d(R"({"origin": [5, 0], "normal": [0, -2], "contours": [[[1, 0], [-1, 0]]]})"));
   const Run r = run_cli("reconstruct " + in + " -o " + (scratch() / "twice.wkt").string() + " --resolution 32 --quiet");

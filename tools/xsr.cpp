@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -48,6 +49,26 @@ const std::pair<const char*, const char*> option_flags[] = {
     {"max_cells", "--max-cells"},         {"plane_tolerance", "--plane-tolerance"},
     {"partition_tolerance", "--partition-tolerance"}, {"snap", "--snap"},
     {"contour_tolerance", "--contour-tolerance"}};
+
+// A warning names options as Options does ("keep_unsupported keeps them"): here each name with
+// an underscore, which no plain word has, becomes its flag.
+std::string with_flag_names(std::string m) {
+  for (const auto& [name, flag] : option_flags) {
+    const std::string n = name;
+    if (n.find('_') == std::string::npos) continue;
+    auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    for (std::size_t at = 0; (at = m.find(n, at)) != std::string::npos;) {
+      const bool whole = (at == 0 || !word(m[at - 1])) && (at + n.size() == m.size() || !word(m[at + n.size()]));
+      if (whole) {
+        m.replace(at, n.size(), flag);
+        at += std::string(flag).size();
+      } else {
+        at += n.size();
+      }
+    }
+  }
+  return m;
+}
 
 InputError with_flags(const InputError& e) {
   std::string where = e.where, problem = e.problem;
@@ -158,7 +179,7 @@ int run_reconstruct(const Sections<D>& S, const ReconstructArgs& a, const Option
 }
 
 int reconstruct_command(const ReconstructArgs& a, Options o) {
-  o.warning = [](const std::string& m) { std::cerr << "warning: " << m << "\n"; };
+  o.warning = [](const std::string& m) { std::cerr << "warning: " << with_flag_names(m) << "\n"; };
   if (!a.quiet && isatty(fileno(stderr)))
     o.progress = [](const std::string& stage, double fraction) {
       std::fprintf(stderr, "\r%s %3d%%%s", stage.c_str(), int(std::lround(100 * fraction)), fraction >= 1 ? "\n" : "");

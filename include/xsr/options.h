@@ -62,7 +62,7 @@ struct Options {
   double plane_tolerance = 1e-6;         // × domain diagonal: contour points this close lie on their plane
   double partition_tolerance = 1e-9;     // × domain diagonal: arrangement vertices this close lie on a hyperplane
   double snap = 1e-7;                    // × domain diagonal: contour points this close to an arrangement edge join it
-  double contour_tolerance = 0.0;        // 3D: × domain diagonal: each contour thinned to the fewest of its points within this of it; 0 = every point kept
+  double contour_tolerance = 0.0;        // 3D: × domain diagonal: each contour thinned (Douglas–Peucker) to within this of it; 0 = every point kept
   ProgressCallback progress;             // none by default
   WarningCallback warning;               // none by default: warnings are collected in Result::warnings
 };

@@ -1,8 +1,8 @@
 // Contours traced far finer than the grid (a segmentation's outline, a point per pixel) cost in
 // every stage after the partition and give the surface nothing that the grid can show.
-// Options::contour_tolerance thins them: each contour keeps the fewest of its own points that
-// leave every dropped point within the tolerance of it (Douglas–Peucker, Boost.Geometry's
-// simplify, in the plane's frame). docs/performance.md measures it.
+// Options::contour_tolerance thins them: each contour keeps those of its own points that
+// Douglas–Peucker (Boost.Geometry's simplify, in the plane's frame) needs for every dropped point
+// to lie within the tolerance of it. docs/performance.md measures it.
 #pragma once
 #include <cstddef>
 #include "xsr/options.h"
