@@ -303,6 +303,18 @@ TEST_CASE("conforming_extraction_3: femur.off cut by 7 random planes, resolution
 // as deep as a quarter of the way to the face's centre crossed it: the surface crossed itself
 // there (before the bends were kept clear: 16 of 30 of the meshes' spread, parallel and random
 // sets at resolutions 48 and 96, the hand cut by 7 random planes with seed 1 at 32 among them).
+// Each loop of the zero set on a piece's faces is meshed on its own. With 60 random planes the
+// femur has a piece whose two loops pass a hundredth of a spacing apart on one grid face: one a
+// fan, the other two triangles, and they crossed (seed 2: 4 pairs of triangles). A loop whose
+// triangles cross another's now takes another way (the other diagonal, or a fan around another
+// point), the first that crosses no other.
+TEST_CASE("conforming_extraction_3: the loops of one piece do not cross each other" * doctest::skip(sanitized)) {
+  const TriangleMesh femur = read_mesh(std::string(XSR_DATA_DIR) + "/meshes/femur.off");
+  Box<3> box;
+  for (int i = 0; i < femur.V.rows(); ++i) box.extend(femur.V.row(i).transpose());
+  check_conforming_3(slice_mesh(femur, random_planes<3>(box, 60, 2)), 96);
+}
+
 TEST_CASE("conforming_extraction_3: bent chords keep the surface from crossing itself") {
   for (const std::string name : {"hand", "bunny00", "elephant"}) {
     const TriangleMesh mesh = read_mesh(std::string(XSR_DATA_DIR) + "/meshes/" + name + ".off");

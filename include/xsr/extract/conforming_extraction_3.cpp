@@ -1044,33 +1044,86 @@ class Extractor {
         if (std::find(b.begin(), b.end(), f) != b.end() && (!c || std::find(c->begin(), c->end(), f) != c->end())) return true;
       return false;
     };
-    for (const Loop& loop : loops) {
-      const std::vector<Id>& v = loop.v;
-      const auto& F = loop.faces;
+    // Each loop's ways to be meshed, the first preferred: triangles and quadrilaterals as
+    // marching cubes makes them, where no triangle would lie in a face of the piece (the piece
+    // beside it could put one there too) and no diagonal runs along one; else, and then, fans
+    // around a point inside the piece. A triangle is three loop vertices, or two and the apex
+    // (kApex).
+    constexpr Id kApex = std::numeric_limits<Id>::min();
+    struct Way {
+      std::vector<std::array<Id, 3>> triangles;
+      Vec3 apex = Vec3::Zero();
+    };
+    std::vector<std::vector<Way>> ways(loops.size());
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+      const std::vector<Id>& v = loops[l].v;
+      const auto& F = loops[l].faces;
       if (v.size() < 2) throw Unfit("a degenerate zero-set loop");
-      // Triangles and quadrilaterals as marching cubes makes them, where no triangle would lie
-      // in a face of the piece (the piece beside it could put one there too) and no diagonal
-      // runs along one; else a fan around a point inside the piece.
-      if (v.size() == 3 && !share_face(F[0], F[1], &F[2])) {
-        out->triangles.push_back({v[0], v[1], v[2]});
-        continue;
-      }
+      if (v.size() == 3 && !share_face(F[0], F[1], &F[2])) ways[l].push_back({{{v[0], v[1], v[2]}}, {}});
       if (v.size() == 4) {
         const bool d02 = !share_face(F[0], F[2]), d13 = !share_face(F[1], F[3]);
-        if (d02 || d13) {
-          const bool use02 = d02 && (!d13 || (id_position(v[0]) - id_position(v[2])).squaredNorm() <=
-                                                 (id_position(v[1]) - id_position(v[3])).squaredNorm());
-          const int a = use02 ? 0 : 1;
-          out->triangles.push_back({v[std::size_t(a)], v[std::size_t(a + 1)], v[std::size_t(a + 2)]});
-          out->triangles.push_back({v[std::size_t(a)], v[std::size_t(a + 2)], v[std::size_t((a + 3) % 4)]});
-          continue;
-        }
+        const bool shorter02 = (id_position(v[0]) - id_position(v[2])).squaredNorm() <=
+                               (id_position(v[1]) - id_position(v[3])).squaredNorm();
+        for (int a : {(d02 && (!d13 || shorter02)) ? 0 : 1, (d02 && (!d13 || shorter02)) ? 1 : 0})
+          if (a == 0 ? d02 : d13)
+            ways[l].push_back({{{v[std::size_t(a)], v[std::size_t(a + 1)], v[std::size_t(a + 2)]},
+                                {v[std::size_t(a)], v[std::size_t(a + 2)], v[std::size_t((a + 3) % 4)]}}, {}});
       }
       Vec3 mean = Vec3::Zero();
       for (Id x : v) mean += id_position(x);
       mean /= double(v.size());
-      const Id apex = new_vertex(0.98 * mean + 0.02 * centre);
-      for (std::size_t a = 0; a < v.size(); ++a) out->triangles.push_back({apex, v[a], v[(a + 1) % v.size()]});
+      for (const auto& [m, c] : {std::pair{0.98, 0.02}, {1.0, 0.0}, {0.8, 0.2}, {0.5, 0.5}}) {   // towards the centre
+        Way fan;
+        fan.apex = m * mean + c * centre;
+        for (std::size_t a = 0; a < v.size(); ++a) fan.triangles.push_back({kApex, v[a], v[(a + 1) % v.size()]});
+        ways[l].push_back(fan);
+      }
+    }
+    // Loops of one piece are meshed apart, so where two pass close by their triangles can cross
+    // (exact test): then another way is taken for one of them, the first that crosses no other.
+    std::vector<std::size_t> way(loops.size(), 0);
+    if (loops.size() > 1) {
+      using K3 = CGAL::Exact_predicates_inexact_constructions_kernel;
+      auto triangle = [&](std::size_t l, std::size_t w, const std::array<Id, 3>& t) {
+        K3::Point_3 p[3];
+        for (int c = 0; c < 3; ++c) {
+          const Vec3 x = t[std::size_t(c)] == kApex ? ways[l][w].apex : id_position(t[std::size_t(c)]);
+          p[c] = K3::Point_3(x[0], x[1], x[2]);
+        }
+        return K3::Triangle_3(p[0], p[1], p[2]);
+      };
+      auto cross = [&](std::size_t l, std::size_t wl, std::size_t m) {
+        for (const auto& a : ways[l][wl].triangles) {
+          const K3::Triangle_3 ta = triangle(l, wl, a);
+          if (ta.is_degenerate()) continue;
+          for (const auto& b : ways[m][way[m]].triangles) {
+            const K3::Triangle_3 tb = triangle(m, way[m], b);
+            if (!tb.is_degenerate() && CGAL::do_intersect(ta, tb)) return true;
+          }
+        }
+        return false;
+      };
+      auto crosses_any = [&](std::size_t l, std::size_t wl) {
+        for (std::size_t m = 0; m < loops.size(); ++m)
+          if (m != l && cross(l, wl, m)) return true;
+        return false;
+      };
+      for (std::size_t l = 0; l < loops.size(); ++l) {
+        if (!crosses_any(l, way[l])) continue;
+        for (std::size_t w = 0; w < ways[l].size(); ++w)
+          if (w != way[l] && !crosses_any(l, w)) {
+            way[l] = w;
+            break;
+          }
+      }
+    }
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+      const Way& w = ways[l][way[l]];
+      const Id apex = w.triangles.front()[0] == kApex ? new_vertex(w.apex) : kApex;
+      for (std::array<Id, 3> t : w.triangles) {
+        if (t[0] == kApex) t[0] = apex;
+        out->triangles.push_back(t);
+      }
     }
   }
 
