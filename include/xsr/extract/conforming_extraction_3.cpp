@@ -1046,9 +1046,9 @@ class Extractor {
     };
     // Each loop's ways to be meshed, the first preferred: triangles and quadrilaterals as
     // marching cubes makes them, where no triangle would lie in a face of the piece (the piece
-    // beside it could put one there too) and no diagonal runs along one; else, and then, fans
-    // around a point inside the piece. A triangle is three loop vertices, or two and the apex
-    // (kApex).
+    // beside it could put one there too) and no diagonal runs along one; after them (or alone),
+    // fans around a point inside the piece. A triangle is three loop vertices, or two and the
+    // fan's apex (kApex).
     constexpr Id kApex = std::numeric_limits<Id>::min();
     struct Way {
       std::vector<std::array<Id, 3>> triangles;
