@@ -1064,7 +1064,8 @@ class Extractor {
         const bool d02 = !share_face(F[0], F[2]), d13 = !share_face(F[1], F[3]);
         const bool shorter02 = (id_position(v[0]) - id_position(v[2])).squaredNorm() <=
                                (id_position(v[1]) - id_position(v[3])).squaredNorm();
-        for (int a : {(d02 && (!d13 || shorter02)) ? 0 : 1, (d02 && (!d13 || shorter02)) ? 1 : 0})
+        const int first = d02 && (!d13 || shorter02) ? 0 : 1;
+        for (int a : {first, 1 - first})
           if (a == 0 ? d02 : d13)
             ways[l].push_back({{{v[std::size_t(a)], v[std::size_t(a + 1)], v[std::size_t(a + 2)]},
                                 {v[std::size_t(a)], v[std::size_t(a + 2)], v[std::size_t((a + 3) % 4)]}}, {}});

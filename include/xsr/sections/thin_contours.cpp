@@ -31,30 +31,26 @@ using Chain = bg::model::linestring<FramePoint>;
 
 // Marks the points of section k's contours that must stay (see thin_contours).
 std::vector<std::vector<char>> pinned_points(const Sections<3>& S, std::size_t k, const std::vector<Points<2>>& p,
-                                             const Vec<3>& u, const Vec<3>& v, double same) {
+                                             double same) {
   const Section<3>& sec = S.sections[k];
   std::vector<std::vector<char>> pin(p.size());
   for (std::size_t c = 0; c < p.size(); ++c) pin[c].assign(std::size_t(p[c].rows()), 0);
-  // Common lines: n × n_j is the line's direction; in the frame it is the zero set of
-  // m·q − m·q0, m the in-plane normal to the direction.
+  // Common lines: a segment of this plane's contour crosses its common line with plane j where
+  // it crosses plane j (as meet_on_common_lines finds them); the distance to the line in this
+  // plane is the distance to plane j over the sine of the planes' angle.
   const Vec<3> n = sec.normal.normalized();
   for (std::size_t j = 0; j < S.sections.size(); ++j) {
     if (j == k) continue;
-    const Vec<3> nj = S.sections[j].normal.normalized();
-    const Vec<3> d = n.cross(nj);
-    if (d.norm() < 1e-9) continue;   // parallel (or the same plane): no common line
-    // A point of both planes: in span(n, nj), solving n·x = n·o, nj·x = nj·oj.
-    const double a = n.dot(sec.origin), b = nj.dot(S.sections[j].origin), c12 = n.dot(nj);
-    const double det = 1.0 - c12 * c12;
-    const Vec<3> q = ((a - b * c12) / det) * n + ((b - a * c12) / det) * nj;
-    Vec<2> m(-d.dot(v), d.dot(u));
-    m.normalize();
-    const double off = m.dot(Vec<2>(q.dot(u), q.dot(v)));   // to_frame's coordinates: x·u, x·v
+    const Hyperplane<3> other = S.sections[j].hyperplane();
+    const double sine = n.cross(other.normal()).norm();
+    if (sine < 1e-9) continue;   // parallel (or the same plane): no common line
     for (std::size_t c = 0; c < p.size(); ++c) {
-      const Eigen::Index np = p[c].rows();
+      const Points<3>& C = sec.contours[c];
+      const Eigen::Index np = C.rows();
       for (Eigen::Index i = 0; i < np; ++i) {
         const Eigen::Index i2 = (i + 1) % np;
-        const double s0 = m.dot(p[c].row(i).transpose()) - off, s1 = m.dot(p[c].row(i2).transpose()) - off;
+        const double s0 = other.signedDistance(C.row(i).transpose()) / sine,
+                     s1 = other.signedDistance(C.row(i2).transpose()) / sine;
         if (s0 * s1 <= 0.0 || std::fabs(s0) <= same || std::fabs(s1) <= same) pin[c][std::size_t(i)] = pin[c][std::size_t(i2)] = 1;
       }
     }
@@ -129,7 +125,7 @@ ThinningStats thin_contours(Sections<3>& S, double tol, double same) {
     Vec<3> u, v;
     plane_frame(sec.normal.normalized(), u, v);
     std::vector<Points<2>> p = to_frame(sec.contours, u, v);
-    const std::vector<std::vector<char>> pin = pinned_points(S, k, p, u, v, same);
+    const std::vector<std::vector<char>> pin = pinned_points(S, k, p, same);
     const std::size_t nc = p.size();
     std::vector<Points<2>> ring(nc);   // as thinned, in the frame
     std::vector<std::vector<Eigen::Index>> rows(nc);
